@@ -1,0 +1,20 @@
+# holoplan::maps - map formats, stations, factory generator (maps-io) and collision/clearance.
+find_package(PNG REQUIRED)
+find_package(octomap REQUIRED)
+
+holoplan_add_module(maps SOURCES
+  src/file_io.cpp
+  src/raster_image.cpp
+  src/map_server.cpp
+  src/movingai.cpp
+  src/octomap_io.cpp
+  src/octomap_slice.cpp
+  src/map_loader.cpp
+  src/map_writer.cpp
+)
+target_link_libraries(holoplan_maps PRIVATE
+  yaml-cpp
+  PNG::PNG
+  ${OCTOMAP_LIBRARIES}
+)
+target_include_directories(holoplan_maps PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -1,0 +1,44 @@
+#pragma once
+/// \file movingai.hpp
+/// Moving AI benchmark maps (.map, "type octile") and scenario files (.scen).
+/// Cell (col, row) of the file covers x in [col*res, (col+1)*res], y in [(H-1-row)*res, (H-row)*res]
+/// with the grid origin at (0, 0, 0): file row 0 is the top row. '.', 'G', 'S' are free;
+/// '@', 'O', 'T', 'W' are blocked; any other character is an error naming its line.
+
+#include <string>
+#include <vector>
+
+#include "holoplan/maps/occupancy_grid.hpp"
+
+namespace holoplan::maps {
+
+/// Parses .map text with `resolution` metres per cell; `name` is the file named in errors.
+OccupancyGrid parse_movingai_map(const std::string& text, const std::string& name, double resolution);
+
+/// Loads a .map file. Throws MapFileError.
+OccupancyGrid load_movingai_map(const std::string& path, double resolution);
+
+/// One line of a .scen file: a start/goal query on its map.
+struct ScenarioQuery {
+  int bucket = 0;
+  std::string map;          ///< map column as written (may carry a folder prefix)
+  int map_width = 0;        ///< cells
+  int map_height = 0;       ///< cells
+  CellIndex start_file;     ///< start as in the file: col = x, row = y counted from the top
+  CellIndex goal_file;      ///< goal as in the file
+  CellIndex start_cell;     ///< start in grid cells (row 0 = bottom)
+  CellIndex goal_cell;      ///< goal in grid cells
+  Point2 start;             ///< start cell centre in the map frame, metres
+  Point2 goal;              ///< goal cell centre in the map frame, metres
+  double optimal_length_cells = 0.0;  ///< as in the file (octile, cells)
+  double optimal_length = 0.0;        ///< metres = cells * resolution
+};
+
+/// Parses .scen text ("version 1" line, then 9 tab- or space-separated columns per line).
+std::vector<ScenarioQuery> parse_movingai_scen(const std::string& text, const std::string& name,
+                                               double resolution);
+
+/// Loads a .scen file. Throws MapFileError.
+std::vector<ScenarioQuery> load_movingai_scen(const std::string& path, double resolution);
+
+}  // namespace holoplan::maps
