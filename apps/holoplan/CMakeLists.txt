@@ -1,0 +1,14 @@
+add_executable(holoplan
+  main.cpp
+  cmd_vehicle.cpp
+  cmd_map.cpp
+  cmd_plan.cpp
+  cmd_timing.cpp
+  cmd_execute.cpp
+  cmd_demo.cpp
+  cmd_bench.cpp
+  cmd_render.cpp)
+target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::planner holoplan::executor
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(holoplan PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+install(TARGETS holoplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,6 @@
+// Placeholder until its module lands.
+#include "cli_common.hpp"
+
+namespace holoplan::cli {
+void add_execute_commands(CLI::App&) {}
+}  // namespace holoplan::cli

@@ -1,0 +1,2 @@
+# Placeholder until the executor module lands.
+holoplan_add_module(executor SOURCES src/placeholder.cpp)

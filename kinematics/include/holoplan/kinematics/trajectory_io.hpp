@@ -1,0 +1,30 @@
+#pragma once
+/// \file trajectory_io.hpp
+/// Files other tools read: path CSV (`x,y,theta`), trajectory CSV
+/// (`t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot`, more columns may follow) and
+/// trajectory JSON (the same columns, plus the vehicle's name and limits as metadata).
+/// Writers write to a temporary file and rename it, so a failed write leaves nothing behind.
+
+#include "holoplan/kinematics/trajectory.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+
+#include <string>
+
+namespace holoplan::kinematics {
+
+/// Reads a path CSV with header `x,y,theta` (extra columns ignored). Throws std::runtime_error naming
+/// the file and line on a missing column, a non-number or a non-finite value.
+Path read_path_csv(const std::string& path);
+void write_path_csv(const std::string& path, const Path& poses);
+
+/// Reads a trajectory CSV (header names as above, in any order; extra columns ignored). Throws
+/// std::runtime_error naming the file and line on a bad row, non-finite values or decreasing time.
+TimedTrajectory read_trajectory_csv(const std::string& path);
+void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajectory);
+/// JSON: {"vehicle": name, "limits": {...}, "columns": [...], "samples": [[t, x, ...], ...]}.
+void write_trajectory_json(const std::string& path, const TimedTrajectory& trajectory, const Vehicle& vehicle);
+
+/// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
+void write_file_atomically(const std::string& path, const std::string& contents);
+
+}  // namespace holoplan::kinematics

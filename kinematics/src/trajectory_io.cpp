@@ -1,0 +1,182 @@
+#include "holoplan/kinematics/trajectory_io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace holoplan::kinematics {
+namespace {
+
+const char* const kTrajectoryColumns[] = {"t",        "x",        "y",         "theta",    "xdot",
+                                          "ydot",     "thetadot", "phi_dot",   "psi_f_dot", "psi_r_dot"};
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string item;
+  std::stringstream in(line);
+  while (std::getline(in, item, ',')) {
+    while (!item.empty() && (item.back() == '\r' || item.back() == ' ')) item.pop_back();
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    out.push_back(item);
+  }
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// A CSV table with a header: rows of numbers picked out by column name.
+struct CsvTable {
+  std::string file;
+  std::map<std::string, size_t> column;
+  std::vector<std::vector<double>> rows;
+  std::vector<size_t> line_of_row;
+
+  size_t index(const std::string& name) const {
+    const auto it = column.find(name);
+    if (it == column.end()) throw std::runtime_error(file + ": line 1: header has no column '" + name + "'");
+    return it->second;
+  }
+};
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  CsvTable table{path, {}, {}, {}};
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file (expected a header line)");
+  const auto header = split_csv_line(line);
+  for (size_t i = 0; i < header.size(); ++i) table.column[header[i]] = i;
+  size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    const auto cells = split_csv_line(line);
+    if (cells.size() < header.size()) {
+      throw std::runtime_error(path + ": line " + std::to_string(line_no) + ": expected " +
+                               std::to_string(header.size()) + " columns, got " + std::to_string(cells.size()));
+    }
+    std::vector<double> row(cells.size());
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const std::string name = i < header.size() ? header[i] : std::to_string(i + 1);
+      try {
+        size_t used = 0;
+        row[i] = std::stod(cells[i], &used);
+        if (used != cells[i].size()) throw std::invalid_argument(cells[i]);
+      } catch (const std::exception&) {
+        throw std::runtime_error(path + ": line " + std::to_string(line_no) + ": column '" + name + "': '" +
+                                 cells[i] + "' is not a number");
+      }
+      if (!std::isfinite(row[i])) {
+        throw std::runtime_error(path + ": line " + std::to_string(line_no) + ": column '" + name +
+                                 "' is not finite");
+      }
+    }
+    table.rows.push_back(std::move(row));
+    table.line_of_row.push_back(line_no);
+  }
+  return table;
+}
+
+std::string format_number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v);
+  return buffer;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    out << contents;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename temporary file into place");
+  }
+}
+
+Path read_path_csv(const std::string& path) {
+  const CsvTable table = read_csv(path);
+  const size_t ix = table.index("x"), iy = table.index("y"), ith = table.index("theta");
+  Path poses;
+  poses.reserve(table.rows.size());
+  for (const auto& row : table.rows) poses.push_back({row[ix], row[iy], row[ith]});
+  return poses;
+}
+
+void write_path_csv(const std::string& path, const Path& poses) {
+  std::string out = "x,y,theta\n";
+  for (const Pose& p : poses) {
+    out += format_number(p.x) + "," + format_number(p.y) + "," + format_number(p.theta) + "\n";
+  }
+  write_file_atomically(path, out);
+}
+
+TimedTrajectory read_trajectory_csv(const std::string& path) {
+  const CsvTable table = read_csv(path);
+  size_t idx[10];
+  for (int i = 0; i < 10; ++i) idx[i] = table.index(kTrajectoryColumns[i]);
+  TimedTrajectory traj;
+  traj.samples.reserve(table.rows.size());
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    const auto& row = table.rows[r];
+    TrajectorySample s;
+    s.t = row[idx[0]];
+    s.pose = {row[idx[1]], row[idx[2]], row[idx[3]]};
+    s.velocity = {row[idx[4]], row[idx[5]], row[idx[6]]};
+    s.actuators = {row[idx[7]], row[idx[8]], row[idx[9]]};
+    if (!traj.samples.empty() && s.t <= traj.samples.back().t) {
+      throw std::runtime_error(path + ": line " + std::to_string(table.line_of_row[r]) +
+                               ": time does not increase");
+    }
+    traj.samples.push_back(s);
+  }
+  if (traj.samples.size() < 2) throw std::runtime_error(path + ": a trajectory needs at least two rows");
+  return traj;
+}
+
+void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajectory) {
+  std::string out;
+  for (int i = 0; i < 10; ++i) out += std::string(i ? "," : "") + kTrajectoryColumns[i];
+  out += "\n";
+  for (const TrajectorySample& s : trajectory.samples) {
+    const double v[10] = {s.t,          s.pose.x,           s.pose.y,           s.pose.theta,
+                          s.velocity.x_dot, s.velocity.y_dot, s.velocity.theta_dot, s.actuators.phi_dot,
+                          s.actuators.psi_f_dot, s.actuators.psi_r_dot};
+    for (int i = 0; i < 10; ++i) out += (i ? "," : "") + format_number(v[i]);
+    out += "\n";
+  }
+  write_file_atomically(path, out);
+}
+
+void write_trajectory_json(const std::string& path, const TimedTrajectory& trajectory, const Vehicle& vehicle) {
+  nlohmann::json j;
+  j["vehicle"] = vehicle.name;
+  j["limits"] = {{"rod_speed", vehicle.limits.rod_speed},       {"sprocket_speed", vehicle.limits.sprocket_speed},
+                 {"rod_accel", vehicle.limits.rod_accel},       {"sprocket_accel", vehicle.limits.sprocket_accel},
+                 {"slip_speed", vehicle.limits.slip_speed}};
+  j["units"] = "SI (m, rad, s); world frame; theta unwrapped";
+  j["columns"] = std::vector<std::string>(std::begin(kTrajectoryColumns), std::end(kTrajectoryColumns));
+  nlohmann::json rows = nlohmann::json::array();
+  for (const TrajectorySample& s : trajectory.samples) {
+    rows.push_back({s.t, s.pose.x, s.pose.y, s.pose.theta, s.velocity.x_dot, s.velocity.y_dot,
+                    s.velocity.theta_dot, s.actuators.phi_dot, s.actuators.psi_f_dot, s.actuators.psi_r_dot});
+  }
+  j["samples"] = std::move(rows);
+  write_file_atomically(path, j.dump() + "\n");
+}
+
+}  // namespace holoplan::kinematics

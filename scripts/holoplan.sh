@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine (run as root):
+#   scripts/holoplan.sh demo   install what is missing, build (Release), run the main job on the bundled map
+#   scripts/holoplan.sh test   install what is missing, build, run the whole test suite (also under ASan+UBSan)
+# Environment: HOLOPLAN_JOBS (default: nproc), HOLOPLAN_SKIP_ASAN=1 skips the sanitizer build,
+# HOLOPLAN_SKIP_INSTALL=1 skips apt-get.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
+mode=${1:-demo}
+jobs=${HOLOPLAN_JOBS:-$(nproc)}
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libompl-dev coinor-libipopt-dev libfcl-dev liboctomap-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
+  libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang
+)
+
+install_packages() {
+  [ "${HOLOPLAN_SKIP_INSTALL:-0}" = 1 ] && return 0
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "== installing: ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build() {  # build DIR [cmake args...]
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja "$@"
+  cmake --build "$dir" -j "$jobs"
+}
+
+case "$mode" in
+  demo)
+    install_packages
+    build build -DCMAKE_BUILD_TYPE=Release -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF
+    shift || true
+    ./build/apps/holoplan/holoplan demo --out out/demo "$@"
+    ;;
+  test)
+    install_packages
+    build build -DCMAKE_BUILD_TYPE=Release
+    ctest --test-dir build --output-on-failure -j "$jobs"
+    if [ "${HOLOPLAN_SKIP_ASAN:-0}" != 1 ]; then
+      echo "== AddressSanitizer + UndefinedBehaviorSanitizer build"
+      build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOLOPLAN_SANITIZE=ON -DHOLOPLAN_BUILD_BENCHMARKS=OFF
+      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+        HOLOPLAN_UNDER_SANITIZER=1 ctest --test-dir build-asan --output-on-failure -j "$jobs"
+    fi
+    ;;
+  *)
+    echo "usage: $0 demo|test" >&2
+    exit 2
+    ;;
+esac

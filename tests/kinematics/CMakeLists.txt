@@ -1,0 +1,6 @@
+holoplan_add_test(test_jacobian SOURCES test_jacobian.cpp LIBS holoplan::kinematics)
+holoplan_add_test(test_slip SOURCES test_slip.cpp LIBS holoplan::kinematics)
+holoplan_add_test(test_dead_reckoning SOURCES test_dead_reckoning.cpp LIBS holoplan::kinematics)
+holoplan_add_test(test_feasible_twist SOURCES test_feasible_twist.cpp LIBS holoplan::kinematics)
+holoplan_add_test(test_vehicle_file SOURCES test_vehicle_file.cpp LIBS holoplan::kinematics)
+holoplan_add_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS holoplan::kinematics)

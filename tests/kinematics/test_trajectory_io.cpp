@@ -1,0 +1,94 @@
+#include "holoplan/kinematics/trajectory_io.hpp"
+
+#include "vehicles_for_tests.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace holoplan::kinematics {
+namespace {
+
+TimedTrajectory circle(const Geometry& g) {
+  TimedTrajectory t;
+  for (int i = 0; i <= 100; ++i) {
+    const double time = 0.01 * i, a = 0.5 * time;
+    TrajectorySample s;
+    s.t = time;
+    s.pose = {std::cos(a), std::sin(a), a};
+    s.velocity = {-0.5 * std::sin(a), 0.5 * std::cos(a), 0.5};
+    t.samples.push_back(s);
+  }
+  fill_actuator_rates(g, t);
+  return t;
+}
+
+TEST(TrajectoryIo, CsvRoundTripKeepsEveryColumn) {
+  const Vehicle v = testing::prototype();
+  const TimedTrajectory t = circle(v.geometry);
+  const std::string path = ::testing::TempDir() + "traj.csv";
+  write_trajectory_csv(path, t);
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot");
+  const TimedTrajectory back = read_trajectory_csv(path);
+  ASSERT_EQ(back.samples.size(), t.samples.size());
+  for (size_t i = 0; i < t.samples.size(); ++i) {
+    EXPECT_NEAR(back.samples[i].pose.y, t.samples[i].pose.y, 1e-8);
+    EXPECT_NEAR(back.samples[i].actuators.psi_r_dot, t.samples[i].actuators.psi_r_dot, 1e-6);
+  }
+}
+
+TEST(TrajectoryIo, InterpolationIsExactAtSamplesAndSmoothBetween) {
+  const TimedTrajectory t = circle(testing::prototype().geometry);
+  const TrajectorySample s = t.at(0.505);
+  EXPECT_NEAR(s.pose.x, std::cos(0.2525), 1e-7);
+  EXPECT_NEAR(s.pose.theta, 0.2525, 1e-9);
+  EXPECT_DOUBLE_EQ(t.at(0.3).pose.y, t.samples[30].pose.y);
+  EXPECT_DOUBLE_EQ(t.at(-1.0).t, 0.0);
+  EXPECT_DOUBLE_EQ(t.at(9.0).t, 1.0);
+}
+
+TEST(TrajectoryIo, JsonCarriesVehicleAndLimits) {
+  const Vehicle v = testing::prototype();
+  const std::string path = ::testing::TempDir() + "traj.json";
+  write_trajectory_json(path, circle(v.geometry), v);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(path));
+  EXPECT_EQ(j["vehicle"], "west-asada-prototype");
+  EXPECT_EQ(j["limits"]["slip_speed"], v.limits.slip_speed);
+  EXPECT_EQ(j["columns"].size(), 10u);
+  EXPECT_EQ(j["samples"].size(), 101u);
+}
+
+TEST(TrajectoryIo, PathCsvRoundTripAndErrorsNameTheLine) {
+  const std::string path = ::testing::TempDir() + "path.csv";
+  write_path_csv(path, {{0, 0, 0}, {1, 2, 3.5}});
+  const Path p = read_path_csv(path);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_DOUBLE_EQ(p[1].theta, 3.5);
+
+  const std::string bad = ::testing::TempDir() + "bad_path.csv";
+  std::ofstream(bad) << "x,y,theta\n0,0,0\n1,nan,0\n";
+  try {
+    read_path_csv(bad);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3: column 'y'"), std::string::npos) << e.what();
+  }
+  std::ofstream(bad) << "x,theta\n0,0\n";
+  EXPECT_THROW(read_path_csv(bad), std::runtime_error);
+  std::ofstream(bad) << "t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot\n1,0,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0,0\n";
+  EXPECT_THROW(read_trajectory_csv(bad), std::runtime_error);
+}
+
+TEST(TrajectoryIo, FailedWriteLeavesNothingBehind) {
+  EXPECT_THROW(write_path_csv("/nonexistent/dir/p.csv", {{0, 0, 0}}), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists("/nonexistent/dir/p.csv"));
+}
+
+}  // namespace
+}  // namespace holoplan::kinematics

@@ -1,0 +1,1 @@
+# Tests for planner are added here.
