@@ -1,0 +1,42 @@
+// Runs the holoplan binary in a shell and captures its exit code, stdout and stderr.
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace holoplan::testing {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
+};
+
+/// Runs `holoplan <args>` (args are passed to the shell as written).
+inline CliRun run_cli(const std::string& args) {
+  static int counter = 0;
+  const std::string err_path = ::testing::TempDir() + "cli_stderr_" + std::to_string(++counter) + ".txt";
+  const std::string command = std::string(HOLOPLAN_CLI) + " " + args + " 2>" + err_path;
+  CliRun run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_path);
+  std::stringstream ss;
+  ss << err.rdbuf();
+  run.err = ss.str();
+  std::remove(err_path.c_str());
+  return run;
+}
+
+inline std::string source_path(const std::string& relative) { return std::string(HOLOPLAN_SOURCE_DIR) + "/" + relative; }
+
+}  // namespace holoplan::testing

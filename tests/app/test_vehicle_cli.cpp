@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+#include <cmath>
+
+namespace holoplan::testing {
+namespace {
+
+TEST(VehicleCli, HelpListsSubcommands) {
+  const CliRun r = run_cli("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* sub : {"vehicle", "kinematics"}) EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
+  EXPECT_EQ(run_cli("kinematics --help").exit_code, 0);
+}
+
+TEST(VehicleCli, ShowPrintsDerivedNumbers) {
+  const CliRun r = run_cli("vehicle show --json " + source_path("vehicles/west-asada-prototype.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // k = r_s h_r / (h_r - R) = 0.010 * 0.019 / 0.0063
+  EXPECT_NEAR(j["sprocket_gain_m_per_rad"].get<double>(), 0.010 * 0.019 / 0.0063, 1e-12);
+  EXPECT_NEAR(j["slip_ratio_m_per_rad"].get<double>(), 0.08, 1e-12);
+  EXPECT_NEAR(j["top_speed_body_x_m_s"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(j["top_omega_rad_s"].get<double>(), 0.625, 1e-12);
+  const CliRun text = run_cli("vehicle show " + source_path("vehicles/factory-agv.yaml"));
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("m/s"), std::string::npos);
+}
+
+TEST(VehicleCli, KinematicsMapsATwistToActuatorRates) {
+  const CliRun r = run_cli("kinematics --vehicle " + source_path("vehicles/factory-agv.yaml") + " --twist 0.5,0.2,0.3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double k = 0.040 * 0.085 / 0.025;
+  EXPECT_NEAR(j["phi_dot"].get<double>(), 0.5 / 0.025, 1e-9);
+  EXPECT_NEAR(j["psi_f_dot"].get<double>(), -(0.2 + 0.45 * 0.3) / k, 1e-9);
+  EXPECT_NEAR(j["psi_r_dot"].get<double>(), -(0.2 - 0.45 * 0.3) / k, 1e-9);
+  EXPECT_NEAR(j["slip_speed"].get<double>(), 0.3 * 0.35, 1e-12);
+  EXPECT_NEAR(j["icr"][0].get<double>(), -0.2 / 0.3, 1e-12);
+  EXPECT_NEAR(j["icr"][1].get<double>(), 0.5 / 0.3, 1e-12);
+  EXPECT_TRUE(j["within_limits"].get<bool>());
+}
+
+TEST(VehicleCli, WorldFrameAndOutOfLimitTwists) {
+  const std::string v = source_path("vehicles/west-asada-prototype.yaml");
+  // World +y at theta = 90 deg is body +x: only the rods turn.
+  const CliRun r = run_cli("kinematics --vehicle " + v + " --twist 0,0.1,0 --frame world --theta 1.5707963267948966");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["phi_dot"].get<double>(), 20.0, 1e-9);
+  EXPECT_NEAR(j["psi_f_dot"].get<double>(), 0.0, 1e-9);
+  EXPECT_TRUE(j["icr"].is_null());
+  const auto fast = nlohmann::json::parse(run_cli("kinematics --vehicle " + v + " --twist 1,0,0").out);
+  EXPECT_FALSE(fast["within_limits"].get<bool>());
+}
+
+TEST(VehicleCli, BadInputIsExitTwoWithOneClearLine) {
+  const std::string v = source_path("vehicles/west-asada-prototype.yaml");
+  CliRun r = run_cli("kinematics --vehicle " + v + " --twist 1,nope,0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--twist: 'nope' is not a number"), std::string::npos) << r.err;
+  r = run_cli("kinematics --vehicle " + v + " --twist 1,2");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_cli("vehicle show /no/such/vehicle.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/no/such/vehicle.yaml"), std::string::npos);
+  r = run_cli("kinematics --vehicle " + v);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(run_cli("no-such-command").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace holoplan::testing
