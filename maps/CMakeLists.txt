@@ -11,6 +11,8 @@ holoplan_add_module(maps SOURCES
   src/octomap_slice.cpp
   src/map_loader.cpp
   src/map_writer.cpp
+  src/stations.cpp
+  src/factory_generator.cpp
 )
 target_link_libraries(holoplan_maps PRIVATE
   yaml-cpp
@@ -18,3 +20,14 @@ target_link_libraries(holoplan_maps PRIVATE
   ${OCTOMAP_LIBRARIES}
 )
 target_include_directories(holoplan_maps PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+
+# Collision and clearance (maps-collision): distance field, footprint checkers, FCL reference.
+find_package(fcl REQUIRED)
+target_sources(holoplan_maps PRIVATE
+  src/footprint.cpp
+  src/distance_field.cpp
+  src/footprint_checker.cpp
+  src/motion_check.cpp
+  src/fcl_checker.cpp
+)
+target_link_libraries(holoplan_maps PRIVATE fcl)

@@ -2,6 +2,8 @@
 /// \file motion_check.hpp
 /// Straight-line SE(2) motions between two poses and the options/result of checking one.
 
+#include <string>
+
 #include "holoplan/maps/occupancy_grid.hpp"
 
 namespace holoplan::maps {
