@@ -11,6 +11,8 @@ holoplan_add_module(maps SOURCES
   src/octomap_slice.cpp
   src/map_loader.cpp
   src/map_writer.cpp
+  src/stations.cpp
+  src/factory_generator.cpp
 )
 target_link_libraries(holoplan_maps PRIVATE
   yaml-cpp

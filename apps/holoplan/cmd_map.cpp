@@ -1,6 +1,185 @@
-// Placeholder until its module lands.
+// `holoplan map info|generate`: inspect any supported map, generate a crowded factory floor.
 #include "cli_common.hpp"
 
+#include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/maps/factory_generator.hpp"
+#include "holoplan/maps/map_error.hpp"
+#include "holoplan/maps/map_loader.hpp"
+#include "holoplan/maps/map_writer.hpp"
+#include "holoplan/maps/stations.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
 namespace holoplan::cli {
-void add_map_commands(CLI::App&) {}
+namespace maps = holoplan::maps;
+
+namespace {
+
+struct MapOptions {
+  std::string path;
+  double resolution = 0.0;
+  double z_min = maps::OctomapSliceParams{}.z_min;
+  double z_max = maps::OctomapSliceParams{}.z_max;
+  bool unknown_free = false;
+};
+
+void add_map_options(CLI::App* cmd, MapOptions& o) {
+  cmd->add_option("map", o.path, "Map file: .yaml/.yml, .pgm/.png (with --resolution), .map (with --resolution), .bt/.ot")
+      ->required();
+  cmd->add_option("--resolution", o.resolution, "Metres per cell for .map and bare images; grid resolution for OctoMap");
+  cmd->add_option("--z-min", o.z_min, "OctoMap: bottom of the vehicle's height band (m)");
+  cmd->add_option("--z-max", o.z_max, "OctoMap: top of the vehicle's height band (m)");
+  cmd->add_flag("--unknown-free", o.unknown_free, "Treat unknown cells as free (default: occupied)");
+}
+
+maps::LoadedMap load_or_fail(const MapOptions& o) {
+  maps::MapLoadOptions options;
+  options.resolution = o.resolution;
+  options.unknown_is_occupied = !o.unknown_free;
+  options.octomap.z_min = o.z_min;
+  options.octomap.z_max = o.z_max;
+  const std::string problem = options.validate();
+  if (!problem.empty()) throw CliError(kExitBadInput, problem);
+  try {
+    return maps::load_map(o.path, options);
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, e.what());
+  }
+}
+
+nlohmann::json map_json(const maps::LoadedMap& m) {
+  const maps::OccupancyGrid& g = m.grid;
+  const double n = static_cast<double>(g.cell_count());
+  nlohmann::json j = {
+      {"format", m.format_name},
+      {"source", m.source_path},
+      {"width", g.width},
+      {"height", g.height},
+      {"resolution", g.resolution},
+      {"origin", {g.origin.x, g.origin.y, g.origin.theta}},
+      {"size_m", {g.width * g.resolution, g.height * g.resolution}},
+      {"occupied_fraction", static_cast<double>(g.count(maps::CellState::Occupied)) / n},
+      {"free_fraction", static_cast<double>(g.count(maps::CellState::Free)) / n},
+      {"unknown_fraction", static_cast<double>(g.count(maps::CellState::Unknown)) / n},
+      {"unknown_is_occupied", m.unknown_is_occupied},
+  };
+  if (!m.octree_path.empty()) j["octree"] = m.octree_path;
+  return j;
+}
+
+void map_info(const MapOptions& o, const std::string& stations_path) {
+  const maps::LoadedMap m = load_or_fail(o);
+  nlohmann::json j = map_json(m);
+  if (!stations_path.empty()) {
+    std::vector<maps::Station> stations;
+    try {
+      stations = maps::load_stations(stations_path);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+    nlohmann::json issues = nlohmann::json::array();
+    for (const maps::StationIssue& issue : maps::check_stations(stations, m.grid, {}, m.unknown_is_occupied))
+      issues.push_back(issue.message);
+    j["stations"] = stations.size();
+    j["station_issues"] = issues;
+  }
+  std::cout << j.dump(2) << "\n";
+}
+
+struct GenerateOptions {
+  std::uint64_t seed = 1;
+  std::string size = "40x30";
+  double resolution = 0.05;
+  double density = 0.7;
+  std::string out;
+  std::string vehicle;
+};
+
+void map_generate(const GenerateOptions& o) {
+  maps::FactoryParams p;
+  p.seed = o.seed;
+  p.resolution = o.resolution;
+  p.density = o.density;
+  const auto x = o.size.find_first_of("xX");
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    std::size_t used_w = 0, used_h = 0;
+    const std::string w = o.size.substr(0, x), h = o.size.substr(x + 1);
+    p.width_m = std::stod(w, &used_w);
+    p.height_m = std::stod(h, &used_h);
+    if (used_w != w.size() || used_h != h.size()) throw std::invalid_argument("junk");
+  } catch (const std::exception&) {
+    throw CliError(kExitBadInput, "--size: expected WxH in metres (e.g. 40x30), got '" + o.size + "'");
+  }
+  if (!o.vehicle.empty()) {
+    try {
+      const holoplan::kinematics::Vehicle v = holoplan::kinematics::load_vehicle_file(o.vehicle);
+      p.vehicle_length = v.geometry.footprint_length;
+      p.vehicle_width = v.geometry.footprint_width;
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+  }
+  const std::string problem = p.validate();
+  if (!problem.empty()) throw CliError(kExitBadInput, problem);
+  const maps::FactoryMap f = maps::generate_factory(p);
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) throw CliError(kExitBadInput, o.out + ": cannot create folder: " + ec.message());
+  const std::string dir = o.out.empty() || o.out.back() == '/' ? o.out : o.out + "/";
+  try {
+    maps::save_map_server(f.grid, dir + "factory.yaml");
+    maps::save_stations(f.stations, dir + "stations.yaml", "factory.yaml");
+  } catch (const std::exception& e) {
+    throw CliError(kExitFailure, e.what());
+  }
+  const double n = static_cast<double>(f.grid.cell_count());
+  nlohmann::json j = {
+      {"map", dir + "factory.yaml"},
+      {"image", dir + "factory.pgm"},
+      {"stations_file", dir + "stations.yaml"},
+      {"seed", p.seed},
+      {"width", f.grid.width},
+      {"height", f.grid.height},
+      {"resolution", f.grid.resolution},
+      {"density", p.density},
+      {"vehicle_footprint", {p.vehicle_length, p.vehicle_width}},
+      {"main_aisle_width", f.main_aisle_width},
+      {"narrow_aisle_width", f.narrow_aisle_width},
+      {"occupied_fraction", static_cast<double>(f.grid.count(maps::CellState::Occupied)) / n},
+      {"stations", f.stations.size()},
+      {"dropped_stations", f.dropped_stations},
+  };
+  std::cout << j.dump(2) << "\n";
+}
+
+}  // namespace
+
+void add_map_commands(CLI::App& app) {
+  CLI::App* map = app.add_subcommand("map", "Inspect, generate and check maps");
+  map->require_subcommand(1);
+
+  auto info_opts = std::make_shared<MapOptions>();
+  auto stations = std::make_shared<std::string>();
+  CLI::App* info = map->add_subcommand("info", "Print a map's format, size, origin and cell fractions as JSON");
+  add_map_options(info, *info_opts);
+  info->add_option("--stations", *stations, "stations.yaml to check against the map (outside / on a blocked cell)");
+  info->callback([info_opts, stations] { map_info(*info_opts, *stations); });
+
+  auto gen = std::make_shared<GenerateOptions>();
+  CLI::App* generate = map->add_subcommand("generate", "Write a crowded factory floor: factory.yaml + factory.pgm + stations.yaml");
+  generate->add_option("--seed", gen->seed, "Random seed (same seed, same map)");
+  generate->add_option("--size", gen->size, "Floor size WxH in metres (default 40x30)");
+  generate->add_option("--resolution", gen->resolution, "Metres per cell (default 0.05)");
+  generate->add_option("--density", gen->density, "0 roomy .. 1 as crowded as the vehicle allows (default 0.7)");
+  generate->add_option("--vehicle", gen->vehicle, "Vehicle YAML whose footprint sizes the aisles (default 1.2 x 0.8 m)");
+  generate->add_option("--out", gen->out, "Output folder (created if missing)")->required();
+  generate->callback([gen] { map_generate(*gen); });
+}
+
 }  // namespace holoplan::cli
