@@ -42,6 +42,10 @@ struct Rect {
 
 double lerp(double a, double b, double t) { return a + (b - a) * t; }
 
+// Positions come from sums of grid multiples; rounding to a micrometre drops the 1e-16 noise so files
+// read 7.6, not 7.6000000000000005.
+double tidy(double v) { return std::round(v * 1e6) / 1e6; }
+
 struct Candidate {
   std::string kind;  // name prefix: press, mill, rack, conveyor, dock, ...
   Pose2 pose;
@@ -447,8 +451,8 @@ FactoryMap generate_factory(const FactoryParams& params) {
   Layout layout(params, grid.width * grid.resolution, grid.height * grid.resolution);
   layout.build();
   for (const Rect& r : layout.obstacles()) rasterise(r, grid);
-  out.main_aisle_width = layout.main_aisle();
-  out.narrow_aisle_width = layout.narrow_aisle();
+  out.main_aisle_width = tidy(layout.main_aisle());
+  out.narrow_aisle_width = tidy(layout.narrow_aisle());
 
   const int k = static_cast<int>(std::ceil(0.5 * params.vehicle_width / params.resolution));
   const std::vector<std::uint8_t> ok = passable_cells(grid, k);
@@ -467,7 +471,7 @@ FactoryMap generate_factory(const FactoryParams& params) {
     }
     Station s;
     s.name = cand.kind + "_" + std::to_string(++counters[cand.kind]);
-    s.pose = cand.pose;
+    s.pose = {tidy(cand.pose.x), tidy(cand.pose.y), cand.pose.theta};
     out.stations.push_back(std::move(s));
   }
   return out;
