@@ -15,7 +15,7 @@ namespace {
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
   std::size_t start = 0;
-  while (start <= text.size()) {
+  while (start < text.size()) {  // a final newline ends the last line; it does not start another
     std::size_t end = text.find('\n', start);
     if (end == std::string::npos) end = text.size();
     std::string line = text.substr(start, end - start);

@@ -210,6 +210,13 @@ bool decode_png_raw(PngSource* src, PngFailure* failure, RasterImage* out, std::
 }
 
 RasterImage decode_png(const std::uint8_t* data, std::size_t size, const std::string& name) {
+  // IHDR is always the first chunk: check the size before libpng reads (possibly a lot of) chunks.
+  if (size >= 24 && std::memcmp(data + 12, "IHDR", 4) == 0) {
+    auto be32 = [&](std::size_t at) {
+      return (static_cast<long long>(data[at]) << 24) | (data[at + 1] << 16) | (data[at + 2] << 8) | data[at + 3];
+    };
+    check_size(be32(16), be32(20), name);
+  }
   PngSource src{data, size, 0};
   PngFailure failure{};
   RasterImage img;

@@ -1,4 +1,15 @@
-# Tests for maps are added here.
+# Map formats, stations and generator (maps-io).
+find_package(PNG REQUIRED)
+find_package(octomap REQUIRED)
+holoplan_add_test(test_raster_image SOURCES test_raster_image.cpp LIBS holoplan::maps PNG::PNG)
+holoplan_add_test(test_map_server SOURCES test_map_server.cpp LIBS holoplan::maps)
+holoplan_add_test(test_movingai SOURCES test_movingai.cpp LIBS holoplan::maps)
+holoplan_add_test(test_octomap_slice SOURCES test_octomap_slice.cpp LIBS holoplan::maps ${OCTOMAP_LIBRARIES})
+target_include_directories(test_octomap_slice PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+holoplan_add_test(test_map_loader SOURCES test_map_loader.cpp LIBS holoplan::maps)
+holoplan_add_test(test_map_writer SOURCES test_map_writer.cpp LIBS holoplan::maps)
+holoplan_add_test(test_stations SOURCES test_stations.cpp LIBS holoplan::maps)
+holoplan_add_test(test_factory_generator SOURCES test_factory_generator.cpp LIBS holoplan::maps)
 # Collision and clearance (maps-collision); maps-io: this file is yours, keep these lines.
 holoplan_add_test(test_footprint_checker SOURCES test_footprint_checker.cpp LIBS holoplan::maps)
 holoplan_add_test(test_distance_field SOURCES test_distance_field.cpp LIBS holoplan::maps)

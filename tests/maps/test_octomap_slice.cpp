@@ -1,0 +1,104 @@
+// OctoMap .bt / .ot as a floor-plane slice of a height band: synthetic trees and the real scans.
+#include <octomap/OcTree.h>
+
+#include <fstream>
+
+#include "holoplan/maps/octomap_slice.hpp"
+#include "io_test_util.hpp"
+
+namespace holoplan::maps {
+namespace {
+
+using testing::map_error_of;
+using testing::shared_maps;
+using testing::TempDir;
+
+// A 0.1 m tree: an occupied box in the band at x ~ 1, free space in the band at x ~ 2, an occupied
+// voxel above the band (and free below it) at x ~ 3, nothing at all known at x ~ 4 but a far corner.
+void build_tree(octomap::OcTree& tree) {
+  tree.updateNode(octomap::point3d(1.05f, 1.05f, 0.55f), true);
+  tree.updateNode(octomap::point3d(2.05f, 1.05f, 0.55f), false);
+  tree.updateNode(octomap::point3d(3.05f, 1.05f, 2.55f), true);
+  tree.updateNode(octomap::point3d(3.05f, 1.05f, 0.55f), false);
+  tree.updateNode(octomap::point3d(5.05f, 2.05f, 0.55f), false);
+  tree.updateNode(octomap::point3d(0.05f, 0.05f, 0.05f), false);  // below the band only
+}
+
+CellState state_at(const OccupancyGrid& g, double x, double y) {
+  const CellIndex c = g.cell_of(x, y);
+  EXPECT_TRUE(g.inside(c.col, c.row)) << x << ", " << y;
+  return g.at(c.col, c.row);
+}
+
+TEST(OctomapSlice, BandDecidesOccupiedFreeUnknownInBtAndOt) {
+  TempDir dir;
+  octomap::OcTree tree(0.1);
+  build_tree(tree);
+  ASSERT_TRUE(tree.writeBinary(dir.file("t.bt")));
+  ASSERT_TRUE(tree.write(dir.file("t.ot")));
+  OctomapSliceParams band;
+  band.z_min = 0.1;
+  band.z_max = 1.0;
+  for (const char* name : {"t.bt", "t.ot"}) {
+    const OccupancyGrid g = load_octomap_slice(dir.file(name), band);
+    EXPECT_NEAR(g.resolution, 0.1, 1e-9) << name;
+    EXPECT_EQ(state_at(g, 1.05, 1.05), CellState::Occupied) << name;
+    EXPECT_EQ(state_at(g, 2.05, 1.05), CellState::Free) << name;
+    EXPECT_EQ(state_at(g, 3.05, 1.05), CellState::Free) << name;  // occupied only above the band
+    EXPECT_EQ(state_at(g, 4.05, 1.05), CellState::Unknown) << name;
+    EXPECT_EQ(state_at(g, 0.05, 0.05), CellState::Unknown) << name;  // known only below the band
+    EXPECT_EQ(g.count(CellState::Occupied), 1u) << name;
+  }
+  // A band reaching 2.5 m sees the high voxel.
+  band.z_max = 3.0;
+  EXPECT_EQ(state_at(load_octomap_slice(dir.file("t.bt"), band), 3.05, 1.05), CellState::Occupied);
+  // A coarser grid resolution keeps occupied cells occupied.
+  band.resolution = 0.3;
+  const OccupancyGrid coarse = load_octomap_slice(dir.file("t.bt"), band);
+  EXPECT_NEAR(coarse.resolution, 0.3, 1e-12);
+  EXPECT_EQ(state_at(coarse, 1.05, 1.05), CellState::Occupied);
+}
+
+TEST(OctomapSlice, RealScans) {
+  OctomapSliceParams band;
+  band.z_min = 0.1;
+  band.z_max = 1.0;
+  const OccupancyGrid geb = load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band);
+  EXPECT_NEAR(geb.resolution, 0.08, 1e-6);
+  // The occupied bounding box is ~38.9 x 14.8 m; the slice covers at least that.
+  EXPECT_GE(geb.width * geb.resolution, 38.0);
+  EXPECT_GE(geb.height * geb.resolution, 14.0);
+  EXPECT_GT(geb.count(CellState::Occupied), 1000u);
+  EXPECT_GT(geb.count(CellState::Free), 1000u);
+
+  const OccupancyGrid fr078 = load_octomap_slice(shared_maps("octomap_fr078_octopy/fr_078_tidyup.bt"), band);
+  EXPECT_NEAR(fr078.resolution, 0.05, 1e-6);
+  EXPECT_GE(fr078.width * fr078.resolution, 12.0);
+  EXPECT_GT(fr078.count(CellState::Occupied), 1000u);
+
+  const OccupancyGrid scene = load_octomap_slice(shared_maps("octomap_fr079_3d_map_server/scene.ot"), band);
+  EXPECT_NEAR(scene.resolution, 0.05, 1e-6);
+  EXPECT_GE(scene.height * scene.resolution, 15.0);
+  EXPECT_GT(scene.count(CellState::Occupied), 100u);
+}
+
+TEST(OctomapSlice, BadFilesAndBands) {
+  TempDir dir;
+  OctomapSliceParams band;
+  EXPECT_NE(map_error_of([&] { load_octomap_slice(dir.file("none.bt"), band); }).find("cannot open"), std::string::npos);
+  dir.write("text.bt", "hello, I am not an octree\n");
+  EXPECT_NE(map_error_of([&] { load_octomap_slice(dir.file("text.bt"), band); }).find("bad magic"), std::string::npos);
+  std::ifstream in(shared_maps("octomap_geb079/geb079.bt"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  dir.write("cut.bt", bytes.substr(0, 2000));
+  EXPECT_NE(map_error_of([&] { load_octomap_slice(dir.file("cut.bt"), band); }).find("cut.bt"), std::string::npos);
+  octomap::OcTree empty(0.1);
+  ASSERT_TRUE(empty.writeBinary(dir.file("empty.bt")));
+  EXPECT_NE(map_error_of([&] { load_octomap_slice(dir.file("empty.bt"), band); }).find("empty"), std::string::npos);
+  band.z_min = 2.0;
+  band.z_max = 1.0;
+  EXPECT_THROW(load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace holoplan::maps
