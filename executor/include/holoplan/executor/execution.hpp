@@ -1,0 +1,93 @@
+#pragma once
+/// \file execution.hpp
+/// Runs a timed trajectory on a vehicle over the UDP link: the TrackingController at a fixed rate
+/// (real time, or lock-step with the simulator), abort and bring the vehicle to rest on a tracking
+/// error past the bound, stale telemetry or a stop request (SIGINT), and a log of the executed
+/// trajectory. The cycle allocates nothing after start-up and does not throw.
+
+#include "holoplan/executor/controller.hpp"
+#include "holoplan/executor/protocol.hpp"
+#include "holoplan/executor/udp_link.hpp"
+#include "holoplan/kinematics/trajectory.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace holoplan::executor {
+
+struct ExecutorParams {
+  ControllerParams control;            ///< gain, rate, feed-forward, fusion
+  double max_tracking_error_m = 0.10;  ///< abort when the estimated error passes this
+  double stale_timeout_s = 0.1;        ///< abort when no telemetry arrives for this long
+  double settle_time_s = 2.0;          ///< after the trajectory's end, hold its last pose up to this long
+  double settle_position_m = 0.001;    ///< ... or until the estimate is this close and at rest
+  double settle_heading_rad = 0.002;
+  double rest_hold_s = 0.3;            ///< zero commands after Stop, before returning
+  bool use_pose_sensor = false;        ///< fuse PoseMeasurement messages
+  bool lockstep = false;               ///< drive the simulator's clock with Step messages
+  double step_reply_timeout_s = 0.2;   ///< lock-step: wall time to wait for a step's reply
+  double start_timeout_s = 2.0;        ///< wall time to wait for the first telemetry
+  std::string validate() const;        ///< empty when valid
+};
+
+enum class ExecutionStatus { Completed, Aborted, Failed };
+enum class StopReason { Completed, TrackingError, TelemetryStale, Interrupted, NoTelemetry, VehicleEStop, FinalErrorTooLarge };
+const char* to_string(ExecutionStatus s);
+const char* to_string(StopReason r);
+
+/// One logged control cycle.
+struct ExecutedSample {
+  double t = 0;                      ///< s since the start
+  kinematics::Pose estimate;         ///< the executor's pose estimate
+  kinematics::WorldTwist velocity;   ///< measured twist (from the motor velocities), world frame
+  kinematics::ActuatorRates actuators;  ///< measured actuator rates
+  kinematics::MotorRates command;    ///< the four references sent this cycle, rad/s
+  kinematics::Pose reference;
+  kinematics::Pose truth;            ///< from the simulator's GroundTruth, when it sends it
+  bool has_truth = false;
+  double speed_scale = 1;
+  std::uint32_t vehicle_status = 0;
+};
+
+struct ExecutionResult {
+  ExecutionStatus status = ExecutionStatus::Failed;
+  StopReason stop_reason = StopReason::NoTelemetry;
+  /// Errors use the simulator's ground truth when it sends it (errors_from_ground_truth), else the estimate.
+  bool errors_from_ground_truth = false;
+  double final_position_error_m = 0;
+  double final_heading_error_rad = 0;
+  double rms_tracking_error_m = 0;
+  double max_tracking_error_m = 0;
+  double duration_s = 0;
+  std::uint64_t cycles = 0;
+  std::uint64_t speed_scaled_cycles = 0, accel_limited_cycles = 0;
+  double max_reference_ratio = 0;  ///< largest |sent reference| / limit over all motors and cycles (<= 1)
+  std::uint64_t telemetry_received = 0, pose_measurements_used = 0;
+  DropCounters drops;              ///< the executor's receive side
+  /// Real time only: |actual period - nominal period| percentiles, s.
+  double period_jitter_p50_s = 0, period_jitter_p99_s = 0, period_jitter_p999_s = 0, period_jitter_max_s = 0;
+  double stale_detect_latency_s = 0;  ///< for TelemetryStale: time from the last telemetry to the abort
+  std::vector<ExecutedSample> log;    ///< one row per control cycle
+  std::string message;                ///< human-readable detail
+};
+
+/// Runs `trajectory` on the vehicle behind `link`. The estimate starts at the trajectory's first pose
+/// (the vehicle is assumed to stand there). `stop_requested` (optional) is polled every cycle: SIGINT.
+/// Throws std::invalid_argument on invalid params or an empty trajectory, std::runtime_error when
+/// the socket cannot be opened; every outcome of the run itself is in the result.
+ExecutionResult execute(const kinematics::TimedTrajectory& trajectory, const kinematics::Vehicle& vehicle,
+                        const ExecutorParams& params, const Endpoint& link,
+                        const std::atomic<bool>* stop_requested = nullptr);
+
+/// Writes the log in the trajectory CSV format (t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,
+/// psi_r_dot: the estimate and the measured rates), followed by ref_x,ref_y,ref_theta,
+/// cmd_rod_front,cmd_rod_rear,cmd_sprocket_front,cmd_sprocket_rear and, when known,
+/// true_x,true_y,true_theta. Atomic (temporary file, then rename).
+void write_execution_log_csv(const std::string& path, const ExecutionResult& result);
+
+/// The log's estimated poses and commands as a TimedTrajectory.
+kinematics::TimedTrajectory executed_trajectory(const ExecutionResult& result);
+
+}  // namespace holoplan::executor

@@ -1,0 +1,408 @@
+#include "holoplan/executor/execution.hpp"
+
+#include "holoplan/kinematics/trajectory_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace holoplan::executor {
+namespace kin = holoplan::kinematics;
+
+std::string ExecutorParams::validate() const {
+  if (std::string why = control.validate(); !why.empty()) return "control." + why;
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive(max_tracking_error_m)) return "max_tracking_error_m must be > 0";
+  if (!positive(stale_timeout_s)) return "stale_timeout_s must be > 0";
+  if (!std::isfinite(settle_time_s) || settle_time_s < 0) return "settle_time_s must be >= 0";
+  if (!positive(settle_position_m) || !positive(settle_heading_rad)) return "settle tolerances must be > 0";
+  if (!std::isfinite(rest_hold_s) || rest_hold_s < 0) return "rest_hold_s must be >= 0";
+  if (!positive(step_reply_timeout_s) || !positive(start_timeout_s)) return "timeouts must be > 0";
+  return {};
+}
+
+const char* to_string(ExecutionStatus s) {
+  switch (s) {
+    case ExecutionStatus::Completed: return "completed";
+    case ExecutionStatus::Aborted: return "aborted";
+    case ExecutionStatus::Failed: return "failed";
+  }
+  return "unknown";
+}
+
+const char* to_string(StopReason r) {
+  switch (r) {
+    case StopReason::Completed: return "completed";
+    case StopReason::TrackingError: return "tracking_error";
+    case StopReason::TelemetryStale: return "telemetry_stale";
+    case StopReason::Interrupted: return "interrupted";
+    case StopReason::NoTelemetry: return "no_telemetry";
+    case StopReason::VehicleEStop: return "vehicle_estop";
+    case StopReason::FinalErrorTooLarge: return "final_error_too_large";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::uint64_t to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
+
+class Session {
+ public:
+  Session(const kin::TimedTrajectory& trajectory, const kin::Vehicle& vehicle, const ExecutorParams& params,
+          const Endpoint& link, const std::atomic<bool>* stop_requested)
+      : trajectory_(trajectory), vehicle_(vehicle), params_(params), link_(link), stop_requested_(stop_requested),
+        socket_(Endpoint{0, 0}), stamper_(static_cast<std::uint32_t>(monotonic_ns() ^ (monotonic_ns() >> 29))),
+        controller_(vehicle, params.control) {
+    period_ns_ = to_ns(1.0 / params.control.rate_hz);
+    t0_ = trajectory.samples.front().t;
+  }
+
+  ExecutionResult run();
+
+ private:
+  // Reads every waiting datagram; returns when the socket is empty.
+  void pump();
+  // Lock-step: one Step of dt_ns and its reply. False when the simulator did not answer.
+  bool step(std::uint64_t dt_ns);
+  void send(MessageType type);
+  void send_command(const kin::MotorRates& m);
+  double now_s() const {
+    return params_.lockstep ? static_cast<double>(sim_now_ns_) * 1e-9
+                            : static_cast<double>(monotonic_ns() - start_wall_ns_) * 1e-9;
+  }
+  double telemetry_age_s() const {
+    return params_.lockstep ? static_cast<double>(sim_now_ns_ - std::min(sim_now_ns_, last_telemetry_sim_ns_)) * 1e-9
+                            : static_cast<double>(monotonic_ns() - last_telemetry_wall_ns_) * 1e-9;
+  }
+  std::uint64_t timestamp_ns() const { return params_.lockstep ? sim_now_ns_ : monotonic_ns(); }
+  bool wait_first_telemetry();
+  void bring_to_rest(bool link_alive);
+  void track_command(const kin::MotorRates& m);
+
+  const kin::TimedTrajectory& trajectory_;
+  const kin::Vehicle& vehicle_;
+  const ExecutorParams& params_;
+  Endpoint link_;
+  const std::atomic<bool>* stop_requested_;
+  UdpSocket socket_;
+  PacketFilter filter_;
+  PacketStamper stamper_;
+  TrackingController controller_;
+  PacketBuffer rx_{};
+  Message out_;
+  ExecutionResult result_;
+
+  std::uint64_t period_ns_ = 0, start_wall_ns_ = 0, sim_now_ns_ = 0;
+  std::uint64_t last_telemetry_wall_ns_ = 0, last_telemetry_sim_ns_ = 0;
+  double t0_ = 0;
+  bool have_telemetry_ = false, step_done_ = false, have_truth_ = false;
+  std::uint32_t vehicle_status_ = 0;
+  kin::Pose truth_;
+};
+
+void Session::pump() {
+  for (;;) {
+    Endpoint from;
+    const std::size_t n = socket_.receive(rx_, from);
+    if (n == 0) return;
+    Message m;
+    if (filter_.accept(rx_.data(), n, m) != FilterVerdict::Accepted) continue;
+    switch (m.header.type) {
+      case MessageType::Telemetry:
+        controller_.on_telemetry(m.telemetry);
+        have_telemetry_ = true;
+        last_telemetry_wall_ns_ = monotonic_ns();
+        last_telemetry_sim_ns_ = m.telemetry.sim_time_ns;
+        vehicle_status_ = m.telemetry.status;
+        ++result_.telemetry_received;
+        break;
+      case MessageType::PoseMeasurement:
+        if (params_.use_pose_sensor) {
+          controller_.on_pose_measurement(m.pose);
+          ++result_.pose_measurements_used;
+        }
+        break;
+      case MessageType::GroundTruth:
+        truth_ = {m.pose.x, m.pose.y, m.pose.theta};
+        have_truth_ = true;
+        break;
+      case MessageType::Heartbeat:
+        step_done_ = true;
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+void Session::send(MessageType type) {
+  stamper_.stamp(out_, type, timestamp_ns());
+  socket_.send_message(link_, out_);
+}
+
+void Session::send_command(const kin::MotorRates& m) {
+  for (int i = 0; i < kin::kMotorCount; ++i) out_.command.motor_velocity[i] = m.rate[i];
+  send(MessageType::Command);
+  track_command(m);
+}
+
+void Session::track_command(const kin::MotorRates& m) {
+  const kin::Limits& l = vehicle_.limits;
+  for (int i = 0; i < kin::kMotorCount; ++i) {
+    const double lim = i < 2 ? l.rod_speed : l.sprocket_speed;
+    result_.max_reference_ratio = std::max(result_.max_reference_ratio, std::abs(m.rate[i]) / lim);
+  }
+}
+
+bool Session::step(std::uint64_t dt_ns) {
+  out_.step.dt_ns = dt_ns;
+  step_done_ = false;
+  send(MessageType::Step);
+  sim_now_ns_ += dt_ns;
+  const std::uint64_t give_up = monotonic_ns() + to_ns(params_.step_reply_timeout_s);
+  while (!step_done_) {
+    const std::uint64_t now = monotonic_ns();
+    if (now >= give_up) return false;
+    if (socket_.wait_readable(static_cast<std::int64_t>(give_up - now))) pump();
+  }
+  return true;
+}
+
+bool Session::wait_first_telemetry() {
+  const std::uint64_t give_up = monotonic_ns() + to_ns(params_.start_timeout_s);
+  while (monotonic_ns() < give_up) {
+    if (stop_requested_ && stop_requested_->load()) return false;
+    if (params_.lockstep) {
+      step(0);
+    } else {
+      send(MessageType::Heartbeat);
+      socket_.wait_readable(20'000'000);
+      pump();
+    }
+    if (have_telemetry_) return true;
+  }
+  return false;
+}
+
+// Stop, then zero commands (ramped down at the acceleration limits) until the vehicle reports rest.
+void Session::bring_to_rest(bool link_alive) {
+  send(MessageType::Stop);
+  const kin::Limits& l = vehicle_.limits;
+  const kin::BodyTwist last = controller_.measured_twist();
+  const kin::ActuatorRates u = kin::actuator_rates(vehicle_.geometry, last);
+  const double ramp = std::max(std::abs(u.phi_dot) / l.rod_accel,
+                               std::max(std::abs(u.psi_f_dot), std::abs(u.psi_r_dot)) / l.sprocket_accel);
+  const int max_cycles = link_alive ? static_cast<int>((ramp + params_.rest_hold_s + 0.5) * params_.control.rate_hz) + 1 : 3;
+  std::uint64_t deadline = monotonic_ns();
+  int quiet = 0;
+  for (int i = 0; i < max_cycles; ++i) {
+    const ControlOutput out = controller_.compute_stop();
+    send_command(out.motor);
+    if (params_.lockstep) {
+      if (!step(period_ns_)) return;
+    } else {
+      deadline += period_ns_;
+      sleep_until_ns(deadline);
+      pump();
+    }
+    const bool zero = std::abs(out.twist.vx) + std::abs(out.twist.vy) + std::abs(out.twist.omega) == 0.0;
+    if (zero && (vehicle_status_ & flag(StatusFlag::AtRest))) {
+      if (static_cast<double>(++quiet) / params_.control.rate_hz >= std::min(params_.rest_hold_s, 0.1)) break;
+    }
+  }
+  send(MessageType::Stop);
+}
+
+ExecutionResult Session::run() {
+  const double duration = trajectory_.duration();
+  const std::size_t capacity =
+      static_cast<std::size_t>((duration + params_.settle_time_s + 1.0) * params_.control.rate_hz) + 16;
+  result_.log.reserve(capacity);
+  std::vector<std::uint64_t> wakes;
+  if (!params_.lockstep) wakes.reserve(capacity);
+  controller_.reset(trajectory_.samples.front().pose);
+
+  if (!wait_first_telemetry()) {
+    result_.status = ExecutionStatus::Failed;
+    result_.stop_reason = StopReason::NoTelemetry;
+    result_.message = "no telemetry from " + link_.to_string() + " within " + std::to_string(params_.start_timeout_s) + " s";
+    result_.drops = filter_.counters();
+    return result_;
+  }
+  // The trajectory starts now; the encoder baseline is the first telemetry.
+  sim_now_ns_ = last_telemetry_sim_ns_;
+  const std::uint64_t sim_start_ns = sim_now_ns_;
+  start_wall_ns_ = monotonic_ns();
+  std::uint64_t deadline = start_wall_ns_;
+  const double lead = controller_.feedforward_lead_s();
+  double sum_sq = 0;
+  std::uint64_t error_samples = 0;
+  StopReason reason = StopReason::Completed;
+  bool link_alive = true;
+
+  for (std::uint64_t k = 0;; ++k) {
+    if (!params_.lockstep) {
+      deadline += period_ns_;
+      sleep_until_ns(deadline);
+      if (wakes.size() < wakes.capacity()) wakes.push_back(monotonic_ns());
+      pump();
+    }
+    const double t = params_.lockstep ? static_cast<double>(sim_now_ns_ - sim_start_ns) * 1e-9 : now_s();
+    const double age = telemetry_age_s();
+    if (stop_requested_ && stop_requested_->load(std::memory_order_relaxed)) {
+      reason = StopReason::Interrupted;
+      break;
+    }
+    if (age > params_.stale_timeout_s) {
+      reason = StopReason::TelemetryStale;
+      result_.stale_detect_latency_s = age;
+      link_alive = false;
+      break;
+    }
+    if (vehicle_status_ & flag(StatusFlag::EStopLatched)) {
+      reason = StopReason::VehicleEStop;
+      break;
+    }
+    const kin::TrajectorySample ref = trajectory_.at(t0_ + t);
+    const kin::TrajectorySample ahead = trajectory_.at(t0_ + t + lead);
+    const ControlOutput out = controller_.compute(ref, ahead, age);
+    send_command(out.motor);
+    ++result_.cycles;
+    if (out.speed_scale < 1) ++result_.speed_scaled_cycles;
+    if (out.accel_limited) ++result_.accel_limited_cycles;
+
+    // Tracking error: against the ground truth when the simulator sends it (at the telemetry's time).
+    const double estimated_error = std::hypot(out.error.x, out.error.y);
+    double error = estimated_error;
+    if (have_truth_) {
+      const kin::TrajectorySample then = trajectory_.at(t0_ + t - age);
+      error = std::hypot(then.pose.x - truth_.x, then.pose.y - truth_.y);
+    }
+    sum_sq += error * error;
+    ++error_samples;
+    result_.max_tracking_error_m = std::max(result_.max_tracking_error_m, error);
+
+    if (result_.log.size() < result_.log.capacity()) {
+      ExecutedSample s;
+      s.t = t;
+      s.estimate = controller_.predicted(age);
+      const kin::BodyTwist measured = controller_.measured_twist();
+      s.velocity = kin::to_world(measured, s.estimate.theta);
+      s.actuators = kin::actuator_rates(vehicle_.geometry, measured);
+      s.command = out.motor;
+      s.reference = ref.pose;
+      s.truth = truth_;
+      s.has_truth = have_truth_;
+      s.speed_scale = out.speed_scale;
+      s.vehicle_status = vehicle_status_;
+      result_.log.push_back(s);
+    }
+    if (estimated_error > params_.max_tracking_error_m) {
+      reason = StopReason::TrackingError;
+      break;
+    }
+    if (t >= duration) {
+      const kin::Pose est = controller_.predicted(age);
+      const kin::Pose& goal = trajectory_.samples.back().pose;
+      const kin::BodyTwist v = controller_.measured_twist();
+      const bool close = std::hypot(goal.x - est.x, goal.y - est.y) < params_.settle_position_m &&
+                         std::abs(wrap_angle(goal.theta - est.theta)) < params_.settle_heading_rad;
+      const bool still = std::abs(v.vx) + std::abs(v.vy) < 1e-3 && std::abs(v.omega) < 1e-2;
+      if ((close && still) || t >= duration + params_.settle_time_s) break;
+    }
+    if (params_.lockstep && !step(period_ns_)) {
+      reason = StopReason::TelemetryStale;
+      result_.stale_detect_latency_s = params_.step_reply_timeout_s;
+      link_alive = false;
+      break;
+    }
+  }
+  result_.duration_s = params_.lockstep ? static_cast<double>(sim_now_ns_ - sim_start_ns) * 1e-9 : now_s();
+  bring_to_rest(link_alive);
+
+  // Final errors: truth if known, else the estimate.
+  const kin::Pose& goal = trajectory_.samples.back().pose;
+  const kin::Pose end = have_truth_ ? truth_ : controller_.estimate();
+  result_.errors_from_ground_truth = have_truth_;
+  result_.final_position_error_m = std::hypot(goal.x - end.x, goal.y - end.y);
+  result_.final_heading_error_rad = std::abs(wrap_angle(goal.theta - end.theta));
+  result_.rms_tracking_error_m = error_samples ? std::sqrt(sum_sq / static_cast<double>(error_samples)) : 0.0;
+  result_.drops = filter_.counters();
+
+  if (wakes.size() > 2) {
+    std::vector<double> jitter;
+    jitter.reserve(wakes.size());
+    for (std::size_t i = 1; i < wakes.size(); ++i)
+      jitter.push_back(std::abs(static_cast<double>(wakes[i] - wakes[i - 1]) - static_cast<double>(period_ns_)) * 1e-9);
+    std::sort(jitter.begin(), jitter.end());
+    auto pct = [&](double q) { return jitter[std::min(jitter.size() - 1, static_cast<std::size_t>(q * (jitter.size() - 1) + 0.5))]; };
+    result_.period_jitter_p50_s = pct(0.5);
+    result_.period_jitter_p99_s = pct(0.99);
+    result_.period_jitter_p999_s = pct(0.999);
+    result_.period_jitter_max_s = jitter.back();
+  }
+
+  if (reason == StopReason::Completed && result_.final_position_error_m > params_.max_tracking_error_m) {
+    reason = StopReason::FinalErrorTooLarge;
+  }
+  result_.stop_reason = reason;
+  result_.status = reason == StopReason::Completed ? ExecutionStatus::Completed : ExecutionStatus::Aborted;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s after %.3f s (%llu cycles): final error %.4f m, %.3f deg; rms %.4f m, max %.4f m",
+                to_string(reason), result_.duration_s, static_cast<unsigned long long>(result_.cycles),
+                result_.final_position_error_m, result_.final_heading_error_rad * 180 / 3.141592653589793,
+                result_.rms_tracking_error_m, result_.max_tracking_error_m);
+  result_.message = buf;
+  return result_;
+}
+
+}  // namespace
+
+ExecutionResult execute(const kin::TimedTrajectory& trajectory, const kin::Vehicle& vehicle, const ExecutorParams& params,
+                        const Endpoint& link, const std::atomic<bool>* stop_requested) {
+  if (const std::string why = params.validate(); !why.empty()) throw std::invalid_argument("executor: " + why);
+  if (trajectory.samples.empty()) throw std::invalid_argument("executor: the trajectory has no samples");
+  ExecutorParams p = params;
+  Session session(trajectory, vehicle, p, link, stop_requested);
+  return session.run();
+}
+
+kin::TimedTrajectory executed_trajectory(const ExecutionResult& result) {
+  kin::TimedTrajectory out;
+  out.samples.reserve(result.log.size());
+  for (const ExecutedSample& s : result.log) {
+    kin::TrajectorySample k;
+    k.t = s.t;
+    k.pose = s.estimate;
+    k.velocity = s.velocity;
+    k.actuators = s.actuators;
+    out.samples.push_back(k);
+  }
+  return out;
+}
+
+void write_execution_log_csv(const std::string& path, const ExecutionResult& result) {
+  const bool truth = std::any_of(result.log.begin(), result.log.end(), [](const ExecutedSample& s) { return s.has_truth; });
+  std::string text = "t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot,ref_x,ref_y,ref_theta,"
+                     "cmd_rod_front,cmd_rod_rear,cmd_sprocket_front,cmd_sprocket_rear";
+  text += truth ? ",true_x,true_y,true_theta\n" : "\n";
+  char line[512];
+  for (const ExecutedSample& s : result.log) {
+    int n = std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
+                          s.t, s.estimate.x, s.estimate.y, s.estimate.theta, s.velocity.x_dot, s.velocity.y_dot,
+                          s.velocity.theta_dot, s.actuators.phi_dot, s.actuators.psi_f_dot, s.actuators.psi_r_dot,
+                          s.reference.x, s.reference.y, s.reference.theta, s.command.rate[0], s.command.rate[1],
+                          s.command.rate[2], s.command.rate[3]);
+    text.append(line, static_cast<std::size_t>(n));
+    if (truth) {
+      n = std::snprintf(line, sizeof line, ",%.9g,%.9g,%.9g", s.truth.x, s.truth.y, s.truth.theta);
+      text.append(line, static_cast<std::size_t>(n));
+    }
+    text += '\n';
+  }
+  kin::write_file_atomically(path, text);
+}
+
+}  // namespace holoplan::executor

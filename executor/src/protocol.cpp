@@ -1,0 +1,270 @@
+#include "holoplan/executor/protocol.hpp"
+
+#include <cstring>
+
+namespace holoplan::executor {
+namespace {
+
+// Byte offsets of the header fields (docs/protocol.md).
+constexpr std::size_t kOffMagic = 0, kOffVersion = 4, kOffType = 6, kOffSession = 8, kOffSequence = 12,
+                      kOffTimestamp = 16, kOffLength = 24, kOffReserved = 26, kOffCrc = 28;
+
+constexpr std::array<std::uint32_t, 256> make_crc_table() {
+  std::array<std::uint32_t, 256> table{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    table[i] = c;
+  }
+  return table;
+}
+constexpr std::array<std::uint32_t, 256> kCrcTable = make_crc_table();
+
+// Little-endian writers and readers, independent of the host's byte order.
+struct Writer {
+  std::uint8_t* p;
+  void u16(std::uint16_t v) {
+    for (int i = 0; i < 2; ++i) *p++ = static_cast<std::uint8_t>(v >> (8 * i));
+  }
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) *p++ = static_cast<std::uint8_t>(v >> (8 * i));
+  }
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) *p++ = static_cast<std::uint8_t>(v >> (8 * i));
+  }
+  void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
+  void f64(double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    u64(bits);
+  }
+};
+
+struct Reader {
+  const std::uint8_t* p;
+  std::uint16_t u16() {
+    std::uint16_t v = 0;
+    for (int i = 0; i < 2; ++i) v |= static_cast<std::uint16_t>(*p++) << (8 * i);
+    return v;
+  }
+  std::uint32_t u32() {
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(*p++) << (8 * i);
+    return v;
+  }
+  std::uint64_t u64() {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(*p++) << (8 * i);
+    return v;
+  }
+  std::int64_t i64() { return static_cast<std::int64_t>(u64()); }
+  double f64() {
+    const std::uint64_t bits = u64();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    return v;
+  }
+};
+
+bool known_type(std::uint16_t t) { return t >= 1 && t <= 9; }
+
+}  // namespace
+
+const char* to_string(MessageType t) {
+  switch (t) {
+    case MessageType::Command: return "command";
+    case MessageType::Telemetry: return "telemetry";
+    case MessageType::Stop: return "stop";
+    case MessageType::EStop: return "estop";
+    case MessageType::ClearEStop: return "clear_estop";
+    case MessageType::Heartbeat: return "heartbeat";
+    case MessageType::Step: return "step";
+    case MessageType::PoseMeasurement: return "pose_measurement";
+    case MessageType::GroundTruth: return "ground_truth";
+  }
+  return "unknown";
+}
+
+const char* to_string(DecodeStatus s) {
+  switch (s) {
+    case DecodeStatus::Ok: return "ok";
+    case DecodeStatus::TooShort: return "too_short";
+    case DecodeStatus::BadMagic: return "bad_magic";
+    case DecodeStatus::BadVersion: return "bad_version";
+    case DecodeStatus::BadType: return "bad_type";
+    case DecodeStatus::BadLength: return "bad_length";
+    case DecodeStatus::BadCrc: return "bad_crc";
+  }
+  return "unknown";
+}
+
+const char* to_string(FilterVerdict v) {
+  switch (v) {
+    case FilterVerdict::Accepted: return "accepted";
+    case FilterVerdict::Corrupt: return "corrupt";
+    case FilterVerdict::Duplicate: return "duplicate";
+    case FilterVerdict::OutOfOrder: return "out_of_order";
+    case FilterVerdict::Stale: return "stale";
+  }
+  return "unknown";
+}
+
+std::size_t payload_size(MessageType t) {
+  switch (t) {
+    case MessageType::Command: return 32;
+    case MessageType::Telemetry: return 80;
+    case MessageType::Step: return 8;
+    case MessageType::PoseMeasurement:
+    case MessageType::GroundTruth: return 48;
+    default: return 0;
+  }
+}
+
+std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < size; ++i) c = kCrcTable[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::size_t encode(const Message& m, PacketBuffer& buf) {
+  const std::size_t payload = payload_size(m.header.type);
+  Writer w{buf.data()};
+  w.u32(kProtocolMagic);
+  w.u16(kProtocolVersion);
+  w.u16(static_cast<std::uint16_t>(m.header.type));
+  w.u32(m.header.session);
+  w.u32(m.header.sequence);
+  w.u64(m.header.timestamp_ns);
+  w.u16(static_cast<std::uint16_t>(payload));
+  w.u16(0);  // reserved
+  w.u32(0);  // CRC placeholder
+  switch (m.header.type) {
+    case MessageType::Command:
+      for (double v : m.command.motor_velocity) w.f64(v);
+      break;
+    case MessageType::Telemetry:
+      w.u64(m.telemetry.sim_time_ns);
+      for (std::int64_t c : m.telemetry.encoder_counts) w.i64(c);
+      for (double v : m.telemetry.motor_velocity) w.f64(v);
+      w.u32(m.telemetry.status);
+      w.u32(m.telemetry.last_command_sequence);
+      break;
+    case MessageType::Step:
+      w.u64(m.step.dt_ns);
+      break;
+    case MessageType::PoseMeasurement:
+    case MessageType::GroundTruth:
+      w.u64(m.pose.sim_time_ns);
+      w.f64(m.pose.x);
+      w.f64(m.pose.y);
+      w.f64(m.pose.theta);
+      w.f64(m.pose.sigma_xy);
+      w.f64(m.pose.sigma_theta);
+      break;
+    default:
+      break;
+  }
+  const std::size_t size = kHeaderSize + payload;
+  Writer crc{buf.data() + kOffCrc};
+  crc.u32(crc32(buf.data(), size));
+  return size;
+}
+
+DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out) {
+  if (size < kHeaderSize) return DecodeStatus::TooShort;
+  Reader r{data};
+  if (r.u32() != kProtocolMagic) return DecodeStatus::BadMagic;
+  if (r.u16() != kProtocolVersion) return DecodeStatus::BadVersion;
+  const std::uint16_t type = r.u16();
+  if (!known_type(type)) return DecodeStatus::BadType;
+  Header h;
+  h.type = static_cast<MessageType>(type);
+  h.session = r.u32();
+  h.sequence = r.u32();
+  h.timestamp_ns = r.u64();
+  const std::uint16_t length = r.u16();
+  const std::uint16_t reserved = r.u16();
+  const std::uint32_t crc = r.u32();
+  if (length != payload_size(h.type) || size != kHeaderSize + length || reserved != 0) return DecodeStatus::BadLength;
+  // CRC over the packet with the CRC field taken as zero.
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < size; ++i) {
+    const std::uint8_t byte = (i >= kOffCrc && i < kOffCrc + 4) ? 0 : data[i];
+    c = kCrcTable[(c ^ byte) & 0xFFu] ^ (c >> 8);
+  }
+  if ((c ^ 0xFFFFFFFFu) != crc) return DecodeStatus::BadCrc;
+
+  out.header = h;
+  switch (h.type) {
+    case MessageType::Command:
+      for (double& v : out.command.motor_velocity) v = r.f64();
+      break;
+    case MessageType::Telemetry:
+      out.telemetry.sim_time_ns = r.u64();
+      for (std::int64_t& c2 : out.telemetry.encoder_counts) c2 = r.i64();
+      for (double& v : out.telemetry.motor_velocity) v = r.f64();
+      out.telemetry.status = r.u32();
+      out.telemetry.last_command_sequence = r.u32();
+      break;
+    case MessageType::Step:
+      out.step.dt_ns = r.u64();
+      break;
+    case MessageType::PoseMeasurement:
+    case MessageType::GroundTruth:
+      out.pose.sim_time_ns = r.u64();
+      out.pose.x = r.f64();
+      out.pose.y = r.f64();
+      out.pose.theta = r.f64();
+      out.pose.sigma_xy = r.f64();
+      out.pose.sigma_theta = r.f64();
+      break;
+    default:
+      break;
+  }
+  return DecodeStatus::Ok;
+}
+
+FilterVerdict PacketFilter::accept(const std::uint8_t* data, std::size_t size, Message& out) {
+  Message m;
+  if (decode(data, size, m) != DecodeStatus::Ok) {
+    ++counters_.corrupt;
+    return FilterVerdict::Corrupt;
+  }
+  const Header& h = m.header;
+  const bool new_session = !have_last_ || h.session != session_;
+  if (!new_session) {
+    if (h.sequence == last_sequence_) {
+      ++counters_.duplicate;
+      return FilterVerdict::Duplicate;
+    }
+    if (h.sequence < last_sequence_) {
+      ++counters_.out_of_order;
+      return FilterVerdict::OutOfOrder;
+    }
+    if (h.timestamp_ns + max_age_ns_ < newest_timestamp_ns_) {
+      ++counters_.stale;
+      return FilterVerdict::Stale;
+    }
+  }
+  if (new_session || h.timestamp_ns > newest_timestamp_ns_) newest_timestamp_ns_ = h.timestamp_ns;
+  have_last_ = true;
+  session_ = h.session;
+  last_sequence_ = h.sequence;
+  ++counters_.accepted;
+  out = m;
+  return FilterVerdict::Accepted;
+}
+
+void PacketFilter::reset() {
+  have_last_ = false;
+  newest_timestamp_ns_ = 0;
+}
+
+void PacketStamper::stamp(Message& m, MessageType type, std::uint64_t timestamp_ns) {
+  m.header.type = type;
+  m.header.session = session_;
+  m.header.sequence = ++sequence_;
+  m.header.timestamp_ns = timestamp_ns;
+}
+
+}  // namespace holoplan::executor

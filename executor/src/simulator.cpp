@@ -1,0 +1,329 @@
+#include "holoplan/executor/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+
+namespace holoplan::executor {
+namespace kin = holoplan::kinematics;
+
+namespace {
+constexpr int kQueueSize = 512;  // delayed packets in flight (jitter); full queue drops the newest
+constexpr std::uint64_t kSubstepNs = 1'000'000;
+std::uint64_t to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
+}  // namespace
+
+std::string SimulatorParams::validate() const {
+  if (std::string why = plant.validate(); !why.empty()) return "plant." + why;
+  auto rate_ok = [](double r) { return std::isfinite(r) && r >= 10 && r <= 20000; };
+  if (!rate_ok(physics_rate_hz)) return "physics_rate_hz must be in [10, 20000]";
+  if (!rate_ok(telemetry_rate_hz)) return "telemetry_rate_hz must be in [10, 20000]";
+  if (!std::isfinite(pose_sensor_rate_hz) || pose_sensor_rate_hz < 0 || pose_sensor_rate_hz > 1000)
+    return "pose_sensor_rate_hz must be in [0, 1000]";
+  if (!std::isfinite(pose_sensor_noise_m) || pose_sensor_noise_m < 0) return "pose_sensor_noise_m must be >= 0";
+  if (!std::isfinite(pose_sensor_noise_rad) || pose_sensor_noise_rad < 0) return "pose_sensor_noise_rad must be >= 0";
+  if (!std::isfinite(packet_loss) || packet_loss < 0 || packet_loss >= 1) return "packet_loss must be in [0, 1)";
+  if (!std::isfinite(jitter_s) || jitter_s < 0 || jitter_s > 1) return "jitter_s must be in [0, 1] s";
+  if (!std::isfinite(duration_s) || duration_s < 0) return "duration_s must be >= 0";
+  return {};
+}
+
+struct Simulator::Impl {
+  kin::Vehicle vehicle;
+  SimulatorParams params;
+  VehiclePlant plant;
+  UdpSocket socket;
+  PacketFilter filter{500'000'000};
+  PacketStamper stamper;
+  Random link_rng;
+  Random sensor_rng;
+  std::function<void(const SimulatorEvent&)> sink;
+  bool have_peer = false;
+  Endpoint peer;
+  std::uint32_t last_command_sequence = 0;
+  std::uint64_t next_pose_ns = 0;
+  // Delayed packets: release time (link clock) and bytes.
+  struct Pending {
+    bool used = false;
+    std::uint64_t release_ns = 0;
+    std::size_t size = 0;
+    PacketBuffer bytes{};
+  };
+  Pending queue[kQueueSize];
+  PacketBuffer rx{};
+  PacketBuffer tx{};
+  SimulatorStats stats;
+  mutable std::mutex mutex;  // guards `shared` for other threads
+  SimulatorStats shared_stats;
+  kin::Pose shared_pose;
+
+  Impl(const kin::Vehicle& v, const SimulatorParams& p, const Endpoint& listen)
+      : vehicle(v), params(p), plant(v, p.plant), socket(listen),
+        stamper(static_cast<std::uint32_t>(Random(p.plant.seed ^ 0x5157u).bits())), link_rng(p.link_seed),
+        sensor_rng(p.plant.seed * 7919u + 13u) {
+    shared_pose = plant.pose();
+  }
+
+  std::uint64_t sim_ns() const { return to_ns(plant.time()); }
+  // The link's clock: simulated in lock-step, monotonic otherwise.
+  std::uint64_t link_ns() const { return params.lockstep ? sim_ns() : monotonic_ns(); }
+
+  void emit(PlantEvent e, const char* what) {
+    if (!sink) return;
+    SimulatorEvent ev;
+    ev.t = plant.time();
+    ev.plant = e;
+    ev.what = what;
+    ev.pose = plant.pose();
+    sink(ev);
+  }
+
+  // Sends through the fault injector: dropped with packet_loss, delayed by U(0, jitter).
+  void send_faulty(Message& m, MessageType type) {
+    if (!have_peer) return;
+    stamper.stamp(m, type, link_ns());
+    if (params.packet_loss > 0 && link_rng.uniform() < params.packet_loss) {
+      ++stats.injected_drops;
+      return;
+    }
+    const std::size_t n = encode(m, tx);
+    if (params.jitter_s <= 0) {
+      socket.send_to(peer, tx.data(), n);
+      return;
+    }
+    const std::uint64_t release = link_ns() + to_ns(link_rng.uniform(0, params.jitter_s));
+    for (Pending& p : queue) {
+      if (p.used) continue;
+      p.used = true;
+      p.release_ns = release;
+      p.size = n;
+      std::copy(tx.begin(), tx.begin() + n, p.bytes.begin());
+      return;
+    }
+    ++stats.injected_drops;  // queue full
+  }
+
+  void flush_queue() {
+    const std::uint64_t now = link_ns();
+    // Release in order of release time so that jitter reorders packets the way a network does.
+    for (;;) {
+      Pending* first = nullptr;
+      for (Pending& p : queue)
+        if (p.used && p.release_ns <= now && (!first || p.release_ns < first->release_ns)) first = &p;
+      if (!first) return;
+      socket.send_to(peer, first->bytes.data(), first->size);
+      first->used = false;
+    }
+  }
+
+  void send_telemetry() {
+    Message m;
+    TelemetryPayload& t = m.telemetry;
+    t.sim_time_ns = sim_ns();
+    for (int i = 0; i < 4; ++i) {
+      t.encoder_counts[i] = plant.encoder_count(i);
+      t.motor_velocity[i] = plant.measured_velocity(i);
+    }
+    t.status = plant.status() | (params.lockstep ? flag(StatusFlag::LockStep) : 0u);
+    t.last_command_sequence = last_command_sequence;
+    send_faulty(m, MessageType::Telemetry);
+    ++stats.telemetry_sent;
+    if (params.send_ground_truth) {
+      Message g;
+      g.pose.sim_time_ns = t.sim_time_ns;
+      g.pose.x = plant.pose().x;
+      g.pose.y = plant.pose().y;
+      g.pose.theta = plant.pose().theta;
+      send_faulty(g, MessageType::GroundTruth);
+    }
+  }
+
+  void maybe_send_pose() {
+    if (params.pose_sensor_rate_hz <= 0 || sim_ns() < next_pose_ns) return;
+    next_pose_ns = sim_ns() + to_ns(1.0 / params.pose_sensor_rate_hz);
+    Message m;
+    PosePayload& p = m.pose;
+    p.sim_time_ns = sim_ns();
+    p.x = plant.pose().x + sensor_rng.normal(params.pose_sensor_noise_m);
+    p.y = plant.pose().y + sensor_rng.normal(params.pose_sensor_noise_m);
+    p.theta = plant.pose().theta + sensor_rng.normal(params.pose_sensor_noise_rad);
+    p.sigma_xy = params.pose_sensor_noise_m;
+    p.sigma_theta = params.pose_sensor_noise_rad;
+    send_faulty(m, MessageType::PoseMeasurement);
+  }
+
+  void step_plant(double dt) {
+    const PlantEvent e = plant.step(dt);
+    if (e != PlantEvent::None) emit(e, to_string(e));
+  }
+
+  void advance(std::uint64_t dt_ns) {
+    while (dt_ns > 0) {
+      const std::uint64_t sub = std::min(dt_ns, kSubstepNs);
+      step_plant(static_cast<double>(sub) * 1e-9);
+      dt_ns -= sub;
+    }
+  }
+
+  void handle(const Message& m, const Endpoint& from) {
+    if (!have_peer || from.address != peer.address || from.port != peer.port) {
+      have_peer = true;
+      peer = from;
+      emit(PlantEvent::None, "peer_connected");
+    }
+    switch (m.header.type) {
+      case MessageType::Command:
+        ++stats.commands;
+        last_command_sequence = m.header.sequence;
+        {
+          const bool was_idle = (plant.status() & (flag(StatusFlag::WatchdogTripped) | flag(StatusFlag::Stopped))) != 0;
+          plant.command(m.command.motor_velocity);
+          if (was_idle) emit(PlantEvent::Resumed, to_string(PlantEvent::Resumed));
+        }
+        break;
+      case MessageType::Stop:
+        plant.stop();
+        emit(PlantEvent::Stopped, to_string(PlantEvent::Stopped));
+        break;
+      case MessageType::EStop:
+        plant.estop();
+        emit(PlantEvent::EStop, to_string(PlantEvent::EStop));
+        break;
+      case MessageType::ClearEStop:
+        plant.clear_estop();
+        emit(PlantEvent::EStopCleared, to_string(PlantEvent::EStopCleared));
+        break;
+      case MessageType::Step:
+        if (params.lockstep) {
+          ++stats.steps;
+          advance(m.step.dt_ns);
+          send_telemetry();
+          maybe_send_pose();
+          flush_queue();
+          // The step is done: a Heartbeat the link faults never touch (it is the simulation's clock).
+          Message done;
+          stamper.stamp(done, MessageType::Heartbeat, sim_ns());
+          const std::size_t n = encode(done, tx);
+          socket.send_to(peer, tx.data(), n);
+        }
+        break;
+      default:
+        break;  // Heartbeat: the peer is alive; telemetry flows anyway
+    }
+  }
+
+  void drain() {
+    for (;;) {
+      Endpoint from;
+      const std::size_t n = socket.receive(rx, from);
+      if (n == 0) return;
+      // Loss on the executor -> vehicle direction; lock-step Steps are the simulation's clock, not link traffic.
+      Message m;
+      const bool is_step = decode(rx.data(), n, m) == DecodeStatus::Ok && m.header.type == MessageType::Step;
+      if (!is_step && params.packet_loss > 0 && link_rng.uniform() < params.packet_loss) {
+        ++stats.injected_drops;
+        continue;
+      }
+      if (filter.accept(rx.data(), n, m) != FilterVerdict::Accepted) continue;
+      handle(m, from);
+    }
+  }
+
+  void publish() {
+    std::lock_guard<std::mutex> lock(mutex);
+    stats.received = filter.counters();
+    stats.sim_time_s = plant.time();
+    shared_stats = stats;
+    shared_pose = plant.pose();
+  }
+
+  bool done() const { return params.duration_s > 0 && plant.time() >= params.duration_s; }
+
+  void run_lockstep(const std::atomic<bool>& stop) {
+    while (!stop.load(std::memory_order_relaxed) && !done()) {
+      if (socket.wait_readable(20'000'000)) drain();
+      publish();
+    }
+  }
+
+  void run_realtime(const std::atomic<bool>& stop) {
+    const std::uint64_t period = to_ns(1.0 / params.physics_rate_hz);
+    const std::uint64_t telemetry_period = to_ns(1.0 / params.telemetry_rate_hz);
+    std::uint64_t deadline = monotonic_ns();
+    std::uint64_t next_telemetry = deadline;
+    int publish_count = 0;
+    while (!stop.load(std::memory_order_relaxed) && !done()) {
+      deadline += period;
+      sleep_until_ns(deadline);
+      drain();
+      // Catch up (bounded) if the thread was descheduled, so simulated time tracks the wall clock.
+      const std::uint64_t now = monotonic_ns();
+      int steps = 1;
+      if (now > deadline + period) {
+        const std::uint64_t behind = (now - deadline) / period;
+        steps += static_cast<int>(std::min<std::uint64_t>(behind, 20));
+        deadline += std::min<std::uint64_t>(behind, 20) * period;
+        if (now > deadline + period) deadline = now;  // too far behind: drop the lost time
+      }
+      for (int i = 0; i < steps; ++i) step_plant(static_cast<double>(period) * 1e-9);
+      if (now >= next_telemetry) {
+        next_telemetry += telemetry_period;
+        if (next_telemetry < now) next_telemetry = now + telemetry_period;
+        send_telemetry();
+      }
+      maybe_send_pose();
+      flush_queue();
+      if (++publish_count % 10 == 0) publish();
+    }
+    publish();
+  }
+};
+
+Simulator::Simulator(const kin::Vehicle& vehicle, const SimulatorParams& params, const Endpoint& listen) {
+  if (const std::string why = params.validate(); !why.empty()) throw std::invalid_argument("simulator: " + why);
+  impl_ = std::make_unique<Impl>(vehicle, params, listen);
+}
+
+Simulator::~Simulator() = default;
+
+Endpoint Simulator::endpoint() const { return impl_->socket.local(); }
+
+void Simulator::set_event_sink(std::function<void(const SimulatorEvent&)> sink) { impl_->sink = std::move(sink); }
+
+void Simulator::run(const std::atomic<bool>& stop) {
+  if (impl_->params.lockstep) {
+    impl_->run_lockstep(stop);
+  } else {
+    impl_->run_realtime(stop);
+  }
+  impl_->publish();
+}
+
+SimulatorStats Simulator::stats() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->shared_stats;
+}
+
+kin::Pose Simulator::true_pose() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->shared_pose;
+}
+
+SimulatorThread::SimulatorThread(const kin::Vehicle& vehicle, const SimulatorParams& params, const Endpoint& listen,
+                                 std::function<void(const SimulatorEvent&)> sink)
+    : sim_(vehicle, params, listen) {
+  sim_.set_event_sink(std::move(sink));
+  thread_ = std::thread([this] { sim_.run(stop_); });
+}
+
+SimulatorThread::~SimulatorThread() { stop(); }
+
+void SimulatorThread::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+std::string SimulatorThread::link_url() const { return "udp://" + endpoint().to_string(); }
+
+}  // namespace holoplan::executor
