@@ -1,3 +1,4 @@
+add_subdirectory(render)
 add_executable(holoplan
   main.cpp
   cmd_vehicle.cpp
@@ -9,6 +10,7 @@ add_executable(holoplan
   cmd_bench.cpp
   cmd_render.cpp)
 target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::planner holoplan::executor
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+  CLI11::CLI11 nlohmann_json::nlohmann_json
+  holoplan_render)
 target_compile_definitions(holoplan PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS holoplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
