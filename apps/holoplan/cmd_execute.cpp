@@ -1,6 +1,232 @@
-// Placeholder until its module lands.
+// `holoplan execute` (run a timed trajectory or the paper's fig10 manoeuvres over the UDP link) and
+// `holoplan sim` (the vehicle simulator process at the other end of that link).
 #include "cli_common.hpp"
 
+#include "holoplan/executor/execution.hpp"
+#include "holoplan/executor/maneuvers.hpp"
+#include "holoplan/executor/simulator.hpp"
+#include "holoplan/kinematics/trajectory_io.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
 namespace holoplan::cli {
-void add_execute_commands(CLI::App&) {}
+namespace ex = holoplan::executor;
+namespace kin = holoplan::kinematics;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+kin::Vehicle load_vehicle_or_fail(const std::string& path) {
+  try {
+    return kin::load_vehicle_file(path);
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, e.what());
+  }
+}
+
+struct SimOptions {
+  std::string listen = "127.0.0.1:47600", vehicle, start = "0,0,0";
+  std::uint64_t seed = 1;
+  bool lockstep = false, quiet = false;
+  double friction_variation = 0, pose_rate = 0, pose_noise = 0.002, watchdog_ms = 100, duration = 0;
+  double packet_loss = 0, jitter_ms = 0;
+};
+
+void run_sim(const SimOptions& o) {
+  const kin::Vehicle v = load_vehicle_or_fail(o.vehicle);
+  ex::SimulatorParams p;
+  p.lockstep = o.lockstep;
+  p.plant.seed = o.seed;
+  p.link_seed = o.seed * 31 + 7;
+  p.plant.friction_variation = o.friction_variation;
+  p.plant.watchdog_s = o.watchdog_ms * 1e-3;
+  p.pose_sensor_rate_hz = o.pose_rate;
+  p.pose_sensor_noise_m = o.pose_noise;
+  // Heading noise of a sensor that sees two marks a footprint length apart.
+  p.pose_sensor_noise_rad = o.pose_noise * 2.0 / v.geometry.footprint_length;
+  p.duration_s = o.duration;
+  p.packet_loss = o.packet_loss;
+  p.jitter_s = o.jitter_ms * 1e-3;
+  const auto s = parse_triple(o.start, "--start");
+  p.plant.initial_pose = {s[0], s[1], s[2]};
+  if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "sim: " + why);
+  ex::Endpoint listen;
+  try {
+    listen = ex::parse_endpoint(o.listen);
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, std::string("--listen ") + e.what());
+  }
+  std::unique_ptr<ex::Simulator> sim;
+  try {
+    sim = std::make_unique<ex::Simulator>(v, p, listen);
+  } catch (const std::exception& e) {
+    throw CliError(kExitFailure, e.what());
+  }
+  const bool quiet = o.quiet;
+  sim->set_event_sink([quiet](const ex::SimulatorEvent& e) {
+    if (quiet) return;
+    std::fprintf(stderr, "sim: t=%.3f %s x=%.4f y=%.4f theta=%.4f\n", e.t, e.what, e.pose.x, e.pose.y, e.pose.theta);
+    std::fflush(stderr);
+  });
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::fprintf(stderr, "sim: listening on udp://%s (%s, vehicle %s)\n", sim->endpoint().to_string().c_str(),
+               o.lockstep ? "lock-step" : "real time", v.name.c_str());
+  std::fflush(stderr);
+  sim->run(g_stop);
+  const ex::SimulatorStats st = sim->stats();
+  std::fprintf(stderr, "sim: done at t=%.3f: %llu commands, %llu steps, %llu telemetry, %llu dropped (corrupt %llu, duplicate %llu, out-of-order %llu, stale %llu), %llu injected drops\n",
+               st.sim_time_s, static_cast<unsigned long long>(st.commands), static_cast<unsigned long long>(st.steps),
+               static_cast<unsigned long long>(st.telemetry_sent), static_cast<unsigned long long>(st.received.dropped()),
+               static_cast<unsigned long long>(st.received.corrupt), static_cast<unsigned long long>(st.received.duplicate),
+               static_cast<unsigned long long>(st.received.out_of_order), static_cast<unsigned long long>(st.received.stale),
+               static_cast<unsigned long long>(st.injected_drops));
+}
+
+struct ExecuteOptions {
+  std::string trajectory, maneuver, part, vehicle, link, log;
+  double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
+  bool pose_sensor = false, json = false, lockstep = false;
+};
+
+nlohmann::json result_json(const ex::ExecutionResult& r) {
+  return {{"status", ex::to_string(r.status)},
+          {"stop_reason", ex::to_string(r.stop_reason)},
+          {"final_position_error_m", r.final_position_error_m},
+          {"final_heading_error_deg", r.final_heading_error_rad * 180.0 / M_PI},
+          {"rms_tracking_error_m", r.rms_tracking_error_m},
+          {"max_tracking_error_m", r.max_tracking_error_m},
+          {"errors_from_ground_truth", r.errors_from_ground_truth},
+          {"duration_s", r.duration_s},
+          {"cycles", r.cycles},
+          {"max_reference_ratio", r.max_reference_ratio},
+          {"speed_scaled_cycles", r.speed_scaled_cycles},
+          {"accel_limited_cycles", r.accel_limited_cycles},
+          {"telemetry_received", r.telemetry_received},
+          {"pose_measurements_used", r.pose_measurements_used},
+          {"dropped", {{"corrupt", r.drops.corrupt},
+                       {"duplicate", r.drops.duplicate},
+                       {"out_of_order", r.drops.out_of_order},
+                       {"stale", r.drops.stale}}},
+          {"period_jitter_p99_9_ms", r.period_jitter_p999_s * 1e3},
+          {"period_jitter_max_ms", r.period_jitter_max_s * 1e3},
+          {"message", r.message}};
+}
+
+void run_execute(const ExecuteOptions& o) {
+  if (o.trajectory.empty() == o.maneuver.empty())
+    throw CliError(kExitBadInput, "give exactly one of --trajectory FILE and --maneuver fig10");
+  const kin::Vehicle v = load_vehicle_or_fail(o.vehicle);
+  kin::TimedTrajectory traj;
+  if (!o.trajectory.empty()) {
+    try {
+      traj = kin::read_trajectory_csv(o.trajectory);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+    if (traj.samples.size() < 2) throw CliError(kExitBadInput, o.trajectory + ": needs at least two samples");
+  } else {
+    if (o.maneuver != "fig10") throw CliError(kExitBadInput, "--maneuver '" + o.maneuver + "': only 'fig10' is known");
+    try {
+      traj = ex::fig10_maneuver(v, ex::ManeuverParams{}, o.part).trajectory;
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+  }
+  ex::Endpoint link;
+  try {
+    link = ex::parse_link_url(o.link);
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, std::string("--link ") + e.what());
+  }
+  ex::ExecutorParams p;
+  p.control.rate_hz = o.rate;
+  p.control.gain = o.gain;
+  p.max_tracking_error_m = o.max_error;
+  p.stale_timeout_s = o.stale_ms * 1e-3;
+  p.settle_time_s = o.settle_s;
+  p.use_pose_sensor = o.pose_sensor;
+  p.lockstep = o.lockstep;
+  if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "execute: " + why);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  ex::ExecutionResult r;
+  try {
+    r = ex::execute(traj, v, p, link, &g_stop);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(kExitBadInput, e.what());
+  } catch (const std::exception& e) {
+    throw CliError(kExitFailure, e.what());
+  }
+  if (!o.log.empty()) {
+    try {
+      ex::write_execution_log_csv(o.log, r);
+    } catch (const std::exception& e) {
+      throw CliError(kExitFailure, std::string("--log: ") + e.what());
+    }
+  }
+  if (o.json) {
+    std::cout << result_json(r).dump(2) << "\n";
+  } else {
+    std::cout << "execute: " << r.message << "\n";
+  }
+  std::cout.flush();
+  if (r.status != ex::ExecutionStatus::Completed) {
+    if (!o.json) std::cerr << "holoplan: execution " << ex::to_string(r.status) << ": " << ex::to_string(r.stop_reason) << "\n";
+    throw CliError(kExitFailure, std::string("execution stopped: ") + ex::to_string(r.stop_reason));
+  }
+}
+
+}  // namespace
+
+void add_execute_commands(CLI::App& app) {
+  {
+    auto o = std::make_shared<ExecuteOptions>();
+    CLI::App* cmd = app.add_subcommand("execute", "Run a timed trajectory on a vehicle over the UDP link (Fig. 8 control loop)");
+    cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV (t,x,y,theta,xdot,ydot,thetadot,...)");
+    cmd->add_option("--maneuver", o->maneuver, "Built-in manoeuvre instead of --trajectory: fig10");
+    cmd->add_option("--part", o->part, "Only one part of fig10: forwards_back, side_to_side, diamond, rotation, circle");
+    cmd->add_option("--vehicle", o->vehicle, "Vehicle YAML file")->required();
+    cmd->add_option("--link", o->link, "udp://HOST:PORT of the vehicle (or `holoplan sim`)")->required();
+    cmd->add_option("--rate", o->rate, "Control rate, Hz (1..1000)")->capture_default_str();
+    cmd->add_option("--gain", o->gain, "Position feedback gain K, 1/s (0 = open loop)")->capture_default_str();
+    cmd->add_option("--max-tracking-error", o->max_error, "Abort above this estimated tracking error, m")->capture_default_str();
+    cmd->add_option("--stale-ms", o->stale_ms, "Abort when no telemetry arrives for this long, ms")->capture_default_str();
+    cmd->add_option("--settle", o->settle_s, "Hold the final pose up to this long after the end, s")->capture_default_str();
+    cmd->add_flag("--pose-sensor", o->pose_sensor, "Fuse the vehicle's absolute pose sensor");
+    cmd->add_option("--log", o->log, "Write the executed trajectory CSV here");
+    cmd->add_flag("--json", o->json, "Print one JSON object with the outcome");
+    cmd->add_flag("--lockstep", o->lockstep, "Drive a lock-step simulator's clock (sim --lockstep)");
+    cmd->callback([o] { run_execute(*o); });
+  }
+  {
+    auto o = std::make_shared<SimOptions>();
+    CLI::App* cmd = app.add_subcommand("sim", "Vehicle simulator: four DC motors, encoders, slip, behind the UDP link");
+    cmd->add_option("--listen", o->listen, "HOST:PORT to listen on (port 0: any)")->capture_default_str();
+    cmd->add_option("--vehicle", o->vehicle, "Vehicle YAML file")->required();
+    cmd->add_option("--seed", o->seed, "Seed of all noise")->capture_default_str();
+    cmd->add_flag("--lockstep", o->lockstep, "Advance simulated time only on Step messages");
+    cmd->add_option("--friction-variation", o->friction_variation, "Grip variation between/along the tracks, 0..0.9")->capture_default_str();
+    cmd->add_option("--pose-sensor-rate", o->pose_rate, "Absolute pose sensor rate, Hz (0: none)")->capture_default_str();
+    cmd->add_option("--pose-sensor-noise", o->pose_noise, "Pose sensor 1-sigma noise, m")->capture_default_str();
+    cmd->add_option("--watchdog-ms", o->watchdog_ms, "Ramp to zero after this long without a valid command, ms")->capture_default_str();
+    cmd->add_option("--duration", o->duration, "Stop after this much simulated time, s (0: until SIGINT)")->capture_default_str();
+    cmd->add_option("--packet-loss", o->packet_loss, "Drop this fraction of link packets, both ways (fault injection)")->capture_default_str();
+    cmd->add_option("--jitter-ms", o->jitter_ms, "Delay vehicle->executor packets by U(0, this), ms")->capture_default_str();
+    cmd->add_option("--start", o->start, "Initial pose x,y,theta (m, m, rad)")->capture_default_str();
+    cmd->add_flag("--quiet", o->quiet, "No event lines on stderr");
+    cmd->callback([o] { run_sim(*o); });
+  }
+}
+
 }  // namespace holoplan::cli
