@@ -87,7 +87,7 @@ class Session {
   Endpoint link_;
   const std::atomic<bool>* stop_requested_;
   UdpSocket socket_;
-  PacketFilter filter_;
+  StreamFilter filter_;
   PacketStamper stamper_;
   TrackingController controller_;
   PacketBuffer rx_{};
@@ -108,6 +108,12 @@ void Session::pump() {
     const std::size_t n = socket_.receive(rx_, from);
     if (n == 0) return;
     Message m;
+    // The lock-step reply is the simulation's clock, not link traffic: it bypasses the filter, which
+    // would otherwise drop every jitter-delayed telemetry that it overtakes.
+    if (params_.lockstep && decode(rx_.data(), n, m) == DecodeStatus::Ok && m.header.type == MessageType::Heartbeat) {
+      step_done_ = true;
+      continue;
+    }
     if (filter_.accept(rx_.data(), n, m) != FilterVerdict::Accepted) continue;
     switch (m.header.type) {
       case MessageType::Telemetry:
@@ -127,9 +133,6 @@ void Session::pump() {
       case MessageType::GroundTruth:
         truth_ = {m.pose.x, m.pose.y, m.pose.theta};
         have_truth_ = true;
-        break;
-      case MessageType::Heartbeat:
-        step_done_ = true;
         break;
       default:
         break;
@@ -175,7 +178,7 @@ bool Session::wait_first_telemetry() {
   while (monotonic_ns() < give_up) {
     if (stop_requested_ && stop_requested_->load()) return false;
     if (params_.lockstep) {
-      step(0);
+      step(period_ns_);  // a delayed (jittered) telemetry is released only as simulated time passes
     } else {
       send(MessageType::Heartbeat);
       socket_.wait_readable(20'000'000);

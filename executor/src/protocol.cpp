@@ -260,6 +260,37 @@ void PacketFilter::reset() {
   newest_timestamp_ns_ = 0;
 }
 
+StreamFilter::StreamFilter(std::uint64_t max_age_ns) {
+  for (PacketFilter& f : filters_) f = PacketFilter(max_age_ns);
+}
+
+FilterVerdict StreamFilter::accept(const std::uint8_t* data, std::size_t size, Message& out) {
+  Message peek;
+  if (decode(data, size, peek) != DecodeStatus::Ok) {
+    ++corrupt_;
+    return FilterVerdict::Corrupt;
+  }
+  return filters_[static_cast<int>(peek.header.type) % kTypes].accept(data, size, out);
+}
+
+DropCounters StreamFilter::counters() const {
+  DropCounters sum;
+  sum.corrupt = corrupt_;
+  for (const PacketFilter& f : filters_) {
+    const DropCounters& c = f.counters();
+    sum.accepted += c.accepted;
+    sum.corrupt += c.corrupt;
+    sum.duplicate += c.duplicate;
+    sum.out_of_order += c.out_of_order;
+    sum.stale += c.stale;
+  }
+  return sum;
+}
+
+void StreamFilter::reset() {
+  for (PacketFilter& f : filters_) f.reset();
+}
+
 void PacketStamper::stamp(Message& m, MessageType type, std::uint64_t timestamp_ns) {
   m.header.type = type;
   m.header.session = session_;

@@ -1,2 +1,3 @@
 # Tests for executor are added here.
 holoplan_add_test(test_executor_lockstep SOURCES test_execution_lockstep.cpp LIBS holoplan::executor)
+holoplan_add_test(test_executor_friction_study SOURCES test_friction_study.cpp LIBS holoplan::executor)

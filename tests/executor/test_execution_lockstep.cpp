@@ -63,3 +63,35 @@ TEST(ExecutionLockstep, Fig10OnThePrototype) {
   EXPECT_EQ(run.result.status, ex::ExecutionStatus::Completed) << run.result.message;
   EXPECT_LE(run.result.rms_tracking_error_m, 0.010);
 }
+
+TEST(ExecutionLockstep, PacketLossAndJitterStayWithinTwiceTheNominalBounds) {
+  const kin::Vehicle v = load("factory-agv");
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {3.0, 2.0, 1.5707963}, ex::ManeuverParams{});
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    ex::SimulatorParams sp;
+    sp.packet_loss = 0.10;
+    sp.jitter_s = 0.020;
+    sp.link_seed = seed;
+    sp.plant.seed = seed;
+    const SimRun run = run_lockstep(v, traj, sp, ex::ExecutorParams{});
+    print("10% loss, 20 ms jitter", run.result);
+    EXPECT_EQ(run.result.status, ex::ExecutionStatus::Completed) << run.result.message;
+    EXPECT_LE(run.result.final_position_error_m, 2 * 0.005);
+    EXPECT_LE(run.result.final_heading_error_rad, 2 * 0.5 * M_PI / 180);
+    EXPECT_LE(run.result.rms_tracking_error_m, 2 * 0.010);
+    EXPECT_GT(run.sim.injected_drops, 50u);  // the faults were really there
+    EXPECT_GT(run.result.drops.out_of_order + run.result.drops.stale, 0u);  // jitter reorders packets
+  }
+}
+
+TEST(ExecutionLockstep, Fig10WithLossAndJitterOnThePrototype) {
+  const kin::Vehicle v = load("west-asada-prototype");
+  const ex::Maneuver m = ex::fig10_maneuver(v, ex::ManeuverParams{});
+  ex::SimulatorParams sp;
+  sp.packet_loss = 0.10;
+  sp.jitter_s = 0.020;
+  const SimRun run = run_lockstep(v, m.trajectory, sp, ex::ExecutorParams{});
+  print("fig10 10% loss, 20 ms jitter", run.result);
+  EXPECT_EQ(run.result.status, ex::ExecutionStatus::Completed) << run.result.message;
+  EXPECT_LE(run.result.rms_tracking_error_m, 2 * 0.010);
+}

@@ -144,6 +144,22 @@ class PacketFilter {
   DropCounters counters_;
 };
 
+/// One PacketFilter per message type of a sender: on a link that reorders, a newer packet of one
+/// type (say GroundTruth) must not make an older packet of another (Telemetry) look out of order.
+class StreamFilter {
+ public:
+  explicit StreamFilter(std::uint64_t max_age_ns = 200'000'000);
+  FilterVerdict accept(const std::uint8_t* data, std::size_t size, Message& out);
+  /// Sum over the message types.
+  DropCounters counters() const;
+  void reset();
+
+ private:
+  static constexpr int kTypes = 10;
+  PacketFilter filters_[kTypes];
+  std::uint64_t corrupt_ = 0;
+};
+
 /// Stamps headers for one sender: fixed session id, increasing sequence numbers.
 class PacketStamper {
  public:
