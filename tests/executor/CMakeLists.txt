@@ -1,3 +1,4 @@
 # Tests for executor are added here.
 holoplan_add_test(test_executor_lockstep SOURCES test_execution_lockstep.cpp LIBS holoplan::executor)
 holoplan_add_test(test_executor_friction_study SOURCES test_friction_study.cpp LIBS holoplan::executor)
+holoplan_add_test(test_executor_realtime SOURCES test_execution_realtime.cpp LIBS holoplan::executor)
