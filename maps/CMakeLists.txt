@@ -31,3 +31,5 @@ target_sources(holoplan_maps PRIVATE
   src/fcl_checker.cpp
 )
 target_link_libraries(holoplan_maps PRIVATE fcl)
+# sqrt without errno lets the distance transform's sqrt loop vectorise (no NaN can arise there).
+set_source_files_properties(src/distance_field.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -10,40 +10,44 @@
 namespace holoplan::maps {
 namespace {
 
-// Rounds a non-negative double down to a float that is not above it (keeps lower bounds safe).
-float float_down(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) > v) f = std::nextafter(f, 0.0f);
-  return f;
-}
+// sqrt of a squared distance already rounded to float, as a float never above the exact root:
+// rounding d (2^-24), sqrtf (2^-24) and the product (2^-24) stay below 2^-22 relative in all, so
+// scaling by 1 - 2^-21 lands below. Float-only and branch-free, so the loop vectorises.
+inline float sqrt_down(float d) { return std::sqrt(d) * (1.0f - 0x1p-21f); }
 
 // 1-D squared distance transform of sampled function f (FH 2012, "lower envelope of parabolas"):
-// d[q] = min_p (q - p)^2 + f[p]. f values are integers (squared column distances), so the
-// envelope is exact in double. v, z are scratch of size n and n + 1.
-void squared_edt_1d(const std::int64_t* f, int n, std::int64_t* d, int* v, double* z) {
+// d[q] = min_p (q - p)^2 + f[p]. All in integers: the intersection abscissae
+// s = (F(q) - F(p)) / (2 (q - p)), F(x) = f[x] + x^2, are kept as fractions and compared by cross
+// multiplication, so the envelope is exact and division-free. d is rounded to float. v, zn, zd,
+// big_f are scratch of n.
+void squared_edt_1d(const float* g, int n, float* d, int* v, std::int64_t* zn, std::int64_t* zd,
+                    std::int64_t* big_f) {
+  for (int q = 0; q < n; ++q) {
+    const std::int64_t gq = static_cast<std::int64_t>(g[q]);
+    big_f[q] = gq * gq + static_cast<std::int64_t>(q) * q;
+  }
   int k = 0;
-  v[0] = 0;
-  z[0] = -std::numeric_limits<double>::infinity();
-  z[1] = std::numeric_limits<double>::infinity();
+  v[0] = 0;  // z[0] = -infinity is implicit: k never drops below 0
   for (int q = 1; q < n; ++q) {
-    const double fq = static_cast<double>(f[q]) + static_cast<double>(q) * q;
-    double s;
-    for (;;) {  // terminates: z[0] = -inf
-      const int p = v[k];
-      s = (fq - (static_cast<double>(f[p]) + static_cast<double>(p) * p)) / (2.0 * (q - p));
-      if (s > z[k]) break;
+    const std::int64_t fq = big_f[q];
+    std::int64_t num = fq - big_f[v[k]], den = 2 * static_cast<std::int64_t>(q - v[k]);
+    while (k > 0 && num * zd[k] <= zn[k] * den) {  // s <= z[k]: v[k] is hidden
       --k;
+      num = fq - big_f[v[k]];
+      den = 2 * static_cast<std::int64_t>(q - v[k]);
     }
     ++k;
     v[k] = q;
-    z[k] = s;
-    z[k + 1] = std::numeric_limits<double>::infinity();
+    zn[k] = num;
+    zd[k] = den;
   }
+  const int last = k;
   k = 0;
   for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
+    while (k < last && zn[k + 1] < static_cast<std::int64_t>(q) * zd[k + 1]) ++k;  // z[k+1] < q
     const std::int64_t dq = q - v[k];
-    d[q] = dq * dq + f[v[k]];
+    const std::int64_t gv = static_cast<std::int64_t>(g[v[k]]);
+    d[q] = static_cast<float>(dq * dq + gv * gv);
   }
 }
 
@@ -68,8 +72,10 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
   // Column pass: vertical distance (in corners) to the nearest blocked corner in the same column.
   // A corner is blocked when any of its 4 cells is blocked or outside the map, so the first and last
   // corner rows and columns are blocked and every distance is finite. (This is FH's first 1-D pass
-  // for a 0/inf input, done as two scans.)
-  std::vector<std::int32_t> g(nv);
+  // for a 0/inf input, done as two scans.) Column distances are small integers, exact in float, and
+  // are kept in corner_cells_, which the row pass then overwrites row by row with the result.
+  corner_cells_.resize(nv);
+  float* g = corner_cells_.data();
   std::vector<std::uint8_t> cell_row_blocked(static_cast<std::size_t>(width_));
   std::vector<std::uint8_t> corner_blocked(static_cast<std::size_t>(vw));
   std::vector<std::uint8_t> prev_row_blocked(static_cast<std::size_t>(width_), 1);  // row -1: outside
@@ -87,41 +93,39 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
     corner_blocked[width_] = 1;
     for (int i = 1; i < width_; ++i)
       corner_blocked[i] = cell_row_blocked[i - 1] | cell_row_blocked[i] | prev_row_blocked[i - 1] | prev_row_blocked[i];
-    std::int32_t* gj = g.data() + static_cast<std::size_t>(j) * vw;
+    float* gj = g + static_cast<std::size_t>(j) * vw;
     if (j == 0) {
-      for (int i = 0; i < vw; ++i) gj[i] = 0;
+      for (int i = 0; i < vw; ++i) gj[i] = 0.0f;
     } else {
-      const std::int32_t* gp = gj - vw;
-      for (int i = 0; i < vw; ++i) gj[i] = corner_blocked[i] ? 0 : gp[i] + 1;
+      const float* gp = gj - vw;
+      for (int i = 0; i < vw; ++i) gj[i] = corner_blocked[i] ? 0.0f : gp[i] + 1.0f;
     }
     prev_row_blocked.swap(cell_row_blocked);
   }
-  for (int j = vh - 2; j >= 0; --j) {
-    std::int32_t* gj = g.data() + static_cast<std::size_t>(j) * vw;
-    const std::int32_t* gn = gj + vw;
-    for (int i = 0; i < vw; ++i) gj[i] = std::min(gj[i], gn[i] + 1);
-  }
-
-  // Row pass: lower envelope of parabolas over the squared column distances.
-  corner_cells_.resize(nv);
-  std::vector<std::int64_t> f(static_cast<std::size_t>(vw)), d(static_cast<std::size_t>(vw));
-  std::vector<int> v(static_cast<std::size_t>(vw));
-  std::vector<double> z(static_cast<std::size_t>(vw) + 1);
-  for (int j = 0; j < vh; ++j) {
-    const std::int32_t* gj = g.data() + static_cast<std::size_t>(j) * vw;
-    for (int i = 0; i < vw; ++i) f[i] = static_cast<std::int64_t>(gj[i]) * gj[i];
-    squared_edt_1d(f.data(), vw, d.data(), v.data(), z.data());
-    float* out = corner_cells_.data() + static_cast<std::size_t>(j) * vw;
-    for (int i = 0; i < vw; ++i) out[i] = float_down(std::sqrt(static_cast<double>(d[i])));
-  }
-
-  // Cell clearance: the smallest of the cell's corners (see the header for why that is exact).
+  // Backward column scan, fused (top row first) with the row pass and the cell clearances, so each
+  // row is transformed while it is still in cache. Row pass: lower envelope of parabolas over the
+  // squared column distances. Cell clearance: the smallest of the cell's corners (see the header
+  // for why that is exact).
+  const std::size_t n1 = static_cast<std::size_t>(vw);
+  std::vector<std::int64_t> zn(n1), zd(n1), big_f(n1);
+  std::vector<float> d(n1);
+  std::vector<int> v(n1);
+  std::vector<float> column(n1);  // final column distances of the row being transformed
   cell_cells_.resize(grid.cell_count());
-  for (int r = 0; r < height_; ++r) {
-    const float* lo = corner_cells_.data() + static_cast<std::size_t>(r) * vw;
-    const float* hi = lo + vw;
-    float* out = cell_cells_.data() + static_cast<std::size_t>(r) * width_;
-    for (int c = 0; c < width_; ++c) out[c] = std::min(std::min(lo[c], lo[c + 1]), std::min(hi[c], hi[c + 1]));
+  for (int j = vh - 1; j >= 0; --j) {
+    float* row = g + static_cast<std::size_t>(j) * vw;
+    if (j == vh - 1) {
+      std::copy(row, row + vw, column.begin());
+    } else {
+      for (int i = 0; i < vw; ++i) column[i] = std::min(row[i], column[i] + 1.0f);
+    }
+    squared_edt_1d(column.data(), vw, d.data(), v.data(), zn.data(), zd.data(), big_f.data());
+    for (int i = 0; i < vw; ++i) row[i] = sqrt_down(d[i]);
+    if (j < height_) {
+      const float* hi = row + vw;
+      float* out = cell_cells_.data() + static_cast<std::size_t>(j) * width_;
+      for (int c = 0; c < width_; ++c) out[c] = std::min(std::min(row[c], row[c + 1]), std::min(hi[c], hi[c + 1]));
+    }
   }
 }
 

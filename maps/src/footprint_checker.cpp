@@ -48,6 +48,14 @@ Chains make_chains(const Rect& r) {
   return ch;
 }
 
+// floor and ceil(x) - 1 for x >= 0 without libm calls (the baseline x86-64 target has no roundsd):
+// the cells whose closed span [c, c+1] meets a range starting or ending at x.
+inline int floor_pos(double x) { return static_cast<int>(x); }
+inline int ceil_minus_one_pos(double x) {
+  const int i = static_cast<int>(x);
+  return static_cast<double>(i) == x ? i - 1 : i;
+}
+
 double clamp01(double t) { return t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t); }
 
 // Smallest x of the rectangle within y in [y0, y1] (offsets from the centre). The left boundary
@@ -87,7 +95,7 @@ Nearest rect_square_distance(const Rect& r, int col, int row) {
     const double px = r.cx + sa * r.a * r.c - sb * r.b * r.s;
     const double py = r.cy + sa * r.a * r.s + sb * r.b * r.c;
     const double qx = std::clamp(px, x0, x1), qy = std::clamp(py, y0, y1);
-    const double d = std::hypot(px - qx, py - qy);
+    const double d = std::sqrt((px - qx) * (px - qx) + (py - qy) * (py - qy));
     if (d < best.d) best = {d, px, py, qx, qy};
   }
   for (int k = 0; k < 4; ++k) {
@@ -95,7 +103,7 @@ Nearest rect_square_distance(const Rect& r, int col, int row) {
     const double dx = wx - r.cx, dy = wy - r.cy;
     const double bu = dx * r.c + dy * r.s, bv = -dx * r.s + dy * r.c;  // body frame
     const double cu = std::clamp(bu, -r.a, r.a), cv = std::clamp(bv, -r.b, r.b);
-    const double d = std::hypot(bu - cu, bv - cv);
+    const double d = std::sqrt((bu - cu) * (bu - cu) + (bv - cv) * (bv - cv));
     if (d < best.d) best = {d, r.cx + cu * r.c - cv * r.s, r.cy + cu * r.s + cv * r.c, wx, wy};
   }
   return best;
@@ -182,16 +190,14 @@ bool FootprintChecker::box_free_exact(const Box& box) const {
   const double y_lo = box.cy + ch.by, y_hi = box.cy + ch.ty;
   // Touching the map border counts as leaving the map.
   if (!(box.cx + ch.lx > 0.0 && y_lo > 0.0 && box.cx + ch.rx < width_ && y_hi < height_)) return false;
-  // Rows whose closed strip [row, row+1] meets [y_lo, y_hi].
-  const int r0 = std::max(0, static_cast<int>(std::ceil(y_lo)) - 1);
-  const int r1 = std::min(height_ - 1, static_cast<int>(std::floor(y_hi)));
+  // Rows whose closed strip [row, row+1] meets [y_lo, y_hi] (all coordinates are > 0 here).
+  const int r0 = std::max(0, ceil_minus_one_pos(y_lo));
+  const int r1 = std::min(height_ - 1, floor_pos(y_hi));
   for (int row = r0; row <= r1; ++row) {
     const double y0 = std::max(y_lo, static_cast<double>(row)) - box.cy;
     const double y1 = std::min(y_hi, row + 1.0) - box.cy;
-    const double x_lo = box.cx + min_x_in(ch, y0, y1);
-    const double x_hi = box.cx + max_x_in(ch, y0, y1);
-    const int c0 = std::max(0, static_cast<int>(std::ceil(x_lo)) - 1);
-    const int c1 = std::min(width_ - 1, static_cast<int>(std::floor(x_hi)));
+    const int c0 = std::max(0, ceil_minus_one_pos(box.cx + min_x_in(ch, y0, y1)));
+    const int c1 = std::min(width_ - 1, floor_pos(box.cx + max_x_in(ch, y0, y1)));
     if (c0 <= c1 && blocked_in_row(row, c0, c1) > 0) return false;
   }
   return true;
@@ -215,10 +221,32 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
   // an upper bound by the triangle inequality; 1e-6 covers the float storage).
   const int i = col + (cx - col >= 0.5), j = row + (cy - row >= 0.5);
   const double corner = field_.corner_cells()[static_cast<std::size_t>(j) * (width_ + 1) + i];
-  const double upper = corner * (1.0 + 1e-6) + 1e-6 + std::hypot(cx - i, cy - j);
+  const double upper = corner * (1.0 + 1e-6) + 1e-6 + std::sqrt((cx - i) * (cx - i) + (cy - j) * (cy - j));
   if (upper < std::min(a, b)) return false;
   Box box = make_box(pose, extra_padding);
-  return box_free_exact(box);
+  // Large boxes (in cells) are split into near-square pieces, each decided by its own disc fast
+  // paths or exact test: only the pieces near an obstacle pay for the row scan. The closed pieces
+  // cover the closed box exactly, so the answer is unchanged.
+  const double piece = std::max(kPieceCells, 0.5 * std::min(box.a, box.b));
+  const int nx = std::min(8, static_cast<int>(box.a / piece - 1e-9) + 1);  // ceil
+  const int ny = std::min(8, static_cast<int>(box.b / piece - 1e-9) + 1);
+  if (nx * ny == 1) return box_free_exact(box);
+  Box part = box;
+  part.a = box.a / nx;
+  part.b = box.b / ny;
+  const double radius = std::sqrt(part.a * part.a + part.b * part.b) + kTouchTolerance;
+  const float* clearance = field_.cell_clearance_cells().data();
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      const double ox = (2 * ix + 1 - nx) * part.a, oy = (2 * iy + 1 - ny) * part.b;
+      part.cx = box.cx + ox * box.c - oy * box.s;
+      part.cy = box.cy + ox * box.s + oy * box.c;
+      if (!(part.cx > 0.0 && part.cy > 0.0 && part.cx < width_ && part.cy < height_)) return false;
+      const std::size_t pk = static_cast<std::size_t>(part.cy) * width_ + static_cast<std::size_t>(part.cx);
+      if (clearance[pk] > radius) continue;
+      if (blocked_[pk] || !box_free_exact(part)) return false;
+    }
+  return true;
 }
 
 Clearance FootprintChecker::clearance(const Pose2& pose) const {

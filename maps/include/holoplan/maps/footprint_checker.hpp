@@ -50,7 +50,9 @@ struct Clearance {
 /// How: centre cell clearance > circumscribed radius => free; centre cell blocked, or an upper
 /// bound of the centre distance < inscribed radius => collision; otherwise the rotated rectangle is
 /// scan-converted row by row (exact x-range of the rectangle within each cell row) and each row's
-/// range is tested against per-row prefix counts of blocked cells, O(rows) per check.
+/// range is tested against per-row prefix counts of blocked cells, O(rows) per check. Boxes many
+/// cells across are first split into near-square pieces with their own disc fast paths, so only the
+/// pieces near an obstacle are scanned.
 ///
 /// Immutable after construction: every method is const, thread-safe, and allocation-free.
 class FootprintChecker {
@@ -106,6 +108,7 @@ class FootprintChecker {
   // Blocked cells with a free 4-neighbour (the only ones a nearest obstacle can be), bucketed in
   // square blocks of kBlock cells for the clearance search (CSR layout).
   static constexpr int kBlock = 16;
+  static constexpr double kPieceCells = 4.0;  // smallest half-size of a piece of a split box, cells
   int blocks_x_ = 0;
   int blocks_y_ = 0;
   std::vector<std::int32_t> block_start_;   // blocks_x*blocks_y + 1
