@@ -3,6 +3,8 @@
 
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/maps/factory_generator.hpp"
+#include "holoplan/maps/fcl_checker.hpp"
+#include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/map_error.hpp"
 #include "holoplan/maps/map_loader.hpp"
 #include "holoplan/maps/map_writer.hpp"
@@ -158,6 +160,44 @@ void map_generate(const GenerateOptions& o) {
   std::cout << j.dump(2) << "\n";
 }
 
+struct CheckOptions {
+  MapOptions map;
+  std::string vehicle;
+  std::string pose;
+  double padding = 0.0;
+};
+
+// Free / clearance of the vehicle footprint at one pose, on the grid (distance-field checker); for
+// OctoMap maps also the 3-D box against the octree over the same height band.
+void map_check(const CheckOptions& o) {
+  const std::array<double, 3> pose = parse_triple(o.pose, "--pose");
+  if (!std::isfinite(o.padding) || o.padding < 0.0) throw CliError(kExitBadInput, "--padding must be >= 0");
+  holoplan::kinematics::Vehicle vehicle;
+  try {
+    vehicle = holoplan::kinematics::load_vehicle_file(o.vehicle);
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, e.what());
+  }
+  const maps::LoadedMap m = load_or_fail(o.map);
+  maps::Footprint footprint;
+  footprint.length = vehicle.geometry.footprint_length;
+  footprint.width = vehicle.geometry.footprint_width;
+  footprint.padding = o.padding;
+  maps::CheckerOptions options;
+  options.unknown_is_occupied = m.unknown_is_occupied;
+  const maps::FootprintChecker checker(m.grid, footprint, options);
+  const maps::Pose2 p{pose[0], pose[1], pose[2]};
+  const maps::Clearance c = checker.clearance(p);
+  nlohmann::json j = {{"free", checker.is_free(p)}, {"clearance", c.distance}};
+  if (!m.octree_path.empty()) {
+    maps::VehicleBand band;
+    band.z_bottom = o.map.z_min;
+    band.height = o.map.z_max - o.map.z_min;
+    j["octree_free"] = maps::FclOctreeChecker(m.octree_path, footprint, band).is_free(p);
+  }
+  std::cout << j.dump(2) << "\n";
+}
+
 }  // namespace
 
 void add_map_commands(CLI::App& app) {
@@ -180,6 +220,14 @@ void add_map_commands(CLI::App& app) {
   generate->add_option("--vehicle", gen->vehicle, "Vehicle YAML whose footprint sizes the aisles (default 1.2 x 0.8 m)");
   generate->add_option("--out", gen->out, "Output folder (created if missing)")->required();
   generate->callback([gen] { map_generate(*gen); });
+
+  auto check = std::make_shared<CheckOptions>();
+  CLI::App* chk = map->add_subcommand("check", "Is the vehicle footprint free at a pose? Prints {\"free\", \"clearance\"} as JSON");
+  add_map_options(chk, check->map);
+  chk->add_option("--vehicle", check->vehicle, "Vehicle YAML (its footprint is checked)")->required();
+  chk->add_option("--pose", check->pose, "x,y,theta in the map frame (m, m, rad)")->required();
+  chk->add_option("--padding", check->padding, "Extra margin around the footprint on every side (m)");
+  chk->callback([check] { map_check(*check); });
 }
 
 }  // namespace holoplan::cli

@@ -2,3 +2,4 @@
 holoplan_add_test(test_vehicle_cli SOURCES test_vehicle_cli.cpp LIBS nlohmann_json::nlohmann_json)
 # render (pictures): scene and profiles through the library, and the CLI.
 holoplan_add_test(test_render_scene SOURCES test_render_scene.cpp LIBS holoplan_render PkgConfig::CAIRO)
+holoplan_add_test(test_map_cli SOURCES test_map_cli.cpp LIBS nlohmann_json::nlohmann_json)
