@@ -112,6 +112,10 @@ void run_render(const RenderArgs& a) {
                      {"height_px", layout.view.height_px},
                      {"scale_px_per_m", layout.view.scale},
                      {"window_m", {layout.view.x_min, layout.view.y_min, layout.view.x_max, layout.view.y_max}},
+                     {"plot_left_px", layout.view.plot_left},
+                     {"plot_top_px", layout.view.plot_top},
+                     {"legend_px", {layout.legend.left, layout.legend.top, layout.legend.width, layout.legend.height}},
+                     {"stations", scene.stations.size()},
                      {"render_s", took}};
     if (!a.as_json) {
       std::cout << "wrote " << a.out << " (" << layout.view.width_px << "x" << layout.view.height_px << " px, "

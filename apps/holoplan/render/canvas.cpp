@@ -231,12 +231,14 @@ PixelRect draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, doub
         cairo_stroke(cr);
         break;
       case LegendStyle::Dotted: {
-        const double dash[] = {1.5, 2.5};
+        const double dash[] = {0.0, 4.5};
         cairo_set_dash(cr, dash, 2, 0);
-        cairo_set_line_width(cr, 1.5);
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+        cairo_set_line_width(cr, 2.5);
         cairo_move_to(cr, u0, v);
         cairo_line_to(cr, u1, v);
         cairo_stroke(cr);
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
         break;
       }
       case LegendStyle::Box:

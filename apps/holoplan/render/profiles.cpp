@@ -18,7 +18,7 @@ using detail::set_color;
 namespace {
 
 constexpr int kMinProfileSidePx = 400;
-constexpr double kMarginLeft = 80.0, kLegendColumn = 200.0, kMarginBottom = 50.0, kPanelGap = 14.0;
+constexpr double kMarginLeft = 80.0, kLegendColumn = 215.0, kMarginBottom = 50.0, kPanelGap = 14.0;
 
 using Value = std::function<double(const kin::TrajectorySample&)>;
 
@@ -53,16 +53,17 @@ void stroke_curve(cairo_t* cr, const PlotFrame& f, const kin::TimedTrajectory& t
   cairo_save(cr);
   set_color(cr, c.color);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  if (executed) {
-    const double dots[] = {1.5, 2.5};
+  if (executed) {  // round dots
+    const double dots[] = {0.0, 4.5};
     cairo_set_dash(cr, dots, 2, 0);
-    cairo_set_line_width(cr, 1.5);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_width(cr, 2.5);
   } else if (c.dashed) {
     const double dash[] = {6.0, 3.0};
     cairo_set_dash(cr, dash, 2, 0);
     cairo_set_line_width(cr, 1.5);
   } else {
-    cairo_set_line_width(cr, 2.5);
+    cairo_set_line_width(cr, 3.0);
   }
   bool first = true;
   for (const kin::TrajectorySample& s : t.samples) {
@@ -134,12 +135,12 @@ ProfileLayout render_profiles(const kin::TimedTrajectory& trajectory, const kin:
   auto body = [](const kin::TrajectorySample& s) { return kin::to_body(s.velocity, s.pose.theta); };
   Panel panels[4];
   panels[0] = {"rod motors [rad/s]",
-               {{"rod front (\u03c6\u0307)", colors::kRodFront, [](const kin::TrajectorySample& s) { return s.actuators.phi_dot; }},
-                {"rod rear (\u03c6\u0307)", colors::kRodRear, [](const kin::TrajectorySample& s) { return s.actuators.phi_dot; }, true}},
+               {{"rod front (phi_dot)", colors::kRodFront, [](const kin::TrajectorySample& s) { return s.actuators.phi_dot; }},
+                {"rod rear (phi_dot)", colors::kRodRear, [](const kin::TrajectorySample& s) { return s.actuators.phi_dot; }, true}},
                lim.rod_speed, format_limit(lim.rod_speed, "rad/s", true), true};
   panels[1] = {"sprocket motors [rad/s]",
-               {{"sprocket front (\u03c8\u0307f)", colors::kSprocketFront, [](const kin::TrajectorySample& s) { return s.actuators.psi_f_dot; }},
-                {"sprocket rear (\u03c8\u0307r)", colors::kSprocketRear, [](const kin::TrajectorySample& s) { return s.actuators.psi_r_dot; }}},
+               {{"sprocket front (psi_f_dot)", colors::kSprocketFront, [](const kin::TrajectorySample& s) { return s.actuators.psi_f_dot; }},
+                {"sprocket rear (psi_r_dot)", colors::kSprocketRear, [](const kin::TrajectorySample& s) { return s.actuators.psi_r_dot; }}},
                lim.sprocket_speed, format_limit(lim.sprocket_speed, "rad/s", true), true};
   panels[2] = {"slip speed [m/s]",
                {{"slip |\u03c9| l_t/2", colors::kSlip, [g, body](const kin::TrajectorySample& s) { return kin::slip_speed(g, body(s).omega); }}},

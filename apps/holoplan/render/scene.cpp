@@ -428,7 +428,7 @@ SceneLayout render_scene(const Scene& scene, const RenderOptions& options, const
     legend.push_back({"planned trajectory", colors::kPlanned, detail::LegendStyle::Line});
   }
   if (scene.executed && !scene.executed->samples.empty()) {
-    draw_polyline(cr, view, scene.executed->samples, pose_of_sample, colors::kExecuted, 1.5);
+    draw_polyline(cr, view, scene.executed->samples, pose_of_sample, colors::kExecuted, 2.0);
     legend.push_back({"executed trajectory", colors::kExecuted, detail::LegendStyle::Line});
   }
   for (const StationMark& st : scene.stations) draw_station(cr, view, st);
