@@ -176,6 +176,11 @@ PlantEvent VehiclePlant::step(double dt) {
       lo = std::max(lo, ke_g_[m] * s.w - r_armature_ * i_max_);
       hi = std::min(hi, ke_g_[m] * s.w + r_armature_ * i_max_);
     }
+    // E-stop, and a finished stop or watchdog ramp, cut the drive and short-brake the motor.
+    if (estop_ || (ramping_down && s.applied == 0.0 && s.target == 0.0)) {
+      volts = 0.0;
+      s.integral = 0.0;
+    }
     const double clamped = std::clamp(volts, lo, hi);
     s.saturated = clamped != volts;
     saturated_ = saturated_ || s.saturated;
