@@ -1,0 +1,54 @@
+#pragma once
+/// \file path_postprocess.hpp
+/// Post-processing that keeps a path collision-free: fixed-heading shortcutting, corner rounding,
+/// the heading pass (rotate only where the free heading set forces it) and densifying.
+/// Every step re-checks what it changes with the footprint checker.
+
+#include <optional>
+
+#include "holoplan/kinematics/trajectory.hpp"
+#include "holoplan/planner/objective.hpp"
+
+namespace holoplan::maps {
+class FootprintChecker;
+}
+
+namespace holoplan::planner {
+
+/// Poses every <= `spacing` metres of translation and <= `rotation_step` radians of rotation
+/// (linear in x, y and unwrapped theta along each segment). Keeps the input poses.
+kinematics::Path densify(const kinematics::Path& path, double spacing, double rotation_step);
+
+/// Rewrites theta so consecutive headings differ by less than pi (keeps the first heading).
+void unwrap_headings(kinematics::Path& path);
+
+/// Greedy shortcut: from each kept waypoint, jump to the farthest later waypoint reachable by one
+/// straight collision-free motion (headings interpolated). Never lengthens the path's cost.
+kinematics::Path shortcut(const kinematics::Path& waypoints, const maps::FootprintChecker& checker,
+                          const CostParams& cost);
+
+struct HeadingPassParams {
+  int headings = 72;             ///< discrete headings on the circle (aligned with the start heading)
+  double sample_spacing = 0.05;  ///< m between the samples headings are chosen at
+  double max_step = 0.27;        ///< rad, largest heading change between two samples
+};
+
+/// The heading pass: keeps the x-y track of `path` and chooses headings that make every sample's
+/// footprint free with the least total rotation (dynamic programming over discrete headings, rotation
+/// bounded per sample so turns spread out), starting at start_theta and ending exactly at goal_theta.
+/// Returns a path sampled every <= sample_spacing, or nothing when no heading sequence exists.
+std::optional<kinematics::Path> assign_headings(const kinematics::Path& path, const maps::FootprintChecker& checker,
+                                                double start_theta, double goal_theta,
+                                                const HeadingPassParams& params = {});
+
+/// Rounds the corners of a waypoint path with quadratic Bezier arcs (cut distance up to
+/// `max_cut` m each side, halved until the arc is free at its poses' headings, or the corner kept).
+/// Returns a dense path (samples <= `spacing` apart on the arcs).
+kinematics::Path round_corners(const kinematics::Path& waypoints, const maps::FootprintChecker& checker,
+                               double max_cut, double spacing);
+
+/// Index of the first pose of `path` that collides or whose motion from the previous pose collides
+/// (swept check, unwrapped headings); -1 when all free.
+long first_collision(const kinematics::Path& path, const maps::FootprintChecker& checker);
+
+}  // namespace holoplan::planner

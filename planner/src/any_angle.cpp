@@ -1,0 +1,387 @@
+// Lazy Theta* over the coarse node graph with heading layers (see docs/planner.md).
+#include "any_angle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+namespace holoplan::planner::detail {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLayerStep = 2.0 * kPi / kLayers;
+constexpr int kDirCol[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDirRow[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+constexpr int kLinkRadius = 2;  // coarse cells around start/goal tried as first/last nodes
+
+double layer_heading(int layer) { return layer * kLayerStep; }
+
+double circular_distance(double a, double b) {
+  double d = std::fmod(std::fabs(a - b), 2.0 * kPi);
+  return d > kPi ? 2.0 * kPi - d : d;
+}
+
+// Circumscribed radius plus a hair: beyond it every heading is free.
+double any_heading_radius(const maps::FootprintChecker& checker) {
+  return checker.footprint().circumscribed_radius() + 1e-6;
+}
+
+}  // namespace
+
+bool fast_motion_free(const maps::FootprintChecker& checker, const maps::Pose2& a, const maps::Pose2& b) {
+  const maps::DistanceField& field = checker.distance_field();
+  const double res = field.resolution();
+  const double rc = any_heading_radius(checker);
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  if (length <= 1e-12) return rotation_free(checker, a, b, maps::AngleInterpolation::Unwrapped);
+  const double min_open = 0.25 * res;
+  const double ux = (b.x - a.x) / length, uy = (b.y - a.y) / length;
+  const double dth = (b.theta - a.theta) / length;
+  auto at = [&](double t) { return maps::Pose2{a.x + ux * t, a.y + uy * t, a.theta + dth * t}; };
+  auto open_margin = [&](double t) { return field.lower_bound(a.x + ux * t, a.y + uy * t) - rc; };
+  maps::MotionCheckOptions options;
+  options.angles = maps::AngleInterpolation::Unwrapped;
+  double t = 0.0;
+  while (true) {
+    const double m = open_margin(t);
+    if (m >= min_open) {  // every point within m of here is free at any heading
+      t += m;
+      if (t >= length) return true;
+      continue;
+    }
+    double t1 = t;
+    do {
+      t1 += 0.5 * res;
+    } while (t1 < length && open_margin(t1) < min_open);
+    t1 = std::min(t1, length);
+    if (!checker.motion_free(at(t), at(t1), options).free) return false;
+    if (t1 >= length) return true;
+    t = t1;
+  }
+}
+
+bool rotation_free(const maps::FootprintChecker& checker, const maps::Pose2& a, const maps::Pose2& b,
+                   maps::AngleInterpolation angles) {
+  if (checker.distance_field().lower_bound(a.x, a.y) > any_heading_radius(checker)) return true;
+  maps::MotionCheckOptions options;
+  options.angles = angles;
+  return checker.motion_free(a, b, options).free;
+}
+
+SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintChecker& checker, int factor)
+    : checker_(&checker), factor_(std::max(1, factor)) {
+  cols_ = (grid.width + factor_ - 1) / factor_;
+  rows_ = (grid.height + factor_ - 1) / factor_;
+  r_in_ = checker.footprint().inscribed_radius();
+  const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
+  point_.resize(n);
+  usable_.assign(n, 0);
+  pose_bits_.assign(n * 4, 0);
+  edge_bits_.assign(n * 4, 0);
+  const maps::DistanceField& field = checker.distance_field();
+  const std::vector<float>& clear = field.cell_clearance_cells();
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      // The block's fine cell with the most clearance represents it (keeps narrow aisles whose
+      // centre line misses the block's centre).
+      int best_col = -1, best_row = -1;
+      float best = -1.0f;
+      for (int j = r * factor_; j < std::min(grid.height, (r + 1) * factor_); ++j) {
+        for (int i = c * factor_; i < std::min(grid.width, (c + 1) * factor_); ++i) {
+          if (grid.blocked(i, j, checker.options().unknown_is_occupied)) continue;
+          const float v = clear[static_cast<std::size_t>(j) * grid.width + i];
+          if (v > best) best = v, best_col = i, best_row = j;
+        }
+      }
+      const std::size_t k = static_cast<std::size_t>(r) * cols_ + c;
+      if (best_col < 0) continue;
+      point_[k] = grid.cell_center(best_col, best_row);
+      usable_[k] = field.distance(point_[k].x, point_[k].y) + 1e-9 >= r_in_ ||
+                   checker.distance_field().lower_bound(point_[k].x, point_[k].y) >= r_in_;
+    }
+  }
+}
+
+void SearchGraph::coarse_of(double x, double y, int& col, int& row) const {
+  const maps::CellIndex cell = [&] {
+    double gx, gy;
+    checker_->distance_field().to_grid_cells(x, y, gx, gy);
+    return maps::CellIndex{static_cast<int>(std::floor(gx)), static_cast<int>(std::floor(gy))};
+  }();
+  col = cell.col >= 0 ? cell.col / factor_ : -1;
+  row = cell.row >= 0 ? cell.row / factor_ : -1;
+}
+
+int SearchGraph::neighbour(int node, int dir) const {
+  const int c = node % cols_ + kDirCol[dir], r = node / cols_ + kDirRow[dir];
+  if (c < 0 || r < 0 || c >= cols_ || r >= rows_) return -1;
+  return r * cols_ + c;
+}
+
+bool SearchGraph::pose_free(int node, int layer) const {
+  std::uint8_t& bits = pose_bits_[static_cast<std::size_t>(node) * 4 + (layer & 3)];
+  if (!(bits & 1)) {
+    const maps::Pose2 p{point_[node].x, point_[node].y, layer_heading(layer)};
+    bits |= 1 | (checker_->is_free(p) ? 2 : 0);
+  }
+  return bits & 2;
+}
+
+bool SearchGraph::edge_free(int node, int dir, int layer) const {
+  std::uint16_t& bits = edge_bits_[static_cast<std::size_t>(node) * 4 + (layer & 3)];
+  if (!((bits >> (2 * dir)) & 1)) {
+    const int other = neighbour(node, dir);
+    const double th = layer_heading(layer);
+    const bool free = other >= 0 && fast_motion_free(*checker_, {point_[node].x, point_[node].y, th},
+                                                     {point_[other].x, point_[other].y, th});
+    bits |= static_cast<std::uint16_t>((1 | (free ? 2 : 0)) << (2 * dir));
+    if (other >= 0) {
+      const int back = (dir + 4) & 7;
+      edge_bits_[static_cast<std::size_t>(other) * 4 + (layer & 3)] |=
+          static_cast<std::uint16_t>((1 | (free ? 2 : 0)) << (2 * back));
+    }
+  }
+  return (bits >> (2 * dir)) & 2;
+}
+
+bool SearchGraph::rotation_free(int node, int layer) const {
+  std::uint8_t& bits = pose_bits_[static_cast<std::size_t>(node) * 4 + (layer & 3)];
+  if (!(bits & 4)) {
+    const maps::Pose2 a{point_[node].x, point_[node].y, layer_heading(layer)};
+    const maps::Pose2 b{a.x, a.y, layer_heading(layer + 1)};
+    bits |= 4 | (detail::rotation_free(*checker_, a, b) ? 8 : 0);
+  }
+  return bits & 8;
+}
+
+namespace {
+
+struct HeapEntry {
+  float f;
+  float g;
+  std::int32_t state;
+  bool operator<(const HeapEntry& o) const { return f > o.f; }  // min-heap
+};
+
+}  // namespace
+
+SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
+                                  double rotation_weight, const StopCondition& stop) {
+  SearchOutcome out;
+  const int n_nodes = graph.node_count();
+  const int S = n_nodes, G = n_nodes + 1;
+  constexpr int L = kLayers + 1;  // layer kLayers = the exact start/goal heading at S/G
+  const std::size_t n_states = static_cast<std::size_t>(n_nodes + 2) * L;
+  if (g_.size() < n_states) {
+    g_.resize(n_states);
+    parent_.resize(n_states);
+    stamp_.assign(n_states, 0);
+    closed_.resize(n_states);
+    fb_g_.resize(n_states);
+    fb_parent_.resize(n_states);
+  }
+  if (++generation_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    generation_ = 1;
+  }
+  const maps::FootprintChecker& checker = graph.checker();
+  const double rw = std::max(rotation_weight, 1e-4);  // a tiny cost keeps needless turns out
+
+  auto node_of = [&](int s) { return s / L; };
+  auto layer_of = [&](int s) { return s % L; };
+  auto state = [&](int node, int layer) { return node * L + layer; };
+  auto position = [&](int node) -> maps::Point2 {
+    if (node == S) return {start.x, start.y};
+    if (node == G) return {goal.x, goal.y};
+    return graph.point(node);
+  };
+  auto heading = [&](int node, int layer) {
+    if (layer == kLayers) return node == S ? start.theta : goal.theta;
+    return layer_heading(layer);
+  };
+  auto pose = [&](int s) {
+    const maps::Point2 p = position(node_of(s));
+    return maps::Pose2{p.x, p.y, heading(node_of(s), layer_of(s))};
+  };
+  auto touch = [&](int s) {
+    if (stamp_[s] != generation_) {
+      stamp_[s] = generation_;
+      g_[s] = std::numeric_limits<float>::infinity();
+      fb_g_[s] = std::numeric_limits<float>::infinity();
+      parent_[s] = -1;
+      fb_parent_[s] = -1;
+      closed_[s] = 0;
+    }
+  };
+  auto dist = [&](int a, int b) {
+    const maps::Point2 p = position(node_of(a)), q = position(node_of(b));
+    return std::hypot(p.x - q.x, p.y - q.y);
+  };
+  auto h = [&](int s) {
+    const maps::Point2 p = position(node_of(s));
+    return std::hypot(p.x - goal.x, p.y - goal.y) + rw * circular_distance(heading(node_of(s), layer_of(s)), goal.theta);
+  };
+  // Layer of an exact heading, or -1 when it is between layers (then: lo/hi neighbours).
+  auto exact_layer = [&](double theta, int& lo, int& hi) {
+    double u = std::fmod(theta, 2.0 * kPi);
+    if (u < 0) u += 2.0 * kPi;
+    const double f = u / kLayerStep;
+    const int nearest = static_cast<int>(std::lround(f)) % kLayers;
+    if (std::fabs(f - std::round(f)) < 1e-9) return nearest;
+    lo = static_cast<int>(std::floor(f)) % kLayers;
+    hi = (lo + 1) % kLayers;
+    return -1;
+  };
+  int s_lo = 0, s_hi = 0, g_lo = 0, g_hi = 0;
+  const int s_layer = exact_layer(start.theta, s_lo, s_hi);
+  const int g_layer = exact_layer(goal.theta, g_lo, g_hi);
+  const int start_state = state(S, s_layer >= 0 ? s_layer : kLayers);
+  const int goal_state = state(G, g_layer >= 0 ? g_layer : kLayers);
+
+  int s_col, s_row, g_col, g_row;
+  graph.coarse_of(start.x, start.y, s_col, s_row);
+  graph.coarse_of(goal.x, goal.y, g_col, g_row);
+  auto near_goal = [&](int node) {
+    if (node >= n_nodes) return node == S;
+    const int c = node % graph.cols(), r = node / graph.cols();
+    return std::abs(c - g_col) <= kLinkRadius && std::abs(r - g_row) <= kLinkRadius;
+  };
+
+  std::priority_queue<HeapEntry> open;
+  touch(start_state);
+  g_[start_state] = 0.0f;
+  parent_[start_state] = start_state;
+  open.push({static_cast<float>(h(start_state)), 0.0f, start_state});
+
+  // Relaxes s -> t. `verified`: the edge s -> t is known free. Theta*: try parent(s) -> t directly
+  // when parent(s) reached s by a translation in the same layer (checked lazily at expansion).
+  auto relax = [&](int s, int t, double edge_cost, bool translation) {
+    touch(t);
+    if (closed_[t]) return;
+    const double via_s = g_[s] + edge_cost;
+    if (via_s < fb_g_[t]) {
+      fb_g_[t] = static_cast<float>(via_s);
+      fb_parent_[t] = s;
+    }
+    double best = via_s;
+    int best_parent = s;
+    const int ps = parent_[s];
+    if (translation && ps != s && layer_of(ps) == layer_of(s) && node_of(ps) != node_of(s)) {
+      const double via_p = g_[ps] + dist(ps, t);
+      if (via_p < best) best = via_p, best_parent = ps;
+    }
+    if (best < g_[t]) {
+      g_[t] = static_cast<float>(best);
+      parent_[t] = best_parent;
+      open.push({static_cast<float>(best + h(t)), static_cast<float>(best), t});
+    }
+  };
+
+  long expansions = 0;
+  bool found = false;
+  while (!open.empty()) {
+    const HeapEntry top = open.top();
+    open.pop();
+    const int s = top.state;
+    if (closed_[s] || top.g != g_[s]) continue;
+    if ((++expansions & 255) == 0 && stop.should_stop()) {
+      out.kind = SearchOutcome::Kind::Stopped;
+      out.expansions = expansions;
+      return out;
+    }
+    // Lazy Theta*: verify the line of sight to the parent; fall back to the best checked edge.
+    const int ps = parent_[s];
+    if (ps != s && ps != fb_parent_[s]) {
+      const maps::Pose2 a = pose(ps), b = pose(s);
+      if (!fast_motion_free(checker, a, b)) {
+        g_[s] = fb_g_[s];
+        parent_[s] = fb_parent_[s];
+        if (parent_[s] < 0) continue;
+        // Re-queue with the corrected cost so the expansion order stays best-first.
+        open.push({static_cast<float>(g_[s] + h(s)), g_[s], s});
+        continue;
+      }
+    }
+    closed_[s] = 1;
+    if (s == goal_state) {
+      found = true;
+      break;
+    }
+    const int node = node_of(s), layer = layer_of(s);
+    const maps::Pose2 here = pose(s);
+    if (layer == kLayers) {
+      // Exact start/goal heading: rotate to the neighbouring layers first.
+      const int lo = node == S ? s_lo : g_lo, hi = node == S ? s_hi : g_hi;
+      for (int l : {lo, hi}) {
+        const maps::Pose2 to{here.x, here.y, layer_heading(l)};
+        if (rotation_free(checker, here, to))
+          relax(s, state(node, l), rw * circular_distance(here.theta, to.theta), false);
+      }
+      continue;
+    }
+    // Rotations to the adjacent layers.
+    for (int d : {1, kLayers - 1}) {
+      const int l2 = (layer + d) % kLayers;
+      bool free;
+      if (node < n_nodes) {
+        free = graph.rotation_free(node, d == 1 ? layer : l2);
+      } else {
+        free = rotation_free(checker, here, {here.x, here.y, layer_heading(l2)});
+      }
+      if (free) relax(s, state(node, l2), rw * kLayerStep, false);
+    }
+    if (node == G) {
+      if (g_layer < 0 && (layer == g_lo || layer == g_hi)) {
+        const maps::Pose2 to{here.x, here.y, goal.theta};
+        if (rotation_free(checker, here, to)) relax(s, goal_state, rw * circular_distance(here.theta, goal.theta), false);
+      }
+    }
+    // Translations.
+    if (node < n_nodes) {
+      for (int dir = 0; dir < 8; ++dir) {
+        const int other = graph.neighbour(node, dir);
+        if (other < 0 || !graph.usable(other) || !graph.pose_free(other, layer)) continue;
+        if (!graph.edge_free(node, dir, layer)) continue;
+        relax(s, state(other, layer), dist(s, state(other, layer)), true);
+      }
+    } else {
+      // Start or goal: link to the usable nodes around it.
+      int c0, r0;
+      graph.coarse_of(here.x, here.y, c0, r0);
+      for (int r = r0 - kLinkRadius; r <= r0 + kLinkRadius; ++r) {
+        for (int c = c0 - kLinkRadius; c <= c0 + kLinkRadius; ++c) {
+          if (c < 0 || r < 0 || c >= graph.cols() || r >= graph.rows()) continue;
+          const int other = r * graph.cols() + c;
+          if (!graph.usable(other) || !graph.pose_free(other, layer)) continue;
+          const maps::Point2 q = graph.point(other);
+          if (!fast_motion_free(checker, here, {q.x, q.y, here.theta})) continue;
+          relax(s, state(other, layer), dist(s, state(other, layer)), true);
+        }
+      }
+    }
+    // The goal from nearby nodes (and from the start).
+    if (node != G && near_goal(node)) {
+      const maps::Pose2 to{goal.x, goal.y, here.theta};
+      if (checker.is_free(to) && fast_motion_free(checker, here, to)) relax(s, state(G, layer), dist(s, state(G, layer)), true);
+    }
+  }
+  out.expansions = expansions;
+  if (!found) {
+    out.kind = SearchOutcome::Kind::Exhausted;
+    return out;
+  }
+  std::vector<int> chain;
+  for (int s = goal_state; s != start_state; s = parent_[s]) {
+    chain.push_back(s);
+    if (chain.size() > n_states) break;  // defensive: a cycle would be a bug
+  }
+  chain.push_back(start_state);
+  std::reverse(chain.begin(), chain.end());
+  for (int s : chain) out.waypoints.push_back(pose(s));
+  out.cost = g_[goal_state];
+  out.kind = SearchOutcome::Kind::Found;
+  return out;
+}
+
+}  // namespace holoplan::planner::detail

@@ -1,0 +1,86 @@
+// Internal: the any-angle search of the default pipeline (Lazy Theta* over a coarse node graph
+// with heading layers). Not installed.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "holoplan/maps/footprint_checker.hpp"
+#include "holoplan/maps/occupancy_grid.hpp"
+#include "holoplan/planner/plan.hpp"
+
+namespace holoplan::planner::detail {
+
+/// Headings of the search layers: kLayers evenly spaced on the circle from 0.
+constexpr int kLayers = 8;
+
+/// One node per coarse cell (factor x factor grid cells): the centre of the block's fine cell with
+/// the most clearance, usable when the footprint's inscribed disc fits there. Validity of poses,
+/// grid edges and rotations at the layers' headings is cached across queries (lazily filled).
+class SearchGraph {
+ public:
+  SearchGraph() = default;
+  SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintChecker& checker, int factor);
+
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  int factor() const { return factor_; }
+  int node_count() const { return cols_ * rows_; }
+  bool usable(int node) const { return usable_[node] != 0; }
+  const maps::Point2& point(int node) const { return point_[node]; }
+  /// Coarse cell of a map point (may be outside).
+  void coarse_of(double x, double y, int& col, int& row) const;
+
+  // Lazily cached validity (layer taken mod pi: the footprint is symmetric under a half turn).
+  bool pose_free(int node, int layer) const;
+  bool edge_free(int node, int dir, int layer) const;   // grid edge to neighbour `dir` (0..7)
+  bool rotation_free(int node, int layer) const;        // rotation layer -> layer + 1
+  int neighbour(int node, int dir) const;               // -1 outside
+
+  const maps::FootprintChecker& checker() const { return *checker_; }
+  double usable_clearance() const { return r_in_; }
+
+ private:
+  const maps::FootprintChecker* checker_ = nullptr;
+  int cols_ = 0, rows_ = 0, factor_ = 1;
+  double r_in_ = 0.0;
+  std::vector<maps::Point2> point_;
+  std::vector<std::uint8_t> usable_;
+  // per (node, layer mod 4): bit0 known, bit1 free; bit2 rot known, bit3 rot free
+  mutable std::vector<std::uint8_t> pose_bits_;
+  // per (node, layer mod 4): 2 bits per direction (known, free)
+  mutable std::vector<std::uint16_t> edge_bits_;
+};
+
+/// The straight SE(2) motion a -> b (x, y and theta linear, theta unwrapped), exact and swept:
+/// distance-field fast path where the circumscribed disc is free, the checker's motion check
+/// elsewhere. Never tunnels.
+bool fast_motion_free(const maps::FootprintChecker& checker, const maps::Pose2& a, const maps::Pose2& b);
+/// Rotation in place from a.theta to b.theta, a and b at the same position.
+bool rotation_free(const maps::FootprintChecker& checker, const maps::Pose2& a, const maps::Pose2& b,
+                   maps::AngleInterpolation angles = maps::AngleInterpolation::ShortestArc);
+
+struct SearchOutcome {
+  enum class Kind { Found, Exhausted, Stopped, NoStartLink, NoGoalLink } kind = Kind::Exhausted;
+  std::vector<maps::Pose2> waypoints;  ///< start ... goal, headings per layer (rotations in place)
+  double cost = 0.0;
+  long expansions = 0;
+};
+
+/// Scratch memory for one search at a time (reused across queries).
+class AnyAngleSearch {
+ public:
+  SearchOutcome run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
+                    double rotation_weight, const StopCondition& stop);
+
+ private:
+  std::vector<float> g_;
+  std::vector<std::int32_t> parent_;
+  std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint8_t> closed_;
+  std::vector<float> fb_g_;              // best cost over checked edges (Lazy Theta* fallback)
+  std::vector<std::int32_t> fb_parent_;
+  std::uint32_t generation_ = 0;
+};
+
+}  // namespace holoplan::planner::detail

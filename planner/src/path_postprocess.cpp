@@ -1,0 +1,238 @@
+// Post-processing: densify, unwrap, shortcut, corner rounding, heading pass, path check.
+#include "holoplan/planner/path_postprocess.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "any_angle.hpp"
+#include "holoplan/maps/footprint_checker.hpp"
+
+namespace holoplan::planner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using kinematics::Path;
+using kinematics::Pose;
+
+maps::Pose2 to_pose2(const Pose& p) { return {p.x, p.y, p.theta}; }
+
+double wrap(double a) {
+  double w = std::remainder(a, 2.0 * kPi);
+  if (w <= -kPi) w += 2.0 * kPi;
+  return w;
+}
+
+}  // namespace
+
+Path densify(const Path& path, double spacing, double rotation_step) {
+  Path out;
+  if (path.empty()) return out;
+  out.push_back(path.front());
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Pose& a = path[i - 1];
+    const Pose& b = path[i];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    const double rot = std::fabs(b.theta - a.theta);
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max(len / spacing, rot / rotation_step) - 1e-9)));
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)});
+    }
+  }
+  return out;
+}
+
+void unwrap_headings(Path& path) {
+  for (std::size_t i = 1; i < path.size(); ++i) path[i].theta = path[i - 1].theta + wrap(path[i].theta - path[i - 1].theta);
+}
+
+Path shortcut(const Path& waypoints, const maps::FootprintChecker& checker, const CostParams&) {
+  if (waypoints.size() <= 2) return waypoints;
+  Path out{waypoints.front()};
+  std::size_t i = 0;
+  const std::size_t n = waypoints.size();
+  while (i + 1 < n) {
+    std::size_t next = i + 1;
+    for (std::size_t j = n - 1; j > i + 1; --j) {
+      if (detail::fast_motion_free(checker, to_pose2(waypoints[i]), to_pose2(waypoints[j]))) {
+        next = j;
+        break;
+      }
+    }
+    out.push_back(waypoints[next]);
+    i = next;
+  }
+  return out;
+}
+
+Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker, double max_cut, double spacing) {
+  const std::size_t n = waypoints.size();
+  if (n <= 2 || max_cut <= 0.0) return densify(waypoints, spacing, 0.05);
+  // Per interior waypoint: the arc from `in` (on the incoming segment) to `out` (on the outgoing one).
+  struct Corner {
+    bool rounded = false;
+    Pose in, out;
+    Path arc;  // samples strictly after `in` up to and including `out`
+  };
+  std::vector<Corner> corners(n);
+  auto point_on = [](const Pose& a, const Pose& b, double t) {
+    return Pose{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)};
+  };
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Pose& p = waypoints[i - 1];
+    const Pose& c = waypoints[i];
+    const Pose& q = waypoints[i + 1];
+    const double l_in = std::hypot(c.x - p.x, c.y - p.y), l_out = std::hypot(q.x - c.x, q.y - c.y);
+    if (l_in < 1e-9 || l_out < 1e-9) continue;
+    const double cross = (c.x - p.x) * (q.y - c.y) - (c.y - p.y) * (q.x - c.x);
+    const double dot = (c.x - p.x) * (q.x - c.x) + (c.y - p.y) * (q.y - c.y);
+    if (std::fabs(std::atan2(cross, dot)) < 1e-3) continue;  // straight on
+    // Half of each neighbouring segment at most, so arcs never overlap.
+    double cut = std::min({max_cut, 0.5 * l_in, 0.5 * l_out});
+    for (int attempt = 0; attempt < 4 && cut > 1e-3; ++attempt, cut *= 0.5) {
+      const Pose in = point_on(c, p, cut / l_in);
+      const Pose out = point_on(c, q, cut / l_out);
+      const double chord = std::hypot(out.x - in.x, out.y - in.y);
+      const int m = std::max(2, static_cast<int>(std::ceil(1.2 * chord / spacing)));
+      Path arc;
+      bool free = true;
+      maps::Pose2 prev = to_pose2(in);
+      for (int k = 1; k <= m && free; ++k) {
+        const double t = static_cast<double>(k) / m;
+        const double u = 1.0 - t;
+        Pose s{u * u * in.x + 2 * t * u * c.x + t * t * out.x, u * u * in.y + 2 * t * u * c.y + t * t * out.y,
+               in.theta + t * (out.theta - in.theta)};
+        const maps::Pose2 cur = to_pose2(s);
+        free = detail::fast_motion_free(checker, prev, cur);
+        prev = cur;
+        arc.push_back(s);
+      }
+      if (free) {
+        corners[i] = {true, in, out, std::move(arc)};
+        break;
+      }
+    }
+  }
+  Path sparse;  // straight pieces as waypoints, arcs as their samples
+  sparse.push_back(waypoints.front());
+  for (std::size_t i = 1; i < n; ++i) {
+    if (i + 1 < n && corners[i].rounded) {
+      sparse.push_back(corners[i].in);
+      for (const Pose& s : corners[i].arc) sparse.push_back(s);
+    } else {
+      sparse.push_back(waypoints[i]);
+    }
+  }
+  return densify(sparse, spacing, 0.05);
+}
+
+std::optional<Path> assign_headings(const Path& path, const maps::FootprintChecker& checker, double start_theta,
+                                    double goal_theta, const HeadingPassParams& params) {
+  if (path.empty()) return std::nullopt;
+  const int K = std::max(8, params.headings + (params.headings & 1));
+  const double step = 2.0 * kPi / K;
+  const int max_d = std::max(1, static_cast<int>(std::floor(params.max_step / step + 1e-9)));
+  // Samples: positions along the x-y track, with extra copies at the ends and corners so that
+  // turns in place remain possible.
+  const int rot_copies = static_cast<int>(std::ceil(kPi / (max_d * step)));
+  std::vector<maps::Point2> samples;
+  auto add_copies = [&](double x, double y) {
+    for (int k = 0; k < rot_copies; ++k) samples.push_back({x, y});
+  };
+  add_copies(path.front().x, path.front().y);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Pose& a = path[i - 1];
+    const Pose& b = path[i];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    if (len < 1e-12) continue;
+    const int n = std::max(1, static_cast<int>(std::ceil(len / params.sample_spacing - 1e-9)));
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      samples.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    }
+    // A corner (direction change) in the input: allow a turn in place there.
+    if (i + 1 < path.size()) {
+      const Pose& c = path[i + 1];
+      const double cross = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+      const double dot = (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y);
+      if (std::fabs(std::atan2(cross, dot)) > 0.2) add_copies(b.x, b.y);
+    }
+  }
+  add_copies(path.back().x, path.back().y);
+  const std::size_t n = samples.size();
+  const double rc = checker.footprint().circumscribed_radius() + 1e-6;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> cost(K, inf), next(K);
+  std::vector<std::int8_t> back(n * K, 0);
+  std::vector<std::uint8_t> free(K);
+  auto fill_free = [&](const maps::Point2& p) {
+    if (checker.distance_field().lower_bound(p.x, p.y) > rc) {
+      std::fill(free.begin(), free.end(), 1);
+      return;
+    }
+    for (int k = 0; k < K / 2; ++k) {  // a half turn gives the same rectangle
+      const bool f = checker.is_free({p.x, p.y, start_theta + k * step});
+      free[k] = free[k + K / 2] = f;
+    }
+  };
+  fill_free(samples[0]);
+  if (!free[0]) return std::nullopt;
+  cost[0] = 0.0;
+  for (std::size_t i = 1; i < n; ++i) {
+    fill_free(samples[i]);
+    for (int k = 0; k < K; ++k) {
+      next[k] = inf;
+      if (!free[k]) continue;
+      // Prefer keeping the heading; then the smaller turn.
+      for (int dd = 0; dd <= max_d; ++dd) {
+        for (int sgn : {1, -1}) {
+          if (dd == 0 && sgn < 0) continue;
+          const int d = sgn * dd;
+          const int from = ((k - d) % K + K) % K;
+          const double c = cost[from] + dd * step;
+          if (c < next[k] - 1e-12) {
+            next[k] = c;
+            back[i * K + k] = static_cast<std::int8_t>(d);
+          }
+        }
+      }
+    }
+    std::swap(cost, next);
+  }
+  // End: the grid heading nearest the goal heading, then exactly the goal heading.
+  int best = -1;
+  double best_cost = inf;
+  for (int k = 0; k < K; ++k) {
+    const double off = std::fabs(wrap(start_theta + k * step - goal_theta));
+    if (off > 0.5 * step + 1e-9) continue;
+    if (cost[k] + off < best_cost) best_cost = cost[k] + off, best = k;
+  }
+  if (best < 0 || !std::isfinite(best_cost)) return std::nullopt;
+  std::vector<int> ks(n);
+  ks[n - 1] = best;
+  for (std::size_t i = n - 1; i > 0; --i) ks[i - 1] = ((ks[i] - back[i * K + ks[i]]) % K + K) % K;
+  Path out;
+  double theta = start_theta;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) theta += back[i * K + ks[i]] * step;
+    const Pose p{samples[i].x, samples[i].y, theta};
+    if (!out.empty() && std::fabs(out.back().x - p.x) < 1e-12 && std::fabs(out.back().y - p.y) < 1e-12 &&
+        std::fabs(out.back().theta - p.theta) < 1e-12)
+      continue;
+    out.push_back(p);
+  }
+  out.back().theta += wrap(goal_theta - out.back().theta);
+  return out;
+}
+
+long first_collision(const Path& path, const maps::FootprintChecker& checker) {
+  if (path.empty()) return -1;
+  if (!checker.is_free(to_pose2(path.front()))) return 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (!detail::fast_motion_free(checker, to_pose2(path[i - 1]), to_pose2(path[i]))) return static_cast<long>(i);
+  }
+  return -1;
+}
+
+}  // namespace holoplan::planner
