@@ -1,0 +1,66 @@
+// Helpers of the bench tests: temporary folders, running a shell command, reading files.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace holoplan::testing {
+
+/// A fresh empty folder under the test temp dir.
+inline std::string fresh_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("holoplan_bench_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct ShellRun {
+  int exit_code = -1;
+  std::string out;
+};
+
+/// Runs `command` in a shell, capturing stdout (stderr is merged in).
+inline ShellRun shell(const std::string& command) {
+  ShellRun run;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+constexpr const char* kOmplStatistics = "/usr/bin/ompl_benchmark_statistics";
+
+/// Loads `logs` (a shell word list) into `db` with OMPL's own script; returns its exit code and output.
+inline ShellRun load_into_database(const std::string& logs, const std::string& db) {
+  return shell(std::string("python3 ") + kOmplStatistics + " " + logs + " -d " + db);
+}
+
+/// Runs one SQL query on `db` with python3's sqlite3 and returns the rows, one per line,
+/// columns separated by '|'.
+inline std::string sql(const std::string& db, const std::string& query) {
+  const std::string script = "import sqlite3,sys\nc=sqlite3.connect(sys.argv[1])\n"
+                             "for row in c.execute(sys.argv[2]): print('|'.join(str(x) for x in row))\n";
+  const std::string path = db + ".query.py";
+  std::ofstream(path) << script;
+  return shell("python3 " + path + " " + db + " \"" + query + "\"").out;
+}
+
+}  // namespace holoplan::testing
