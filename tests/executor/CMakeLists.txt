@@ -7,3 +7,4 @@ holoplan_add_test(test_executor_udp_link SOURCES test_udp_link.cpp LIBS holoplan
 holoplan_add_test(test_executor_vehicle_plant SOURCES test_vehicle_plant.cpp LIBS holoplan::executor)
 holoplan_add_test(test_executor_controller SOURCES test_controller.cpp LIBS holoplan::executor)
 holoplan_add_test(test_executor_maneuvers SOURCES test_maneuvers.cpp LIBS holoplan::executor)
+holoplan_add_test(test_executor_simulator SOURCES test_simulator.cpp LIBS holoplan::executor)

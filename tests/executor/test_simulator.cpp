@@ -1,0 +1,173 @@
+// The simulator process's side of the link, driven by hand over loopback in lock-step mode.
+#include "holoplan/executor/simulator.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace ex = holoplan::executor;
+namespace kin = holoplan::kinematics;
+
+namespace {
+kin::Vehicle prototype() {
+  return kin::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/west-asada-prototype.yaml");
+}
+
+// A hand-driven executor: sends messages, steps the clock, collects what comes back.
+struct Driver {
+  ex::UdpSocket socket{ex::Endpoint{0x7F000001, 0}};
+  ex::Endpoint sim;
+  ex::PacketStamper stamper{99};
+  std::uint64_t now_ns = 0;
+  std::vector<ex::Message> received;
+
+  void send(ex::MessageType type, const double* refs = nullptr, std::uint64_t dt_ns = 0) {
+    ex::Message m;
+    if (refs)
+      for (int i = 0; i < 4; ++i) m.command.motor_velocity[i] = refs[i];
+    m.step.dt_ns = dt_ns;
+    stamper.stamp(m, type, now_ns);
+    socket.send_message(sim, m);
+  }
+  // One lock-step period: returns once the simulator's step-done Heartbeat arrives.
+  bool step(std::uint64_t dt_ns) {
+    send(ex::MessageType::Step, nullptr, dt_ns);
+    now_ns += dt_ns;
+    for (int tries = 0; tries < 100; ++tries) {
+      if (!socket.wait_readable(50'000'000)) continue;
+      ex::PacketBuffer buf;
+      ex::Endpoint from;
+      while (const std::size_t n = socket.receive(buf, from)) {
+        ex::Message m;
+        if (ex::decode(buf.data(), n, m) != ex::DecodeStatus::Ok) continue;
+        if (m.header.type == ex::MessageType::Heartbeat) return true;
+        received.push_back(m);
+      }
+    }
+    return false;
+  }
+  const ex::TelemetryPayload* last_telemetry() const {
+    for (auto it = received.rbegin(); it != received.rend(); ++it)
+      if (it->header.type == ex::MessageType::Telemetry) return &it->telemetry;
+    return nullptr;
+  }
+};
+
+ex::SimulatorParams lockstep() {
+  ex::SimulatorParams p;
+  p.lockstep = true;
+  return p;
+}
+}  // namespace
+
+TEST(Simulator, LockStepAdvancesOnlyOnStepAndAnswersEachWithTelemetry) {
+  ex::SimulatorThread sim(prototype(), lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(d.step(10'000'000));
+  const ex::TelemetryPayload* t = d.last_telemetry();
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->sim_time_ns, 100'000'000u);
+  EXPECT_TRUE(t->status & ex::flag(ex::StatusFlag::LockStep));
+  int telemetry = 0, truth = 0;
+  for (const ex::Message& m : d.received) {
+    telemetry += m.header.type == ex::MessageType::Telemetry;
+    truth += m.header.type == ex::MessageType::GroundTruth;
+  }
+  EXPECT_EQ(telemetry, 10);
+  EXPECT_EQ(truth, 10);
+}
+
+TEST(Simulator, WatchdogTripsInTelemetryWhenCommandsStop) {
+  ex::SimulatorThread sim(prototype(), lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  const double refs[4] = {20, 20, 5, 5};
+  for (int i = 0; i < 30; ++i) {  // 0.3 s of commands
+    d.send(ex::MessageType::Command, refs);
+    ASSERT_TRUE(d.step(10'000'000));
+  }
+  EXPECT_FALSE(d.last_telemetry()->status & ex::flag(ex::StatusFlag::WatchdogTripped));
+  EXPECT_GT(d.last_telemetry()->motor_velocity[0], 15);
+  // The last command came at 0.29 s; 80 ms of silence later it has been 90 ms.
+  for (int i = 0; i < 8; ++i) ASSERT_TRUE(d.step(10'000'000));
+  EXPECT_FALSE(d.last_telemetry()->status & ex::flag(ex::StatusFlag::WatchdogTripped));
+  ASSERT_TRUE(d.step(20'000'000));  // past 100 ms
+  EXPECT_TRUE(d.last_telemetry()->status & ex::flag(ex::StatusFlag::WatchdogTripped));
+  for (int i = 0; i < 30; ++i) ASSERT_TRUE(d.step(10'000'000));
+  EXPECT_TRUE(d.last_telemetry()->status & ex::flag(ex::StatusFlag::AtRest));
+}
+
+TEST(Simulator, EStopLatchesUntilClearEStop) {
+  ex::SimulatorThread sim(prototype(), lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  const double refs[4] = {20, 20, 0, 0};
+  d.send(ex::MessageType::Command, refs);
+  ASSERT_TRUE(d.step(10'000'000));
+  d.send(ex::MessageType::EStop);
+  for (int i = 0; i < 30; ++i) {
+    d.send(ex::MessageType::Command, refs);
+    ASSERT_TRUE(d.step(10'000'000));
+  }
+  EXPECT_TRUE(d.last_telemetry()->status & ex::flag(ex::StatusFlag::EStopLatched));
+  EXPECT_LT(std::abs(d.last_telemetry()->motor_velocity[0]), 1.0);
+  d.send(ex::MessageType::ClearEStop);
+  for (int i = 0; i < 30; ++i) {
+    d.send(ex::MessageType::Command, refs);
+    ASSERT_TRUE(d.step(10'000'000));
+  }
+  EXPECT_FALSE(d.last_telemetry()->status & ex::flag(ex::StatusFlag::EStopLatched));
+  EXPECT_GT(d.last_telemetry()->motor_velocity[0], 15);
+}
+
+TEST(Simulator, PoseSensorReportsAtItsRateWithItsNoise) {
+  ex::SimulatorParams p = lockstep();
+  p.pose_sensor_rate_hz = 10;
+  p.pose_sensor_noise_m = 0.003;
+  ex::SimulatorThread sim(prototype(), p);
+  Driver d;
+  d.sim = sim.endpoint();
+  for (int i = 0; i < 200; ++i) ASSERT_TRUE(d.step(10'000'000));  // 2 s
+  int n = 0;
+  double sum_sq = 0;
+  for (const ex::Message& m : d.received) {
+    if (m.header.type != ex::MessageType::PoseMeasurement) continue;
+    ++n;
+    sum_sq += m.pose.x * m.pose.x;  // the vehicle stands at the origin
+    EXPECT_EQ(m.pose.sigma_xy, 0.003);
+  }
+  EXPECT_GE(n, 19);
+  EXPECT_LE(n, 21);
+  const double sigma = std::sqrt(sum_sq / n);
+  EXPECT_GT(sigma, 0.0015);
+  EXPECT_LT(sigma, 0.006);
+}
+
+TEST(Simulator, DropsCorruptAndRepeatedPacketsAndCountsThem) {
+  ex::SimulatorThread sim(prototype(), lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  ASSERT_TRUE(d.step(10'000'000));
+  ex::Message m;
+  d.stamper.stamp(m, ex::MessageType::Command, d.now_ns);
+  ex::PacketBuffer buf;
+  const std::size_t n = ex::encode(m, buf);
+  d.socket.send_to(d.sim, buf.data(), n);
+  d.socket.send_to(d.sim, buf.data(), n);  // duplicate
+  buf[40] ^= 1;
+  d.socket.send_to(d.sim, buf.data(), n);  // corrupt
+  ASSERT_TRUE(d.step(10'000'000));
+  sim.stop();
+  const ex::SimulatorStats s = sim.stats();
+  EXPECT_EQ(s.received.duplicate, 1u);
+  EXPECT_EQ(s.received.corrupt, 1u);
+  EXPECT_EQ(s.commands, 1u);
+}
+
+TEST(Simulator, RejectsBadParams) {
+  ex::SimulatorParams p;
+  p.packet_loss = 1.5;
+  EXPECT_THROW(ex::Simulator(prototype(), p, ex::Endpoint{0x7F000001, 0}), std::invalid_argument);
+}
