@@ -10,6 +10,7 @@
 #include <octomap/OcTree.h>
 
 #include <ctime>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -51,7 +52,9 @@ void BM_DistanceField(benchmark::State& state) {
   }
   state.counters["cells"] = static_cast<double>(g.cell_count());
 }
-BENCHMARK(BM_DistanceField)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond);
+// The machine is shared: repetitions with a "min" statistic show the undisturbed time.
+double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+BENCHMARK(BM_DistanceField)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", min_of);
 
 void BM_DistanceFieldStata(benchmark::State& state) {
   const LoadedMap map = load_map(shared_map("ros_stata_basement_mit/stata_basement.yaml"));
@@ -61,7 +64,7 @@ void BM_DistanceFieldStata(benchmark::State& state) {
   }
   state.counters["cells"] = static_cast<double>(map.grid.cell_count());
 }
-BENCHMARK(BM_DistanceFieldStata)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DistanceFieldStata)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", min_of);
 
 void BM_CheckerBuild(benchmark::State& state) {
   const OccupancyGrid g = synthetic_grid(2048);

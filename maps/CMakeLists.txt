@@ -33,3 +33,24 @@ target_sources(holoplan_maps PRIVATE
 target_link_libraries(holoplan_maps PRIVATE fcl)
 # sqrt without errno lets the distance transform's sqrt loop vectorise (no NaN can arise there).
 set_source_files_properties(src/distance_field.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
+# libFuzzer targets for the file readers (clang only): configure with
+#   -DCMAKE_CXX_COMPILER=clang++ -DHOLOPLAN_BUILD_FUZZERS=ON
+# The reader sources are compiled into each target so they carry the fuzzer's coverage
+# instrumentation. Seed corpora are in fuzz/corpus/<target>/.
+if(HOLOPLAN_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HOLOPLAN_BUILD_FUZZERS needs clang (libFuzzer); set CMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(holoplan_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_executable(fuzz_image fuzz/fuzz_image.cpp src/raster_image.cpp src/file_io.cpp)
+  target_link_libraries(fuzz_image PRIVATE PNG::PNG)
+  add_executable(fuzz_map_server_yaml fuzz/fuzz_map_server_yaml.cpp src/map_server.cpp src/raster_image.cpp src/file_io.cpp)
+  target_link_libraries(fuzz_map_server_yaml PRIVATE PNG::PNG yaml-cpp)
+  add_executable(fuzz_movingai fuzz/fuzz_movingai.cpp src/movingai.cpp src/file_io.cpp)
+  foreach(fuzzer fuzz_image fuzz_map_server_yaml fuzz_movingai)
+    target_include_directories(${fuzzer} PRIVATE include)
+    target_compile_options(${fuzzer} PRIVATE ${holoplan_fuzz_flags})
+    target_link_options(${fuzzer} PRIVATE ${holoplan_fuzz_flags})
+  endforeach()
+endif()

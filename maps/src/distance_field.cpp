@@ -20,21 +20,21 @@ inline float sqrt_down(float d) { return std::sqrt(d) * (1.0f - 0x1p-21f); }
 // s = (F(q) - F(p)) / (2 (q - p)), F(x) = f[x] + x^2, are kept as fractions and compared by cross
 // multiplication, so the envelope is exact and division-free. d is rounded to float. v, zn, zd,
 // big_f are scratch of n.
-void squared_edt_1d(const float* g, int n, float* d, int* v, std::int64_t* zn, std::int64_t* zd,
+void squared_edt_1d(const std::int32_t* __restrict g, int n, float* __restrict d, int* v, std::int64_t* zn, std::int64_t* zd,
                     std::int64_t* big_f) {
   for (int q = 0; q < n; ++q) {
-    const std::int64_t gq = static_cast<std::int64_t>(g[q]);
-    big_f[q] = gq * gq + static_cast<std::int64_t>(q) * q;
+    big_f[q] = static_cast<std::int64_t>(g[q]) * g[q] + static_cast<std::int64_t>(q) * q;
   }
   int k = 0;
   v[0] = 0;  // z[0] = -infinity is implicit: k never drops below 0
   for (int q = 1; q < n; ++q) {
     const std::int64_t fq = big_f[q];
-    std::int64_t num = fq - big_f[v[k]], den = 2 * static_cast<std::int64_t>(q - v[k]);
+    // s = num / (2 den); the factor 2 cancels in every comparison of two s values.
+    std::int64_t num = fq - big_f[v[k]], den = q - v[k];
     while (k > 0 && num * zd[k] <= zn[k] * den) {  // s <= z[k]: v[k] is hidden
       --k;
       num = fq - big_f[v[k]];
-      den = 2 * static_cast<std::int64_t>(q - v[k]);
+      den = q - v[k];
     }
     ++k;
     v[k] = q;
@@ -44,11 +44,29 @@ void squared_edt_1d(const float* g, int n, float* d, int* v, std::int64_t* zn, s
   const int last = k;
   k = 0;
   for (int q = 0; q < n; ++q) {
-    while (k < last && zn[k + 1] < static_cast<std::int64_t>(q) * zd[k + 1]) ++k;  // z[k+1] < q
+    while (k < last && zn[k + 1] < 2 * static_cast<std::int64_t>(q) * zd[k + 1]) ++k;  // z[k+1] < q
     const std::int64_t dq = q - v[k];
-    const std::int64_t gv = static_cast<std::int64_t>(g[v[k]]);
-    d[q] = static_cast<float>(dq * dq + gv * gv);
+    d[q] = static_cast<float>(dq * dq + static_cast<std::int64_t>(g[v[k]]) * g[v[k]]);
   }
+}
+
+// Row kernels with restrict-qualified pointers so they vectorise.
+void blocked_cells_of_row(const CellState* __restrict cells, int n, std::uint8_t mask, std::uint8_t* __restrict out) {
+  for (int i = 0; i < n; ++i) out[i] = (static_cast<std::uint8_t>(cells[i]) & mask) != 0;
+}
+// Column distance of corner row j from row j-1: 0 at a blocked corner (one of its cells blocked),
+// else one more than below. Corners 0 and n (the map's side edges) are always blocked.
+void forward_column(const std::uint8_t* __restrict below, const std::uint8_t* __restrict above, int cells,
+                    const float* __restrict previous, float* __restrict out) {
+  out[0] = 0.0f;
+  out[cells] = 0.0f;
+  for (int i = 1; i < cells; ++i) {
+    const bool blocked = (below[i - 1] | below[i] | above[i - 1] | above[i]) != 0;
+    out[i] = blocked ? 0.0f : previous[i] + 1.0f;
+  }
+}
+void backward_column(const float* __restrict forward, int n, std::int32_t* __restrict column) {
+  for (int i = 0; i < n; ++i) column[i] = std::min(static_cast<std::int32_t>(forward[i]), column[i] + 1);
 }
 
 }  // namespace
@@ -65,6 +83,11 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
   cos_yaw_ = std::cos(origin_.theta);
   sin_yaw_ = std::sin(origin_.theta);
 
+  // Keeps every product in the envelope (< 2^41 * 2^20) inside int64 and column distances exact in float.
+  constexpr int kMaxSide = 1 << 20;
+  if (width_ >= kMaxSide || height_ >= kMaxSide)
+    throw std::invalid_argument("distance field: grid " + std::to_string(width_) + " x " + std::to_string(height_) +
+                                " has a side of 2^20 cells or more");
   const int vw = width_ + 1;  // corners per row
   const int vh = height_ + 1;
   const std::size_t nv = static_cast<std::size_t>(vw) * vh;
@@ -76,32 +99,24 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
   // are kept in corner_cells_, which the row pass then overwrites row by row with the result.
   corner_cells_.resize(nv);
   float* g = corner_cells_.data();
-  std::vector<std::uint8_t> cell_row_blocked(static_cast<std::size_t>(width_));
-  std::vector<std::uint8_t> corner_blocked(static_cast<std::size_t>(vw));
-  std::vector<std::uint8_t> prev_row_blocked(static_cast<std::size_t>(width_), 1);  // row -1: outside
-  const bool unknown_blocks = options.unknown_is_occupied;
-  for (int j = 0; j < vh; ++j) {
-    // Cells of row j (above corner row j); row height_ is outside.
+  std::vector<std::uint8_t> below(static_cast<std::size_t>(width_), 1);  // cell row -1: outside
+  std::vector<std::uint8_t> above(static_cast<std::size_t>(width_));
+  // CellState Free = 0, Occupied = 1, Unknown = 2: a bit mask picks the blocking states.
+  const std::uint8_t mask = options.unknown_is_occupied ? 3 : 1;
+  for (int i = 0; i < vw; ++i) g[i] = 0.0f;  // corner row 0 touches the outside
+  blocked_cells_of_row(grid.cells.data(), width_, mask, above.data());
+  for (int j = 1; j < vh; ++j) {
+    // Corner row j lies between cell rows j-1 (below) and j (above; row height_ is outside).
+    below.swap(above);
     if (j < height_) {
-      const CellState* row = grid.cells.data() + static_cast<std::size_t>(j) * width_;
-      for (int i = 0; i < width_; ++i)
-        cell_row_blocked[i] = row[i] == CellState::Occupied || (unknown_blocks && row[i] == CellState::Unknown);
+      blocked_cells_of_row(grid.cells.data() + static_cast<std::size_t>(j) * width_, width_, mask, above.data());
     } else {
-      std::fill(cell_row_blocked.begin(), cell_row_blocked.end(), 1);
+      std::fill(above.begin(), above.end(), 1);
     }
-    corner_blocked[0] = 1;
-    corner_blocked[width_] = 1;
-    for (int i = 1; i < width_; ++i)
-      corner_blocked[i] = cell_row_blocked[i - 1] | cell_row_blocked[i] | prev_row_blocked[i - 1] | prev_row_blocked[i];
     float* gj = g + static_cast<std::size_t>(j) * vw;
-    if (j == 0) {
-      for (int i = 0; i < vw; ++i) gj[i] = 0.0f;
-    } else {
-      const float* gp = gj - vw;
-      for (int i = 0; i < vw; ++i) gj[i] = corner_blocked[i] ? 0.0f : gp[i] + 1.0f;
-    }
-    prev_row_blocked.swap(cell_row_blocked);
+    forward_column(below.data(), above.data(), width_, gj - vw, gj);
   }
+
   // Backward column scan, fused (top row first) with the row pass and the cell clearances, so each
   // row is transformed while it is still in cache. Row pass: lower envelope of parabolas over the
   // squared column distances. Cell clearance: the smallest of the cell's corners (see the header
@@ -110,14 +125,14 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
   std::vector<std::int64_t> zn(n1), zd(n1), big_f(n1);
   std::vector<float> d(n1);
   std::vector<int> v(n1);
-  std::vector<float> column(n1);  // final column distances of the row being transformed
+  std::vector<std::int32_t> column(n1);
   cell_cells_.resize(grid.cell_count());
   for (int j = vh - 1; j >= 0; --j) {
     float* row = g + static_cast<std::size_t>(j) * vw;
     if (j == vh - 1) {
-      std::copy(row, row + vw, column.begin());
+      std::fill(column.begin(), column.end(), 0);  // the top corner row touches the outside
     } else {
-      for (int i = 0; i < vw; ++i) column[i] = std::min(row[i], column[i] + 1.0f);
+      backward_column(row, vw, column.data());
     }
     squared_edt_1d(column.data(), vw, d.data(), v.data(), zn.data(), zd.data(), big_f.data());
     for (int i = 0; i < vw; ++i) row[i] = sqrt_down(d[i]);
