@@ -210,6 +210,7 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
   if (!std::isfinite(pose.theta)) return false;
   const int col = static_cast<int>(cx), row = static_cast<int>(cy);
   const std::size_t k = static_cast<std::size_t>(row) * width_ + col;
+  extra_padding = std::max(0.0, extra_padding);  // also maps NaN to 0
   const double extra = extra_padding / resolution_;
   const double a = footprint_.half_length() / resolution_ + extra + kTouchTolerance;
   const double b = footprint_.half_width() / resolution_ + extra + kTouchTolerance;
@@ -250,6 +251,12 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
 }
 
 Clearance FootprintChecker::clearance(const Pose2& pose) const {
+  if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta))) {
+    Clearance bad;
+    bad.distance = -std::numeric_limits<double>::infinity();
+    bad.collision = true;
+    return bad;
+  }
   const Box box = make_box(pose, 0.0);
   Clearance out = is_free(pose) ? clearance_free(box) : clearance_colliding(box);
   // Both branches work in the grid frame and cell units; convert to metres and the map frame.
@@ -369,15 +376,17 @@ Clearance FootprintChecker::clearance_colliding(const Box& box) const {
   // Deepest single blocked cell: SAT penetration depth = smallest overlap over the 4 axes.
   const Chains ch = make_chains(box);
   const double y_lo = box.cy + ch.by, y_hi = box.cy + ch.ty;
-  const int r0 = std::max(0, static_cast<int>(std::ceil(y_lo)) - 1);
-  const int r1 = std::min(height_ - 1, static_cast<int>(std::floor(y_hi)));
+  // Clamped before the casts: the box may lie anywhere, even far outside the map.
+  auto to_index = [](double x, int hi) { return static_cast<int>(std::clamp(x, -2.0, hi + 2.0)); };
+  const int r0 = std::max(0, to_index(std::ceil(y_lo), height_) - 1);
+  const int r1 = std::min(height_ - 1, to_index(std::floor(y_hi), height_));
   const double c = box.c, s = box.s, a = box.a, b = box.b, h = 0.5;
   for (int row = r0; row <= r1; ++row) {
     const double y0 = std::max(y_lo, static_cast<double>(row)) - box.cy;
     const double y1 = std::min(y_hi, row + 1.0) - box.cy;
     if (y0 > y1) continue;
-    const int c0 = std::max(0, static_cast<int>(std::ceil(box.cx + min_x_in(ch, y0, y1))) - 1);
-    const int c1 = std::min(width_ - 1, static_cast<int>(std::floor(box.cx + max_x_in(ch, y0, y1))));
+    const int c0 = std::max(0, to_index(std::ceil(box.cx + min_x_in(ch, y0, y1)), width_) - 1);
+    const int c1 = std::min(width_ - 1, to_index(std::floor(box.cx + max_x_in(ch, y0, y1)), width_));
     if (c0 > c1 || blocked_in_row(row, c0, c1) == 0) continue;
     for (int col = c0; col <= c1; ++col) {
       if (!blocked_cell(col, row)) continue;

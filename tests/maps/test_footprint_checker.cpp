@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "collision_reference.hpp"
@@ -216,6 +217,15 @@ TEST(FootprintChecker, ClearanceIsNegativeInCollision) {
   const Clearance shifted = single.clearance({1.05, 1.15, 0.0});
   EXPECT_NEAR(shifted.distance, -(0.25 - 0.1), 1e-12);
   EXPECT_NEAR(shifted.d_dy, 1.0, 1e-12);
+  // Far outside the map and non-finite poses: collisions with a negative distance, no UB.
+  const Clearance outside = single.clearance({1e12, 1.0, 0.3});
+  EXPECT_TRUE(outside.in_collision());
+  EXPECT_LT(outside.distance, -1e11);
+  EXPECT_EQ(single.clearance({NAN, 1.0, 0.0}).distance, -std::numeric_limits<double>::infinity());
+  // Touching only: zero distance, still a collision.
+  const Clearance touching = single.clearance({1.0 - 0.3, 1.05, 0.0});  // right face on x = 1.0
+  EXPECT_TRUE(touching.in_collision());
+  EXPECT_NEAR(touching.distance, 0.0, 1e-9);
 }
 
 }  // namespace

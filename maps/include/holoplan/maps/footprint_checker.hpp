@@ -28,6 +28,8 @@ struct CheckerOptions {
 /// d/dtheta in metres per radian).
 ///  * free: the exact Euclidean distance between the rectangle and the blocked set (capped at
 ///    CheckerOptions::max_clearance);
+///  * touching only (within the contact tolerance): 0 with `collision` set;
+///  * a non-finite pose: -infinity with `collision` set;
 ///  * in collision: minus the penetration depth against the deepest single blocked cell (the
 ///    smallest translation that separates the rectangle from that cell), or minus the depth outside
 ///    the map; negative, but not the penetration depth against the union.
@@ -66,7 +68,8 @@ class FootprintChecker {
 
   /// true when the footprint at `pose` (map frame) touches no blocked cell and stays in the map.
   bool is_free(const Pose2& pose) const { return is_free_padded(pose, 0.0); }
-  /// As is_free, with the footprint grown by `extra_padding` metres more on every side.
+  /// As is_free, with the footprint grown by `extra_padding` metres (>= 0; less counts as 0) more
+  /// on every side.
   bool is_free_padded(const Pose2& pose, double extra_padding) const;
 
   /// Signed clearance and its gradient (see Clearance).
