@@ -38,6 +38,8 @@ add_subdirectory(kinematics)
 add_subdirectory(maps)
 add_subdirectory(planner)
 add_subdirectory(executor)
+# The runner behind `holoplan bench` is part of the tool, so it builds even without the microbenchmarks.
+add_subdirectory(benchmarks/runner)
 add_subdirectory(apps/holoplan)
 
 if(HOLOPLAN_BUILD_TESTS)
