@@ -84,7 +84,7 @@ OccupancyGrid parse_movingai_map(const std::string& text, const std::string& nam
   if (i == lines.size()) throw MapFileError(name, "no 'map' line: not a Moving AI .map file");
   if (!octile) throw MapFileError(name, "missing 'type octile' header line");
   if (width < 0 || height < 0) throw MapFileError(name, "missing 'width' or 'height' header line");
-  if (width * height > kMaxMapCells)
+  if (width > kMaxMapCells || height > kMaxMapCells || width * height > kMaxMapCells)
     throw MapFileError(name, "map size " + std::to_string(width) + "x" + std::to_string(height) +
                                  " exceeds the limit of 2^28 cells");
   OccupancyGrid grid;

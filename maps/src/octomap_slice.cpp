@@ -29,8 +29,12 @@ OccupancyGrid load_octomap_slice(const std::string& path, const OctomapSlicePara
   constexpr double kEps = 1e-6;
   const double x0 = std::floor(min_x / res + kEps) * res;
   const double y0 = std::floor(min_y / res + kEps) * res;
-  const long long width = static_cast<long long>(std::ceil((max_x - x0) / res - kEps));
-  const long long height = static_cast<long long>(std::ceil((max_y - y0) / res - kEps));
+  const double cols = std::ceil((max_x - x0) / res - kEps), rows = std::ceil((max_y - y0) / res - kEps);
+  if (!(cols * rows <= static_cast<double>(kMaxMapCells)))  // also catches NaN before the casts below
+    throw MapFileError(path, "slice of " + std::to_string(cols) + " x " + std::to_string(rows) +
+                                 " cells exceeds the limit of 2^28 cells");
+  const long long width = static_cast<long long>(cols);
+  const long long height = static_cast<long long>(rows);
   if (width <= 0 || height <= 0) throw MapFileError(path, "the octree has no extent in x or y");
   if (width * height > kMaxMapCells)
     throw MapFileError(path, "slice of " + std::to_string(width) + "x" + std::to_string(height) +

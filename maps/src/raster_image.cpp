@@ -15,7 +15,8 @@ namespace {
 void check_size(long long width, long long height, const std::string& name) {
   if (width <= 0 || height <= 0)
     throw MapFileError(name, "image size " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
-  if (width * height > kMaxMapCells)
+  // Each side is bounded first so the product cannot overflow.
+  if (width > kMaxMapCells || height > kMaxMapCells || width * height > kMaxMapCells)
     throw MapFileError(name, "image size " + std::to_string(width) + "x" + std::to_string(height) +
                                  " exceeds the limit of 2^28 cells");
 }

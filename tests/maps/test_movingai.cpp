@@ -117,6 +117,9 @@ TEST(MovingAi, BadFilesNameTheLine) {
             std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight 100000\nwidth 100000\nmap\n", "x.map", 1.0); }).find("2^28"),
             std::string::npos);
+  EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight 999999999999\nwidth 999999999999\nmap\n", "x.map", 1.0); })
+                .find("2^28"),
+            std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map("hello", "x.map", 1.0); }).find("x.map"), std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map(kSmall, "x.map", 0.0); }).find("resolution"), std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map(kSmall, "x.map", -1.0); }).find("resolution"), std::string::npos);

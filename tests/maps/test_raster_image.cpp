@@ -176,6 +176,13 @@ TEST(RasterImage, TruncatedAndOversizedPng) {
   EXPECT_NE(msg.find("huge.png"), std::string::npos) << msg;
 }
 
+// Found by fuzz_image: an IHDR of 3573546753 x 4294704384 overflowed the size product (UB).
+TEST(RasterImage, HugeIhdrSidesDoNotOverflowTheSizeCheck) {
+  const std::string png("\x89PNG\r\n\x1a\n\x00\x00\x00\x0dIHDR\xd4\xff\xff\x01\xff\xfb\xfd\x00IE\x00\xbf", 28);
+  EXPECT_NE(map_error_of([&] { decode(png); }).find("2^28"), std::string::npos);
+  EXPECT_NE(map_error_of([] { decode("P5 999999999999 999999999999 255\n"); }).find("2^28"), std::string::npos);
+}
+
 TEST(RasterImage, MissingFileAndFolder) {
   EXPECT_NE(map_error_of([] { read_image("/nonexistent/map.pgm"); }).find("/nonexistent/map.pgm: cannot open"),
             std::string::npos);

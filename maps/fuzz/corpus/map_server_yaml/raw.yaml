@@ -1,0 +1,4 @@
+image: m.png
+resolution: 0.1
+origin: [0, 0, 0]
+mode: raw
