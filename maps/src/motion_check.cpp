@@ -61,21 +61,38 @@ MotionCheckResult FootprintChecker::motion_free(const Pose2& a, const Pose2& b,
     return result;
   }
   // Bound on any footprint point's travel: translation plus rotation times the corner radius.
-  const double sweep_cells = (std::hypot(b.x - a.x, b.y - a.y) +
-                              std::fabs(angle_delta(a, b, options.angles)) * footprint_.circumscribed_radius()) /
-                             resolution_;
+  const double circumscribed = footprint_.circumscribed_radius() / resolution_;  // cells
+  const double translation = std::hypot(b.x - a.x, b.y - a.y) / resolution_;     // cells
+  const double sweep_cells = translation + std::fabs(angle_delta(a, b, options.angles)) * circumscribed;
   if (!std::isfinite(sweep_cells)) {
     result.free = false;
     result.collision_fraction = 0.0;
     return result;
   }
-  const double step = options.max_step_cells > 0.0 && options.max_step_cells <= 1.0 ? options.max_step_cells : 0.5;
-  const long long n = std::max(1LL, static_cast<long long>(std::ceil(sweep_cells / step)));
-  double t_prev = 0.0;
-  for (long long i = 1; i <= n; ++i) {
-    const double t = static_cast<double>(i) / static_cast<double>(n);
+  const double step_cells = options.max_step_cells > 0.0 && options.max_step_cells <= 1.0 ? options.max_step_cells : 0.5;
+  // Fraction per step: 1/n with n steps of at most step_cells each.
+  const double step = 1.0 / std::max(1.0, std::ceil(sweep_cells / step_cells));
+  const float* clearance = field_.cell_clearance_cells().data();
+  double t = 0.0;  // the pose at t is known to be free
+  while (t < 1.0) {
+    // Open space: while the centre moves less than (clearance at the centre - circumscribed
+    // radius), the footprint stays inside the free disc around the centre at any heading.
+    const Pose2 here = interpolate(a, b, t, options.angles);
+    double gx, gy;
+    field_.to_grid_cells(here.x, here.y, gx, gy);
+    if (gx > 0.0 && gy > 0.0 && gx < width_ && gy < height_) {
+      const double margin =
+          clearance[static_cast<std::size_t>(gy) * width_ + static_cast<std::size_t>(gx)] - circumscribed;
+      if (margin > step_cells) {
+        if (translation <= 0.0) return result;  // turning on the spot inside the free disc
+        t += (1.0 - 1e-9) * margin / translation;
+        if (t >= 1.0) return result;
+        continue;
+      }
+    }
+    const double t1 = std::min(1.0, t + step);
     if (options.swept) {
-      const double hit = motion_first_hit(a, b, options, sweep_cells, t_prev, t, 0, result.checks);
+      const double hit = motion_first_hit(a, b, options, sweep_cells, t, t1, 0, result.checks);
       if (hit >= 0.0) {
         result.free = false;
         result.collision_fraction = hit;
@@ -83,9 +100,9 @@ MotionCheckResult FootprintChecker::motion_free(const Pose2& a, const Pose2& b,
       }
     } else {
       ++result.checks;
-      if (!is_free(interpolate(a, b, t, options.angles))) {
+      if (!is_free(interpolate(a, b, t1, options.angles))) {
         // Narrow down the first contact between the last free sample and this one.
-        double lo = t_prev, hi = t;
+        double lo = t, hi = t1;
         for (int k = 0; k < kMaxDepth; ++k) {
           const double m = 0.5 * (lo + hi);
           ++result.checks;
@@ -96,7 +113,7 @@ MotionCheckResult FootprintChecker::motion_free(const Pose2& a, const Pose2& b,
         return result;
       }
     }
-    t_prev = t;
+    t = t1;
   }
   return result;
 }

@@ -18,6 +18,8 @@ enum class AngleInterpolation {
 Pose2 interpolate(const Pose2& a, const Pose2& b, double t,
                   AngleInterpolation angles = AngleInterpolation::ShortestArc);
 
+/// Where the centre's clearance exceeds the circumscribed radius, the check jumps ahead by the
+/// spare clearance (the footprint cannot leave that free disc at any heading); elsewhere it steps.
 struct MotionCheckOptions {
   AngleInterpolation angles = AngleInterpolation::ShortestArc;
   /// Largest motion of any footprint point between two checked poses, in CELLS (0 < step <= 1).
