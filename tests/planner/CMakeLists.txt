@@ -1,1 +1,4 @@
 # Tests for planner are added here.
+holoplan_add_test(test_timing_path_spline SOURCES test_timing_path_spline.cpp LIBS holoplan::planner)
+holoplan_add_test(test_timing_closed_form SOURCES test_timing_closed_form.cpp LIBS holoplan::planner)
+holoplan_add_test(test_timing_time_path SOURCES test_timing_time_path.cpp LIBS holoplan::planner)

@@ -1,0 +1,89 @@
+#pragma once
+/// \file timing.hpp
+/// Time-optimal trajectories along a geometric path under the vehicle's actuator-speed,
+/// actuator-acceleration and slip-speed limits (and the DC-motor current and voltage limits when the
+/// vehicle file has motor and inertia data).
+///
+///   TimingRequest req;  req.path = path;  req.vehicle = load_vehicle_file("vehicles/factory-agv.yaml");
+///   TimingResult res = time_path(req);
+///   if (res.ok()) write_trajectory_csv("traj.csv", res.trajectory);
+///
+/// Path parameter: s is chord length in the metric ds^2 = dx^2 + dy^2 + (l_t/2 dtheta)^2 (path metres),
+/// see timing/path_spline.hpp. The path is split at sharp corners and the vehicle rests there.
+/// Every returned trajectory has passed the final check of all enforced limits on its samples
+/// (ratio <= 1 + 1e-6); if the grid solution overshoots a limit between grid points, the whole
+/// trajectory is slowed uniformly by the factor `time_scale` (>= 1) until it passes.
+/// Jerk limits (rod_jerk, sprocket_jerk) are not enforced: the profile has piecewise-constant path
+/// acceleration; their ratio is reported in `limits.jerk`.
+
+#include "holoplan/kinematics/trajectory.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/planner/timing/profile.hpp"
+
+#include <string>
+
+namespace holoplan::planner {
+
+enum class Solver {
+  Ipopt,          ///< Ipopt on an adaptive grid, warm-started from reachability (falls back to it on failure)
+  Reachability,   ///< the TOPP-RA-style solver alone (no dependency)
+  Baseline,       ///< the paper's trajectory (section 4.2): straight line first -> last pose, trapezoidal speed
+  PathTrapezoid,  ///< a trapezoidal speed profile along the given path (one accel, one cruise speed per piece)
+};
+const char* to_string(Solver s);
+/// "ipopt", "reachability", "baseline", "trapezoid"; throws std::invalid_argument otherwise.
+Solver solver_from_string(const std::string& name);
+
+enum class TimingStatus {
+  Ok,
+  InvalidRequest,    ///< bad path, vehicle or parameters (see message)
+  Infeasible,        ///< no motion meets the limits (e.g. a boundary speed too high)
+  LimitCheckFailed,  ///< the final check failed even after slowing down (a bug if it ever happens)
+};
+const char* to_string(TimingStatus s);
+
+struct TimingRequest {
+  kinematics::Path path;        ///< poses in order, theta unwrapped
+  kinematics::Vehicle vehicle;  ///< geometry and limits
+  double dt = 0.01;             ///< s, sample period of the output
+  Solver solver = Solver::Ipopt;
+  double start_speed = 0.0;  ///< sdot at the first pose, path metres/s (0: start at rest)
+  double end_speed = 0.0;    ///< sdot at the last pose, path metres/s (0: stop at rest)
+  int grid_points = 0;       ///< total grid points; 0 = automatic (Ipopt 200, reachability 1000)
+  double corner_angle = 0.7853981633974483;  ///< rad: a sharper turn at a pose is a rest stop
+  bool use_motor_model = true;      ///< use vehicle.motor and vehicle.inertia when present
+  double ipopt_max_time = 5.0;      ///< s, Ipopt's max_cpu_time per solve (a safety net)
+  int ipopt_max_iterations = 200;   ///< Ipopt's max_iter per solve, and the budget for grid refinement
+
+  /// Empty when usable, else what is wrong (naming the path row or field).
+  std::string validate() const;
+};
+
+struct TimingResult {
+  TimingStatus status = TimingStatus::InvalidRequest;
+  kinematics::TimedTrajectory trajectory;  ///< empty unless ok()
+  double duration = 0.0;                   ///< s
+  std::string solver;              ///< what produced the trajectory, e.g. "ipopt", "reachability (ipopt failed: ...)"
+  int grid_points = 0;             ///< grid points of the solver that produced it
+  int ipopt_iterations = 0;
+  double reachability_time_s = 0.0;  ///< reachability solve(s), including grid set-up
+  double ipopt_time_s = 0.0;         ///< Ipopt, including NLP set-up
+  double total_time_s = 0.0;         ///< the whole call
+  double reachability_duration = 0.0;  ///< s, duration of the reachability profile on the same grid (Ipopt mode)
+  double max_limit_ratio = 0.0;        ///< largest |value| / limit on the output samples (enforced limits)
+  std::string limiting;                ///< vehicle-file key of that limit
+  timing::LimitReport limits;          ///< per family
+  double time_scale = 1.0;             ///< uniform slow-down applied by the final check (1: none)
+  int rest_stops = 0;                  ///< sharp corners where the vehicle stops
+  double path_length = 0.0;            ///< path metres
+  double max_deviation = 0.0;          ///< m, spline vs polyline (x-y)
+  double max_heading_deviation = 0.0;  ///< rad
+  std::string message;                 ///< why not ok, or notes (fallbacks, slow-down)
+
+  bool ok() const { return status == TimingStatus::Ok; }
+};
+
+/// Times the path. Never throws for bad input (status InvalidRequest); see the file comment.
+TimingResult time_path(const TimingRequest& request);
+
+}  // namespace holoplan::planner

@@ -1,0 +1,37 @@
+// Time-optimal parameterisation as an NLP for Ipopt (kept out of the public headers).
+#pragma once
+
+#include "holoplan/planner/timing/grid.hpp"
+
+#include <string>
+#include <vector>
+
+namespace holoplan::planner::timing {
+
+struct IpoptSettings {
+  double max_cpu_time = 2.0;  ///< s
+  int max_iterations = 300;
+  double tolerance = 1e-7;
+  /// Rows farther than this share of half their range from both bounds at the warm start are left
+  /// out of the first solve (0: keep all).
+  double slack_share = 0.0;
+  /// Relative violation of a left-out row that triggers a solve with all rows.
+  double row_tolerance = 1e-6;
+};
+
+struct IpoptOutcome {
+  bool ok = false;
+  std::string status;  ///< Ipopt's ApplicationReturnStatus name
+  int iterations = 0;
+  std::vector<std::vector<double>> b;  ///< per grid, sdot^2 at every point (endpoints = boundary values)
+};
+
+/// Variables: b at the interior grid points of every grid (the end points are fixed at the boundary
+/// speeds and left out, since the objective's derivatives blow up at b = 0). Objective: the duration
+/// sum 2 ds / (sqrt(b_i) + sqrt(b_{i+1})), exact gradient and Hessian. Constraints: the rows of each
+/// interval at both of its ends with a_i = (b_{i+1} - b_i) / (2 ds), the sqrt(b) terms exact; speed
+/// bounds as variable bounds. Starts from `warm_b`.
+IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
+                              const std::vector<std::vector<double>>& warm_b, const IpoptSettings& settings);
+
+}  // namespace holoplan::planner::timing

@@ -1,0 +1,346 @@
+#include "holoplan/planner/timing.hpp"
+
+#include "holoplan/planner/timing/grid.hpp"
+#include "holoplan/planner/timing/path_spline.hpp"
+#include "holoplan/planner/timing/reachability.hpp"
+#include "ipopt_solver.hpp"
+#include "trapezoid.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace holoplan::planner {
+namespace kin = holoplan::kinematics;
+using namespace holoplan::planner::timing;
+
+const char* to_string(Solver s) {
+  switch (s) {
+    case Solver::Ipopt: return "ipopt";
+    case Solver::Reachability: return "reachability";
+    case Solver::Baseline: return "baseline";
+    case Solver::PathTrapezoid: return "trapezoid";
+  }
+  return "unknown";
+}
+
+Solver solver_from_string(const std::string& name) {
+  for (Solver s : {Solver::Ipopt, Solver::Reachability, Solver::Baseline, Solver::PathTrapezoid})
+    if (name == to_string(s)) return s;
+  throw std::invalid_argument("unknown solver '" + name + "' (ipopt, reachability, baseline, trapezoid)");
+}
+
+const char* to_string(TimingStatus s) {
+  switch (s) {
+    case TimingStatus::Ok: return "ok";
+    case TimingStatus::InvalidRequest: return "invalid request";
+    case TimingStatus::Infeasible: return "infeasible";
+    case TimingStatus::LimitCheckFailed: return "limit check failed";
+  }
+  return "unknown";
+}
+
+std::string TimingRequest::validate() const {
+  if (std::string e = vehicle.validate(); !e.empty()) return "vehicle: " + e;
+  if (!(dt > 0.0) || !std::isfinite(dt)) return "dt must be positive and finite";
+  if (!(start_speed >= 0.0) || !std::isfinite(start_speed)) return "start_speed must be >= 0 and finite";
+  if (!(end_speed >= 0.0) || !std::isfinite(end_speed)) return "end_speed must be >= 0 and finite";
+  if (grid_points != 0 && grid_points < 3) return "grid_points must be 0 (automatic) or >= 3";
+  if (!(corner_angle > 0.0 && corner_angle <= 3.14159265358979323846)) return "corner_angle must be in (0, pi]";
+  if (!(ipopt_max_time > 0.0)) return "ipopt_max_time must be positive";
+  if (ipopt_max_iterations < 1) return "ipopt_max_iterations must be >= 1";
+  return validate_path(path, 1e-9, vehicle.geometry.slip_ratio());
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr int kMinPointsPerPiece = 12;
+constexpr int kMinIpoptPoints = 150;
+constexpr int kMaxIpoptPoints = 600;
+constexpr double kIpoptGridGap = 0.003;  // accepted excess of Ipopt's duration over the fine grid's
+constexpr int kDefaultIpoptPoints = 200;  // trapezoid baselines' check grid
+constexpr int kDefaultReachabilityPoints = 1000;
+constexpr double kCheckTolerance = 1e-6;
+constexpr int kMaxSlowDowns = 40;
+constexpr int kRefinePasses = 4;
+constexpr int kLinearisationPasses = 8;
+constexpr int kMaxGridGrowth = 3;
+constexpr double kRefineTolerance = 1e-4;
+
+bool has_sqrt_rows(const TimingGrid& g) {
+  for (const ConstraintRow& r : g.rows)
+    if (r.cv != 0.0) return true;
+  return false;
+}
+
+struct Pieces {
+  std::vector<TimingGrid> grids;
+  std::vector<std::vector<double>> b;
+};
+
+// Grids for every piece; total points shared out by length.
+Pieces make_grids(const std::vector<const PathSpline*>& splines, int total_points,
+                  const std::vector<std::unique_ptr<PathConstraint>>& constraints, double start_speed,
+                  double end_speed) {
+  double length = 0.0;
+  for (const PathSpline* p : splines) length += p->length();
+  Pieces out;
+  for (size_t k = 0; k < splines.size(); ++k) {
+    const int n = std::max(kMinPointsPerPiece, static_cast<int>(std::lround(total_points * splines[k]->length() / length)));
+    out.grids.push_back(make_timing_grid(*splines[k], with_knots(*splines[k], adaptive_grid(*splines[k], n)), constraints,
+                                         k == 0 ? start_speed : 0.0, k + 1 == splines.size() ? end_speed : 0.0));
+  }
+  out.b.resize(splines.size());
+  return out;
+}
+
+// One piece by reachability; the sqrt(b) (voltage) rows are re-linearised at the last solution.
+bool solve_piece(ReachabilitySolver& solver, Pieces& pieces, size_t k, std::string& message) {
+  const TimingGrid& g = pieces.grids[k];
+  ReachabilityOutcome o = solver.solve(g, pieces.b[k]);
+  if (o.ok && has_sqrt_rows(g)) {
+    // Tangents at the last solution: converges quadratically to the exact sqrt(b) rows.
+    double duration = profile_duration(g.s, pieces.b[k]);
+    for (int pass = 0; pass < kLinearisationPasses; ++pass) {
+      const std::vector<double> reference = pieces.b[k];
+      std::vector<double> b;
+      // A failed re-linearisation keeps the earlier (feasible, more conservative) solution.
+      if (!solver.solve(g, b, &reference).ok) break;
+      pieces.b[k] = std::move(b);
+      const double next = profile_duration(g.s, pieces.b[k]);
+      const bool converged = std::abs(next - duration) <= 1e-9 * duration;
+      duration = next;
+      if (converged) break;
+    }
+  }
+  if (!o.ok) {
+    message = o.message + (pieces.grids.size() > 1 ? " of path piece " + std::to_string(k + 1) : "");
+    return false;
+  }
+  return true;
+}
+
+// Reachability on every piece. Where the solution breaks a limit between grid points, the grid gets
+// the midpoint of that interval and is solved again (a few passes at most).
+bool solve_reachability(Pieces& pieces, const std::vector<const PathSpline*>& splines,
+                        const std::vector<std::unique_ptr<PathConstraint>>& constraints, std::string& message) {
+  ReachabilitySolver solver;
+  for (size_t k = 0; k < pieces.grids.size(); ++k) {
+    const int initial = pieces.grids[k].size();
+    for (int pass = 0;; ++pass) {
+      if (!solve_piece(solver, pieces, k, message)) return false;
+      const TimingGrid& g = pieces.grids[k];
+      std::vector<double> s;
+      if (pass == kRefinePasses || g.size() >= kMaxGridGrowth * initial) break;
+      if (refine_grid(*splines[k], g, pieces.b[k], constraints, kRefineTolerance, s) == 0) break;
+      pieces.grids[k] = make_timing_grid(*splines[k], s, constraints, std::sqrt(g.b_start), std::sqrt(g.b_end));
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+TimingResult time_path(const TimingRequest& request) {
+  const Clock::time_point t_start = Clock::now();
+  TimingResult result;
+  if (std::string e = request.validate(); !e.empty()) {
+    result.status = TimingStatus::InvalidRequest;
+    result.message = e;
+    return result;
+  }
+  const kin::Vehicle& vehicle = request.vehicle;
+  PathGeometryOptions geometry_options;
+  geometry_options.rotation_weight = vehicle.geometry.slip_ratio();
+  geometry_options.corner_angle = request.corner_angle;
+  PathGeometry geometry;
+  try {
+    geometry = build_path_geometry(request.path, geometry_options);
+  } catch (const std::exception& e) {
+    result.status = TimingStatus::InvalidRequest;
+    result.message = e.what();
+    return result;
+  }
+  result.rest_stops = static_cast<int>(geometry.pieces.size()) - 1;
+  result.path_length = geometry.length();
+  result.max_deviation = geometry.max_deviation;
+  result.max_heading_deviation = geometry.max_heading_deviation;
+  const auto constraints = vehicle_constraints(vehicle, request.use_motor_model);
+
+  // The straight line of the paper's baseline replaces the path.
+  std::vector<PathSpline> line;
+  std::vector<const PathSpline*> splines;
+  if (request.solver == Solver::Baseline) {
+    line.emplace_back(std::vector<kin::Pose>{request.path.front(), request.path.back()}, geometry_options.rotation_weight);
+    splines.push_back(&line.front());
+    result.rest_stops = 0;
+  } else {
+    for (const PathSpline& p : geometry.pieces) splines.push_back(&p);
+  }
+
+  std::vector<PieceProfile> profiles(splines.size());
+  auto set_profiles = [&](const Pieces& pieces) {
+    for (size_t k = 0; k < splines.size(); ++k) profiles[k] = PieceProfile{splines[k], pieces.grids[k].s, pieces.b[k]};
+  };
+  auto fail = [&](TimingStatus status, const std::string& message) {
+    result.status = status;
+    result.message = message;
+    result.total_time_s = seconds_since(t_start);
+    return result;
+  };
+
+  switch (request.solver) {
+    case Solver::Reachability:
+    case Solver::Ipopt: {
+      const bool ipopt = request.solver == Solver::Ipopt;
+      const int fine_points = ipopt || request.grid_points == 0 ? kDefaultReachabilityPoints : request.grid_points;
+      const Clock::time_point t0 = Clock::now();
+      Pieces pieces = make_grids(splines, fine_points, constraints, request.start_speed, request.end_speed);
+      std::string why;
+      if (!solve_reachability(pieces, splines, constraints, why))
+        return fail(TimingStatus::Infeasible, "infeasible: " + why);
+      result.reachability_time_s = seconds_since(t0);
+      result.grid_points = 0;
+      for (const TimingGrid& g : pieces.grids) result.grid_points += g.size();
+      set_profiles(pieces);
+      result.reachability_duration = profile_duration(profiles);
+      result.solver = "reachability";
+      if (!ipopt) break;
+
+      // Ipopt sees a smaller grid placed where the reachability profile bends, warm-started from the
+      // reachability solution on that grid. If its duration is still well above the fine grid's
+      // (the discretisation is first order in the spacing), the grid doubles, up to kMaxIpoptPoints.
+      const Clock::time_point t1 = Clock::now();
+      double length = 0.0;
+      for (const PathSpline* p : splines) length += p->length();
+      IpoptSettings settings;
+      settings.max_cpu_time = request.ipopt_max_time;
+      settings.max_iterations = request.ipopt_max_iterations;
+      IpoptOutcome o;
+      Pieces coarse;
+      int iterations = 0;
+      int points = request.grid_points > 0 ? request.grid_points : kMinIpoptPoints;
+      std::vector<std::vector<double>> refined(splines.size());  // grids refined after an Ipopt solve
+      for (int round = 0, refinements = 0; round < 8; ++round) {
+        coarse = Pieces{};
+        for (size_t k = 0; k < splines.size(); ++k) {
+          const int n = std::max(kMinPointsPerPiece,
+                                 static_cast<int>(std::lround(points * splines[k]->length() / length)));
+          const TimingGrid& fine = pieces.grids[k];
+          const std::vector<double> s = refined[k].empty() ? profile_grid(fine, pieces.b[k], n) : refined[k];
+          coarse.grids.push_back(
+              make_timing_grid(*splines[k], s, constraints, std::sqrt(fine.b_start), std::sqrt(fine.b_end)));
+        }
+        coarse.b.resize(splines.size());
+        if (!solve_reachability(coarse, splines, constraints, why)) {
+          o = IpoptOutcome{};
+          o.status = "no warm start: " + why;
+          break;
+        }
+        std::vector<const TimingGrid*> grids;
+        for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
+        o = solve_with_ipopt(grids, coarse.b, settings);
+        iterations += o.iterations;
+        if (!o.ok) break;
+        coarse.b = o.b;
+        // Iterations, not seconds, bound the refinement so that results do not depend on the machine's load.
+        const bool out_of_time = iterations >= request.ipopt_max_iterations;
+        // Limits broken between grid points: refine there and solve again (twice at most).
+        bool added = false;
+        for (size_t k = 0; k < splines.size(); ++k) {
+          refined[k].clear();
+          if (refinements < 2 && !out_of_time &&
+              refine_grid(*splines[k], coarse.grids[k], coarse.b[k], constraints, kRefineTolerance, refined[k]) > 0)
+            added = true;
+        }
+        if (added) {
+          ++refinements;
+          for (size_t k = 0; k < splines.size(); ++k)
+            if (refined[k].empty()) refined[k] = coarse.grids[k].s;
+          continue;
+        }
+        double duration = 0.0;
+        for (size_t k = 0; k < splines.size(); ++k) duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
+        if (request.grid_points > 0 || points >= kMaxIpoptPoints || out_of_time ||
+            duration <= result.reachability_duration * (1.0 + kIpoptGridGap))
+          break;
+        points = std::min(2 * points, kMaxIpoptPoints);
+        refinements = 0;
+        for (std::vector<double>& r : refined) r.clear();
+      }
+      result.ipopt_time_s = seconds_since(t1);
+      result.ipopt_iterations = iterations;
+      if (o.ok) {
+        int coarse_total = 0;
+        for (size_t k = 0; k < splines.size(); ++k) {
+          profiles[k] = PieceProfile{splines[k], coarse.grids[k].s, coarse.b[k]};
+          coarse_total += coarse.grids[k].size();
+        }
+        result.solver = "ipopt";
+        result.grid_points = coarse_total;
+      } else {
+        result.solver = "reachability (ipopt failed: " + o.status + ")";
+        result.message = "Ipopt failed (" + o.status + "); used the reachability solution";
+      }
+      break;
+    }
+    case Solver::Baseline:
+    case Solver::PathTrapezoid: {
+      const Clock::time_point t0 = Clock::now();
+      Pieces pieces = make_grids(splines, kDefaultIpoptPoints, constraints, request.start_speed, request.end_speed);
+      for (size_t k = 0; k < splines.size(); ++k) {
+        std::string why;
+        profiles[k].path = splines[k];
+        if (!trapezoid_profile(pieces.grids[k], profiles[k], &why)) return fail(TimingStatus::Infeasible, "infeasible: " + why);
+        result.grid_points += pieces.grids[k].size();
+      }
+      result.reachability_time_s = seconds_since(t0);
+      result.solver = to_string(request.solver);
+      break;
+    }
+  }
+
+  // Resample and check; slow down uniformly while a limit is exceeded between grid points.
+  double scale = 1.0;
+  for (int attempt = 0;; ++attempt) {
+    std::vector<Eigen::Vector3d> acceleration;
+    try {
+      result.trajectory = resample(profiles, vehicle.geometry, request.dt, scale, &acceleration);
+    } catch (const std::exception& e) {
+      return fail(TimingStatus::Infeasible, std::string("infeasible: ") + e.what());
+    }
+    result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model);
+    if (result.limits.max_ratio <= 1.0 + kCheckTolerance) break;
+    if (attempt == kMaxSlowDowns) {
+      result.trajectory.samples.clear();
+      std::ostringstream m;
+      m << "limit check failed: " << result.limits.worst_limit << " at " << result.limits.max_ratio
+        << " times its limit at t = " << result.limits.worst_time << " s";
+      return fail(TimingStatus::LimitCheckFailed, m.str());
+    }
+    const LimitReport& l = result.limits;
+    const double factor = std::max({l.speed, l.slip, l.voltage, std::sqrt(l.acceleration), std::sqrt(l.current), 1.0});
+    scale *= factor * (1.0 + 1e-7);
+  }
+  result.time_scale = scale;
+  if (scale > 1.0 + 1e-12) {
+    std::ostringstream m;
+    if (!result.message.empty()) m << result.message << "; ";
+    m << "slowed down uniformly by " << (scale - 1.0) * 100.0 << "% to meet the limits between grid points";
+    if (request.start_speed > 0.0 || request.end_speed > 0.0) m << " (boundary speeds scaled alike)";
+    result.message = m.str();
+  }
+  result.max_limit_ratio = result.limits.max_ratio;
+  result.limiting = result.limits.worst_limit;
+  result.duration = result.trajectory.duration();
+  result.status = TimingStatus::Ok;
+  result.total_time_s = seconds_since(t_start);
+  return result;
+}
+
+}  // namespace holoplan::planner

@@ -1,0 +1,225 @@
+// time_path end to end: Ipopt against reachability on straight, curved, spinning and planner-like
+// paths, every limit on the resampled output, boundary speeds, baselines, bad requests.
+#include "holoplan/planner/timing.hpp"
+
+#include "timing_paths_for_tests.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace holoplan::planner {
+namespace {
+namespace kin = holoplan::kinematics;
+using namespace holoplan::planner::testing;
+
+TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver solver, bool motor = true) {
+  TimingRequest req;
+  req.path = path;
+  req.vehicle = v;
+  req.solver = solver;
+  req.use_motor_model = motor;
+  return time_path(req);
+}
+
+struct Case {
+  const char* name;
+  kin::Path path;
+};
+
+std::vector<Case> cases() {
+  std::mt19937_64 rng(5);
+  return {{"straight", straight(2.0, 0.3, 0.0)},
+          {"diagonal", straight(1.5, 0.0, 0.7, 5)},
+          {"arc", arc(1.0, 1.5, 60)},
+          {"arc_fixed_heading", arc(0.8, 2.0, 60, false)},
+          {"s_curve", s_curve(3.0, 1.0, 100)},
+          {"spin", spin(3.0)},
+          {"spin_and_slide", {{0, 0, 0}, {0.2, 0.1, 0.4}, {0.5, 0.3, 1.0}, {0.9, 0.4, 1.6}}},
+          {"planner_like", planner_like(rng)}};
+}
+
+// Independent of the solvers' own rows: recompute every limit from the samples with kinematics only.
+void expect_samples_within_limits(const kin::TimedTrajectory& t, const kin::Vehicle& v) {
+  const double tol = 1.0 + 1e-6;
+  for (size_t k = 0; k < t.samples.size(); ++k) {
+    const kin::TrajectorySample& s = t.samples[k];
+    const kin::ActuatorRates u = kin::actuator_rates(v.geometry, kin::to_body(s.velocity, s.pose.theta));
+    ASSERT_LE(std::abs(u.phi_dot), v.limits.rod_speed * tol) << "t = " << s.t;
+    ASSERT_LE(std::abs(u.psi_f_dot), v.limits.sprocket_speed * tol) << "t = " << s.t;
+    ASSERT_LE(std::abs(u.psi_r_dot), v.limits.sprocket_speed * tol) << "t = " << s.t;
+    ASSERT_LE(std::abs(s.velocity.theta_dot) * v.geometry.slip_ratio(), v.limits.slip_speed * tol) << "t = " << s.t;
+    if (k + 1 < t.samples.size()) {
+      const kin::TrajectorySample& n = t.samples[k + 1];
+      const double h = n.t - s.t;
+      ASSERT_GT(h, 0.0);
+      ASSERT_LE(h, 0.01 + 1e-12);
+      ASSERT_LE(std::abs(n.actuators.phi_dot - s.actuators.phi_dot) / h, v.limits.rod_accel * tol) << "t = " << s.t;
+      ASSERT_LE(std::abs(n.actuators.psi_f_dot - s.actuators.psi_f_dot) / h, v.limits.sprocket_accel * tol);
+      ASSERT_LE(std::abs(n.actuators.psi_r_dot - s.actuators.psi_r_dot) / h, v.limits.sprocket_accel * tol);
+    }
+  }
+}
+
+TEST(TimePath, IpoptMatchesReachabilityWithinHalfAPercent) {
+  for (const kin::Vehicle& v : {prototype(), factory_agv()}) {
+    for (const Case& c : cases()) {
+      SCOPED_TRACE(std::string(c.name) + " on " + v.name);
+      const TimingResult r = run(c.path, v, Solver::Reachability, false);
+      const TimingResult i = run(c.path, v, Solver::Ipopt, false);
+      ASSERT_TRUE(r.ok()) << r.message;
+      ASSERT_TRUE(i.ok()) << i.message;
+      EXPECT_EQ(i.solver, "ipopt") << i.message;
+      EXPECT_GT(i.ipopt_iterations, 0);
+      EXPECT_NEAR(i.duration / r.duration, 1.0, 0.005)
+          << "ipopt " << i.duration << " s, reachability " << r.duration << " s";
+      EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+      EXPECT_LE(i.max_limit_ratio, 1.0 + 1e-6);
+      expect_samples_within_limits(r.trajectory, v);
+      expect_samples_within_limits(i.trajectory, v);
+    }
+  }
+}
+
+TEST(TimePath, MotorModelIpoptMatchesReachabilityAndKeepsTheMotorLimits) {
+  const kin::Vehicle v = factory_agv();
+  for (const Case& c : cases()) {
+    if (std::string(c.name) == "planner_like") continue;  // covered without the motor model; slow under load
+    SCOPED_TRACE(c.name);
+    const TimingResult r = run(c.path, v, Solver::Reachability, true);
+    const TimingResult i = run(c.path, v, Solver::Ipopt, true);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_TRUE(i.ok()) << i.message;
+    EXPECT_EQ(i.solver, "ipopt") << i.message;
+    EXPECT_NEAR(i.duration / r.duration, 1.0, 0.005);
+    EXPECT_LE(i.limits.current, 1.0 + 1e-6);
+    EXPECT_LE(i.limits.voltage, 1.0 + 1e-6);
+    expect_samples_within_limits(i.trajectory, v);
+  }
+}
+
+TEST(TimePath, MotorModelOnlyEverSlowsTheMotion) {
+  const kin::Vehicle v = prototype();
+  const kin::Path path = s_curve(1.0, 0.3, 50);
+  const TimingResult without = run(path, v, Solver::Reachability, false);
+  kin::Vehicle weak = v;
+  weak.motor->current_limit = 0.01;
+  const TimingResult with = run(path, weak, Solver::Reachability, true);
+  ASSERT_TRUE(without.ok() && with.ok()) << with.message;
+  EXPECT_GT(with.duration, without.duration * 1.01);
+  EXPECT_NEAR(with.limits.current, 1.0, 0.01);
+}
+
+TEST(TimePath, SamplesStartAndEndAtThePathEndsAtRest) {
+  const kin::Path path = arc(1.0, 1.5, 30);
+  const TimingResult r = run(path, factory_agv(), Solver::Reachability);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto& first = r.trajectory.samples.front();
+  const auto& last = r.trajectory.samples.back();
+  EXPECT_EQ(first.t, 0.0);
+  EXPECT_NEAR(first.pose.x, path.front().x, 1e-12);
+  EXPECT_NEAR(last.pose.x, path.back().x, 1e-9);
+  EXPECT_NEAR(last.pose.y, path.back().y, 1e-9);
+  EXPECT_NEAR(last.pose.theta, path.back().theta, 1e-9);
+  EXPECT_NEAR(std::hypot(first.velocity.x_dot, first.velocity.y_dot), 0.0, 1e-12);
+  EXPECT_NEAR(std::hypot(last.velocity.x_dot, last.velocity.y_dot), 0.0, 1e-9);
+  EXPECT_NEAR(r.duration, last.t, 1e-12);
+  for (size_t k = 1; k + 1 < r.trajectory.samples.size(); ++k)
+    ASSERT_NEAR(r.trajectory.samples[k].t, 0.01 * k, 1e-9);
+}
+
+TEST(TimePath, SharpCornerStopsTheVehicle) {
+  const kin::Path path = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+  const TimingResult r = run(path, factory_agv(), Solver::Ipopt);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.rest_stops, 1);
+  // The sample nearest the corner is (almost) at rest.
+  double slowest_near_corner = 1e9;
+  for (const auto& s : r.trajectory.samples)
+    if (std::hypot(s.pose.x - 1.0, s.pose.y) < 0.01)
+      slowest_near_corner = std::min(slowest_near_corner, std::hypot(s.velocity.x_dot, s.velocity.y_dot));
+  EXPECT_LT(slowest_near_corner, 0.05);
+  // Exactly the sum of the two legs (the vehicle along body x and then along body y).
+  const TimingResult a = run({{0, 0, 0}, {1, 0, 0}}, factory_agv(), Solver::Reachability);
+  const TimingResult b = run({{1, 0, 0}, {1, 1, 0}}, factory_agv(), Solver::Reachability);
+  EXPECT_NEAR(r.duration, a.duration + b.duration, 0.01 + 1e-3 * r.duration);
+}
+
+TEST(TimePath, BoundarySpeeds) {
+  const kin::Vehicle v = prototype();
+  TimingRequest req;
+  req.path = straight(2.0);
+  req.vehicle = v;
+  req.solver = Solver::Reachability;
+  req.start_speed = 0.1;  // m/s along body x, half the top speed
+  req.end_speed = 0.05;
+  const TimingResult r = time_path(req);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.trajectory.samples.front().velocity.x_dot, 0.1, 1e-9);
+  EXPECT_NEAR(r.trajectory.samples.back().velocity.x_dot, 0.05, 1e-6);
+  // Closed form: accelerate 0.1 -> 0.2 at 0.4 m/s^2, cruise, decelerate 0.2 -> 0.05.
+  const double up = (0.04 - 0.01) / 0.8, down = (0.04 - 0.0025) / 0.8;
+  const double expected = 0.25 + (2.0 - up - down) / 0.2 + 0.375;
+  EXPECT_NEAR(r.duration / expected, 1.0, 1e-3);
+
+  req.start_speed = 0.3;  // above the top speed
+  const TimingResult too_fast = time_path(req);
+  EXPECT_EQ(too_fast.status, TimingStatus::Infeasible);
+  EXPECT_NE(too_fast.message.find("rod_speed"), std::string::npos) << too_fast.message;
+  EXPECT_TRUE(too_fast.trajectory.samples.empty());
+
+  req.start_speed = 0.0;
+  req.path = straight(0.01);
+  req.end_speed = 0.19;  // cannot reach it within 1 cm
+  const TimingResult cannot = time_path(req);
+  EXPECT_EQ(cannot.status, TimingStatus::Infeasible);
+  EXPECT_FALSE(cannot.message.empty());
+}
+
+TEST(TimePath, BaselinesAreFeasibleAndSlowerThanOptimal) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    const kin::Vehicle v = factory_agv();
+    const TimingResult best = run(c.path, v, Solver::Reachability);
+    const TimingResult trapezoid = run(c.path, v, Solver::PathTrapezoid);
+    ASSERT_TRUE(best.ok()) << best.message;
+    ASSERT_TRUE(trapezoid.ok()) << trapezoid.message;
+    EXPECT_GE(trapezoid.duration, best.duration * (1.0 - 1e-3));
+    EXPECT_LE(trapezoid.max_limit_ratio, 1.0 + 1e-6);
+    expect_samples_within_limits(trapezoid.trajectory, v);
+    const TimingResult paper = run(c.path, v, Solver::Baseline);
+    ASSERT_TRUE(paper.ok()) << paper.message;
+    EXPECT_LE(paper.max_limit_ratio, 1.0 + 1e-6);
+    expect_samples_within_limits(paper.trajectory, v);
+    // The straight line ends where the path ends.
+    EXPECT_NEAR(paper.trajectory.samples.back().pose.x, c.path.back().x, 1e-9);
+    EXPECT_NEAR(paper.trajectory.samples.back().pose.theta, c.path.back().theta, 1e-9);
+  }
+  // On a straight line the paper's trapezoid is the optimum.
+  const TimingResult best = run(straight(2.0), prototype(), Solver::Reachability);
+  const TimingResult paper = run(straight(2.0), prototype(), Solver::Baseline);
+  EXPECT_NEAR(paper.duration / best.duration, 1.0, 1e-3);
+}
+
+TEST(TimePath, BadRequestsSayWhatIsWrong) {
+  TimingRequest req;
+  req.vehicle = prototype();
+  req.path = {{0, 0, 0}};
+  EXPECT_EQ(time_path(req).status, TimingStatus::InvalidRequest);
+  EXPECT_NE(time_path(req).message.find("at least two"), std::string::npos);
+  req.path = {{0, 0, 0}, {1, std::numeric_limits<double>::quiet_NaN(), 0}};
+  EXPECT_NE(time_path(req).message.find("row 2"), std::string::npos);
+  req.path = straight(1.0);
+  req.dt = 0.0;
+  EXPECT_NE(time_path(req).message.find("dt"), std::string::npos);
+  req.dt = 0.01;
+  req.vehicle.limits.rod_speed = -1.0;
+  EXPECT_NE(time_path(req).message.find("vehicle"), std::string::npos);
+  EXPECT_EQ(std::string(to_string(TimingStatus::Infeasible)), "infeasible");
+  EXPECT_EQ(solver_from_string("reachability"), Solver::Reachability);
+  EXPECT_THROW(solver_from_string("simplex"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace holoplan::planner
