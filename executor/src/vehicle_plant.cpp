@@ -149,7 +149,8 @@ PlantEvent VehiclePlant::step(double dt) {
     last_dt_ = dt;
     window_ticks_ = std::clamp(static_cast<int>(std::lround(params_.velocity_window_s / dt)), 1, kWindow - 1);
   }
-  if (had_command_ && !watchdog_ && !estop_ && time_ - last_command_time_ > params_.watchdog_s) {
+  // After an explicit Stop the vehicle holds zero: silence then is expected, not a fault.
+  if (had_command_ && !watchdog_ && !estop_ && !stopped_ && time_ - last_command_time_ > params_.watchdog_s) {
     watchdog_ = true;
     reported_rest_ = false;
     for (MotorState& s : motors_) s.target = 0;

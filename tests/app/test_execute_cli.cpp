@@ -1,0 +1,219 @@
+// `holoplan sim` and `holoplan execute` as processes: lock-step runs, logs, bad input, and what
+// happens when either end of the link is killed. Times are printed, not asserted.
+#include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
+#include "holoplan/executor/maneuvers.hpp"
+#include "holoplan/kinematics/trajectory_io.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <fcntl.h>
+#include <fstream>
+#include <regex>
+#include <spawn.h>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+using holoplan::testing::run_cli;
+using holoplan::testing::source_path;
+using Clock = std::chrono::steady_clock;
+
+std::string temp(const std::string& name) { return ::testing::TempDir() + "execute_cli_" + name; }
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A holoplan process with stdout and stderr sent to files.
+struct Process {
+  pid_t pid = -1;
+  std::string out, err;
+  Process(const std::vector<std::string>& args, const std::string& name) : out(temp(name + ".out")), err(temp(name + ".err")) {
+    std::vector<std::string> all{HOLOPLAN_CLI};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) pid = -1;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Process() {
+    if (pid > 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
+  }
+  // Exit code, or -1 on a timeout (then the process is killed), or 128 + signal.
+  int wait(double timeout_s) {
+    const auto give_up = Clock::now() + std::chrono::duration<double>(timeout_s);
+    int status = 0;
+    while (Clock::now() < give_up) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        pid = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return -1;
+  }
+  void signal(int sig) const { ::kill(pid, sig); }
+};
+
+// Starts `holoplan sim` on a free port; returns the link URL it printed.
+std::string start_sim(Process& sim) {
+  const std::regex listening("listening on (udp://127\\.0\\.0\\.1:[0-9]+)");
+  for (int i = 0; i < 500; ++i) {
+    std::smatch m;
+    const std::string text = slurp(sim.err);
+    if (std::regex_search(text, m, listening)) return m[1];
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return "";
+}
+
+const std::string kPrototype = source_path("vehicles/west-asada-prototype.yaml");
+}  // namespace
+
+TEST(ExecuteCli, Fig10PartInLockStepPrintsOneJsonObjectAndExitsZero) {
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", kPrototype, "--lockstep"}, "lockstep_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty()) << slurp(sim.err);
+  const auto run = run_cli("execute --maneuver fig10 --part diamond --vehicle " + kPrototype + " --link " + link +
+                           " --lockstep --json");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);  // stdout carries only the JSON
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["stop_reason"], "completed");
+  for (const char* key : {"final_position_error_m", "final_heading_error_deg", "rms_tracking_error_m", "max_tracking_error_m"})
+    ASSERT_TRUE(j.contains(key)) << key;
+  EXPECT_LE(j["final_position_error_m"].get<double>(), 0.005);
+  EXPECT_LE(j["final_heading_error_deg"].get<double>(), 0.5);
+  EXPECT_LE(j["rms_tracking_error_m"].get<double>(), 0.010);
+  EXPECT_LE(j["max_reference_ratio"].get<double>(), 1.0);
+}
+
+TEST(ExecuteCli, RunsATrajectoryFileAndLogsInTheTrajectoryFormat) {
+  namespace kin = holoplan::kinematics;
+  const kin::Vehicle v = kin::load_vehicle_file(source_path("vehicles/factory-agv.yaml"));
+  const kin::TimedTrajectory traj =
+      holoplan::executor::rest_to_rest_move(v, {1, 2, 0.5}, {3, 1, -0.5}, holoplan::executor::ManeuverParams{});
+  const std::string traj_path = temp("route.csv"), log_path = temp("executed.csv");
+  kin::write_trajectory_csv(traj_path, traj);
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", source_path("vehicles/factory-agv.yaml"), "--lockstep",
+               "--start", "1,2,0.5"},
+              "traj_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty());
+  const auto run = run_cli("execute --trajectory " + traj_path + " --vehicle " + source_path("vehicles/factory-agv.yaml") +
+                           " --link " + link + " --lockstep --log " + log_path);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("completed"), std::string::npos);
+  const std::string log = slurp(log_path);
+  EXPECT_EQ(log.rfind("t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot,ref_x", 0), 0u);
+  EXPECT_NE(log.find("true_x,true_y,true_theta"), std::string::npos);
+  const kin::TimedTrajectory executed = kin::read_trajectory_csv(log_path);  // readable as a trajectory
+  ASSERT_GT(executed.samples.size(), 100u);
+  EXPECT_NEAR(executed.samples.back().pose.x, 3, 0.005);
+  EXPECT_NEAR(executed.samples.back().pose.y, 1, 0.005);
+}
+
+TEST(ExecuteCli, BadInputExitsTwoWithAMessage) {
+  auto run = run_cli("execute --maneuver fig10 --vehicle " + kPrototype + " --link tcp://127.0.0.1:5");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("tcp://127.0.0.1:5"), std::string::npos) << run.err;
+  run = run_cli("execute --maneuver fig11 --vehicle " + kPrototype + " --link udp://127.0.0.1:5");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("fig11"), std::string::npos) << run.err;
+  run = run_cli("execute --vehicle " + kPrototype + " --link udp://127.0.0.1:5");
+  EXPECT_EQ(run.exit_code, 2);
+  run = run_cli("execute --maneuver fig10 --vehicle " + kPrototype + " --link udp://127.0.0.1:5 --rate 5000");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("rate"), std::string::npos) << run.err;
+  run = run_cli("sim --vehicle /nonexistent.yaml");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("/nonexistent.yaml"), std::string::npos) << run.err;
+}
+
+TEST(ExecuteCli, NoSimulatorMeansNoTelemetryAndANonZeroExit) {
+  const auto run = run_cli("execute --maneuver fig10 --vehicle " + kPrototype + " --link udp://127.0.0.1:9 --json");
+  EXPECT_NE(run.exit_code, 0);
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["stop_reason"], "no_telemetry");
+}
+
+TEST(ExecuteCli, SimulatorKilledMidRunStopsTheExecutorWithANonZeroExit) {
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", kPrototype}, "killed_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty());
+  Process exec({"execute", "--maneuver", "fig10", "--vehicle", kPrototype, "--link", link, "--json"}, "orphaned_exec");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto killed = Clock::now();
+  sim.signal(SIGKILL);
+  const int code = exec.wait(10);
+  const double latency = std::chrono::duration<double>(Clock::now() - killed).count();
+  std::printf("[sim killed] executor exited %d, %.0f ms after the simulator was killed\n", code, latency * 1e3);
+  EXPECT_GT(code, 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(exec.out));
+  EXPECT_EQ(j["stop_reason"], "telemetry_stale");
+  EXPECT_EQ(j["status"], "aborted");
+}
+
+TEST(ExecuteCli, ExecutorKilledMidRunTheSimulatorsWatchdogStopsTheVehicle) {
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", kPrototype, "--watchdog-ms", "100"}, "watchdog_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty());
+  Process exec({"execute", "--maneuver", "fig10", "--vehicle", kPrototype, "--link", link}, "killed_exec");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  exec.signal(SIGKILL);
+  EXPECT_EQ(exec.wait(5), 128 + SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  sim.signal(SIGINT);
+  EXPECT_EQ(sim.wait(5), 0);
+  // The simulator's log: "sim: t=T watchdog_tripped ..." then "sim: t=T at_rest_after_watchdog ...".
+  const std::string log = slurp(sim.err);
+  std::smatch trip, rest;
+  ASSERT_TRUE(std::regex_search(log, trip, std::regex("t=([0-9.]+) watchdog_tripped"))) << log;
+  ASSERT_TRUE(std::regex_search(log, rest, std::regex("t=([0-9.]+) at_rest_after_watchdog"))) << log;
+  const double t_trip = std::stod(trip[1]), t_rest = std::stod(rest[1]);
+  std::printf("[executor killed] watchdog tripped at t=%.3f s, vehicle at rest at t=%.3f s (%.0f ms later)\n", t_trip,
+              t_rest, (t_rest - t_trip) * 1e3);
+  EXPECT_GT(t_rest, t_trip);
+  EXPECT_EQ(log.find("stopped"), std::string::npos);  // nobody sent Stop: the watchdog did it
+}
+
+TEST(ExecuteCli, SigintAbortsTheRunAndBringsTheVehicleToRest) {
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", kPrototype}, "sigint_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty());
+  Process exec({"execute", "--maneuver", "fig10", "--vehicle", kPrototype, "--link", link, "--json"}, "sigint_exec");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  exec.signal(SIGINT);
+  EXPECT_GT(exec.wait(10), 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(exec.out));
+  EXPECT_EQ(j["stop_reason"], "interrupted");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  sim.signal(SIGINT);
+  sim.wait(5);
+  const std::string log = slurp(sim.err);
+  EXPECT_NE(log.find("stopped"), std::string::npos) << log;
+  EXPECT_NE(log.find("at_rest_after_stop"), std::string::npos) << log;
+  EXPECT_EQ(log.find("watchdog_tripped"), std::string::npos) << log;
+}
