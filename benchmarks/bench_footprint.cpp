@@ -44,17 +44,22 @@ OccupancyGrid synthetic_grid(int n) {
   return g;
 }
 
+// range(1) = 0: every build takes fresh memory from the OS (page faults included, as a one-off
+// build in a program would); 1: the previous field stays alive while the next is built, so the
+// allocator hands back warm pages and the time is the transform's own.
 void BM_DistanceField(benchmark::State& state) {
   const OccupancyGrid g = synthetic_grid(static_cast<int>(state.range(0)));
+  DistanceField previous;
   for (auto _ : state) {
     DistanceField field(g);
     benchmark::DoNotOptimize(field.corner_cells().data());
+    if (state.range(1) != 0) previous = std::move(field);
   }
   state.counters["cells"] = static_cast<double>(g.cell_count());
 }
 // The machine is shared: repetitions with a "min" statistic show the undisturbed time.
 double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
-BENCHMARK(BM_DistanceField)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", min_of);
+BENCHMARK(BM_DistanceField)->Args({1024, 0})->Args({2048, 0})->Args({2048, 1})->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", min_of);
 
 void BM_DistanceFieldStata(benchmark::State& state) {
   const LoadedMap map = load_map(shared_map("ros_stata_basement_mit/stata_basement.yaml"));

@@ -6,6 +6,11 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace holoplan::maps {
 namespace {
@@ -18,10 +23,10 @@ inline float sqrt_down(float d) { return std::sqrt(d) * (1.0f - 0x1p-21f); }
 // 1-D squared distance transform of sampled function f (FH 2012, "lower envelope of parabolas"):
 // d[q] = min_p (q - p)^2 + f[p]. All in integers: the intersection abscissae
 // s = (F(q) - F(p)) / (2 (q - p)), F(x) = f[x] + x^2, are kept as fractions and compared by cross
-// multiplication, so the envelope is exact and division-free. d is rounded to float. v, zn, zd,
-// big_f are scratch of n.
+// multiplication, so the envelope is exact. d is rounded to float. v, zn, zd, big_f, zf are
+// scratch of n.
 void squared_edt_1d(const std::int32_t* __restrict g, int n, float* __restrict d, int* v, std::int64_t* zn, std::int64_t* zd,
-                    std::int64_t* big_f) {
+                    std::int64_t* big_f, double* zf) {
   for (int q = 0; q < n; ++q) {
     big_f[q] = static_cast<std::int64_t>(g[q]) * g[q] + static_cast<std::int64_t>(q) * q;
   }
@@ -40,14 +45,40 @@ void squared_edt_1d(const std::int32_t* __restrict g, int n, float* __restrict d
     v[k] = q;
     zn[k] = num;
     zd[k] = den;
+    zf[k] = static_cast<double>(num) / static_cast<double>(2 * den);  // off the critical path
   }
+  // Parabola k is lowest for q in (z[k], z[k+1]]: fill each run without a per-q search. The run's
+  // end floor(z[k+1]) is exact from the rounded quotient where it matters, 0 <= z < n <= 2^20: a
+  // non-integer z = a/b with b < 2^22 is at least 2^-22 from any integer, far more than the
+  // rounding error (< 2^-32 there), and an integer z is represented exactly.
   const int last = k;
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (k < last && zn[k + 1] < 2 * static_cast<std::int64_t>(q) * zd[k + 1]) ++k;  // z[k+1] < q
-    const std::int64_t dq = q - v[k];
-    d[q] = static_cast<float>(dq * dq + static_cast<std::int64_t>(g[v[k]]) * g[v[k]]);
+  int q = 0;
+  for (k = 0; k <= last && q < n; ++k) {
+    int end = n - 1;
+    if (k < last) {
+      const double z = zf[k + 1];
+      end = z < 0.0 ? -1 : (z >= n - 1 ? n - 1 : static_cast<int>(z));
+    }
+    const std::int64_t p = v[k];
+    const std::int64_t gp2 = static_cast<std::int64_t>(g[p]) * g[p];
+    for (; q <= end; ++q) d[q] = static_cast<float>((q - p) * (q - p) + gp2);
   }
+}
+
+// Sizes `v` to n elements. Large buffers are first advised as huge-page candidates (Linux THP in
+// "madvise" mode): a 4 M-cell field otherwise spends a quarter of its build time in 4 KiB page
+// faults. Advice only; nothing depends on it being taken.
+template <typename T>
+void resize_large(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t hi = (begin + n * sizeof(T)) & ~(kHuge - 1);
+  if (v.empty() && hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
+  v.resize(n);
 }
 
 // Row kernels with restrict-qualified pointers so they vectorise.
@@ -97,7 +128,7 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
   // corner rows and columns are blocked and every distance is finite. (This is FH's first 1-D pass
   // for a 0/inf input, done as two scans.) Column distances are small integers, exact in float, and
   // are kept in corner_cells_, which the row pass then overwrites row by row with the result.
-  corner_cells_.resize(nv);
+  resize_large(corner_cells_, nv);
   float* g = corner_cells_.data();
   std::vector<std::uint8_t> below(static_cast<std::size_t>(width_), 1);  // cell row -1: outside
   std::vector<std::uint8_t> above(static_cast<std::size_t>(width_));
@@ -124,9 +155,10 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
   const std::size_t n1 = static_cast<std::size_t>(vw);
   std::vector<std::int64_t> zn(n1), zd(n1), big_f(n1);
   std::vector<float> d(n1);
+  std::vector<double> zf(n1);
   std::vector<int> v(n1);
   std::vector<std::int32_t> column(n1);
-  cell_cells_.resize(grid.cell_count());
+  resize_large(cell_cells_, grid.cell_count());
   for (int j = vh - 1; j >= 0; --j) {
     float* row = g + static_cast<std::size_t>(j) * vw;
     if (j == vh - 1) {
@@ -134,7 +166,7 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
     } else {
       backward_column(row, vw, column.data());
     }
-    squared_edt_1d(column.data(), vw, d.data(), v.data(), zn.data(), zd.data(), big_f.data());
+    squared_edt_1d(column.data(), vw, d.data(), v.data(), zn.data(), zd.data(), big_f.data(), zf.data());
     for (int i = 0; i < vw; ++i) row[i] = sqrt_down(d[i]);
     if (j < height_) {
       const float* hi = row + vw;

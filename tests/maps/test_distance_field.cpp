@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "collision_reference.hpp"
 
@@ -41,6 +43,28 @@ TEST(DistanceField, CornerDistancesAreExact) {
         }
     }
   }
+}
+
+TEST(DistanceField, CornerDistancesAreExactOnALargeSparseGrid) {
+  // Long rows and columns with few sites exercise the lower envelope over long ranges.
+  std::mt19937 rng(31);
+  OccupancyGrid g;
+  g.width = 401, g.height = 297, g.resolution = 0.05;
+  g.cells.assign(g.cell_count(), CellState::Free);
+  std::uniform_int_distribution<int> col(0, g.width - 1), row(0, g.height - 1);
+  for (int k = 0; k < 60; ++k) g.set(col(rng), row(rng), CellState::Occupied);
+  std::vector<std::pair<int, int>> sites;  // blocked corners inside the map
+  for (int r = 0; r < g.height; ++r)
+    for (int c = 0; c < g.width; ++c)
+      if (g.blocked(c, r))
+        for (int k = 0; k < 4; ++k) sites.emplace_back(c + (k & 1), r + (k >> 1));
+  const DistanceField field(g);
+  for (int j = 0; j <= g.height; ++j)
+    for (int i = 0; i <= g.width; ++i) {
+      double best = std::min({i, j, g.width - i, g.height - j});  // to the outside, in corners
+      for (const auto& [si, sj] : sites) best = std::min(best, std::hypot(i - si, j - sj));
+      ASSERT_NEAR(field.corner_distance(i, j), best * g.resolution, 1e-6 * (1.0 + best)) << i << ", " << j;
+    }
 }
 
 TEST(DistanceField, CellClearanceIsTheSquareToSquareDistance) {
