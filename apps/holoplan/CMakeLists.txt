@@ -11,6 +11,6 @@ add_executable(holoplan
   cmd_render.cpp)
 target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::planner holoplan::executor
   CLI11::CLI11 nlohmann_json::nlohmann_json
-  holoplan_render)
+  holoplan_render holoplan_bench)
 target_compile_definitions(holoplan PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS holoplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

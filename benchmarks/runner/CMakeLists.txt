@@ -11,9 +11,10 @@ add_library(holoplan_bench STATIC
   progress.cpp
   summary.cpp
   plots.cpp
-  runner.cpp)
+  runner.cpp
+  planner_backend.cpp)
 target_include_directories(holoplan_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(holoplan_bench
-  PUBLIC holoplan::kinematics holoplan::maps
+  PUBLIC holoplan::kinematics holoplan::maps holoplan::planner
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::HOLOPLAN_BENCH_CAIRO)
 set_target_properties(holoplan_bench PROPERTIES POSITION_INDEPENDENT_CODE ON)
