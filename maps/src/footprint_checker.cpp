@@ -130,15 +130,17 @@ FootprintChecker::FootprintChecker(const OccupancyGrid& grid, const Footprint& f
   height_ = grid.height;
   resolution_ = grid.resolution;
 
-  blocked_.resize(grid.cell_count());
-  row_prefix_.resize(static_cast<std::size_t>(height_) * (width_ + 1));
+  cell_code_.resize(grid.cell_count());
+  words_per_row_ = (width_ + 63) / 64;
+  row_bits_.assign(static_cast<std::size_t>(height_) * words_per_row_, 0);
   for (int r = 0; r < height_; ++r) {
-    std::int32_t* prefix = row_prefix_.data() + static_cast<std::size_t>(r) * (width_ + 1);
-    prefix[0] = 0;
+    std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(r) * words_per_row_;
     for (int c = 0; c < width_; ++c) {
       const bool b = grid.blocked(c, r, options.unknown_is_occupied);
-      blocked_[static_cast<std::size_t>(r) * width_ + c] = b;
-      prefix[c + 1] = prefix[c] + b;
+      const std::size_t k = static_cast<std::size_t>(r) * width_ + c;
+      const double quarters = std::floor(4.0 * field_.cell_clearance_cells()[k]);  // rounded down
+      cell_code_[k] = b ? 0 : static_cast<std::uint8_t>(1 + std::min(254.0, quarters));
+      bits[c >> 6] |= static_cast<std::uint64_t>(b) << (c & 63);
     }
   }
 
@@ -177,9 +179,16 @@ FootprintChecker::Box FootprintChecker::make_box(const Pose2& pose, double extra
   return box;
 }
 
-int FootprintChecker::blocked_in_row(int row, int col_first, int col_last) const {
-  const std::int32_t* prefix = row_prefix_.data() + static_cast<std::size_t>(row) * (width_ + 1);
-  return prefix[col_last + 1] - prefix[col_first];
+bool FootprintChecker::any_blocked_in_row(int row, int col_first, int col_last) const {
+  const std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(row) * words_per_row_;
+  const int w0 = col_first >> 6, w1 = col_last >> 6;
+  const std::uint64_t first = ~std::uint64_t{0} << (col_first & 63);
+  const std::uint64_t last = ~std::uint64_t{0} >> (63 - (col_last & 63));
+  if (w0 == w1) return (bits[w0] & first & last) != 0;
+  if (bits[w0] & first) return true;
+  for (int w = w0 + 1; w < w1; ++w)
+    if (bits[w]) return true;
+  return (bits[w1] & last) != 0;
 }
 
 bool FootprintChecker::box_free_exact(const Box& box) const {
@@ -198,7 +207,7 @@ bool FootprintChecker::box_free_exact(const Box& box) const {
     const double y1 = std::min(y_hi, row + 1.0) - box.cy;
     const int c0 = std::max(0, ceil_minus_one_pos(box.cx + min_x_in(ch, y0, y1)));
     const int c1 = std::min(width_ - 1, floor_pos(box.cx + max_x_in(ch, y0, y1)));
-    if (c0 <= c1 && blocked_in_row(row, c0, c1) > 0) return false;
+    if (c0 <= c1 && any_blocked_in_row(row, c0, c1)) return false;
   }
   return true;
 }
@@ -214,10 +223,12 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
   const double extra = extra_padding / resolution_;
   const double a = footprint_.half_length() / resolution_ + extra + kTouchTolerance;
   const double b = footprint_.half_width() / resolution_ + extra + kTouchTolerance;
-  // Fast path 1: the whole circumscribed disc lies in the centre cell's clearance.
+  // Fast path 1: the whole circumscribed disc lies in the centre cell's clearance. One byte per
+  // cell holds both answers, so a random pose costs one cache line.
   const double circumscribed = std::sqrt(a * a + b * b);
-  if (field_.cell_clearance_cells()[k] > circumscribed) return true;
-  if (blocked_[k]) return false;
+  const int code = cell_code_[k];
+  if (code == 0) return false;  // the centre cell is blocked
+  if (code_clearance(code) > circumscribed) return true;
   // Fast path 2: a blocked point lies inside the inscribed disc (distance via the nearest corner,
   // an upper bound by the triangle inequality; 1e-6 covers the float storage).
   const int i = col + (cx - col >= 0.5), j = row + (cy - row >= 0.5);
@@ -236,7 +247,6 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
   part.a = box.a / nx;
   part.b = box.b / ny;
   const double radius = std::sqrt(part.a * part.a + part.b * part.b) + kTouchTolerance;
-  const float* clearance = field_.cell_clearance_cells().data();
   for (int iy = 0; iy < ny; ++iy)
     for (int ix = 0; ix < nx; ++ix) {
       const double ox = (2 * ix + 1 - nx) * part.a, oy = (2 * iy + 1 - ny) * part.b;
@@ -244,8 +254,10 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
       part.cy = box.cy + ox * box.s + oy * box.c;
       if (!(part.cx > 0.0 && part.cy > 0.0 && part.cx < width_ && part.cy < height_)) return false;
       const std::size_t pk = static_cast<std::size_t>(part.cy) * width_ + static_cast<std::size_t>(part.cx);
-      if (clearance[pk] > radius) continue;
-      if (blocked_[pk] || !box_free_exact(part)) return false;
+      const int part_code = cell_code_[pk];
+      if (part_code == 0) return false;
+      if (code_clearance(part_code) > radius) continue;
+      if (!box_free_exact(part)) return false;
     }
   return true;
 }
@@ -387,7 +399,7 @@ Clearance FootprintChecker::clearance_colliding(const Box& box) const {
     if (y0 > y1) continue;
     const int c0 = std::max(0, to_index(std::ceil(box.cx + min_x_in(ch, y0, y1)), width_) - 1);
     const int c1 = std::min(width_ - 1, to_index(std::floor(box.cx + max_x_in(ch, y0, y1)), width_));
-    if (c0 > c1 || blocked_in_row(row, c0, c1) == 0) continue;
+    if (c0 > c1 || !any_blocked_in_row(row, c0, c1)) continue;
     for (int col = c0; col <= c1; ++col) {
       if (!blocked_cell(col, row)) continue;
       const double dx = box.cx - (col + 0.5), dy = box.cy - (row + 0.5);

@@ -52,7 +52,7 @@ struct Clearance {
 /// How: centre cell clearance > circumscribed radius => free; centre cell blocked, or an upper
 /// bound of the centre distance < inscribed radius => collision; otherwise the rotated rectangle is
 /// scan-converted row by row (exact x-range of the rectangle within each cell row) and each row's
-/// range is tested against per-row prefix counts of blocked cells, O(rows) per check. Boxes many
+/// range is tested against a one-bit-per-cell bitmap of blocked cells, O(rows) per check. Boxes many
 /// cells across are first split into near-square pieces with their own disc fast paths, so only the
 /// pieces near an obstacle are scanned.
 ///
@@ -93,8 +93,10 @@ class FootprintChecker {
   Box make_box(const Pose2& pose, double extra_padding) const;
   bool box_free(const Box& box) const;
   bool box_free_exact(const Box& box) const;
-  bool blocked_cell(int col, int row) const { return blocked_[static_cast<std::size_t>(row) * width_ + col] != 0; }
-  int blocked_in_row(int row, int col_first, int col_last) const;
+  bool blocked_cell(int col, int row) const { return cell_code_[static_cast<std::size_t>(row) * width_ + col] == 0; }
+  // A cell code's clearance lower bound in cells (see cell_code_).
+  static double code_clearance(int code) { return 0.25 * (code - 1); }
+  bool any_blocked_in_row(int row, int col_first, int col_last) const;
   Clearance clearance_free(const Box& box) const;
   Clearance clearance_colliding(const Box& box) const;
   double motion_first_hit(const Pose2& a, const Pose2& b, const MotionCheckOptions& options,
@@ -106,8 +108,10 @@ class FootprintChecker {
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 1.0;
-  std::vector<std::uint8_t> blocked_;      // width*height, 1 = blocked
-  std::vector<std::int32_t> row_prefix_;   // height*(width+1): blocked cells before col in row
+  // Per cell: 0 = blocked, else 1 + the cell clearance in quarter cells, rounded down, capped at 254.
+  std::vector<std::uint8_t> cell_code_;
+  int words_per_row_ = 0;
+  std::vector<std::uint64_t> row_bits_;     // blocked cells, one bit each, rows padded to 64 bits
   // Blocked cells with a free 4-neighbour (the only ones a nearest obstacle can be), bucketed in
   // square blocks of kBlock cells for the clearance search (CSR layout).
   static constexpr int kBlock = 16;
