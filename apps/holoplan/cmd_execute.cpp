@@ -40,6 +40,7 @@ struct SimOptions {
   bool lockstep = false, quiet = false;
   double friction_variation = 0, pose_rate = 0, pose_noise = 0.002, watchdog_ms = 100, duration = 0;
   double packet_loss = 0, jitter_ms = 0;
+  int rt_priority = 0;
 };
 
 void run_sim(const SimOptions& o) {
@@ -57,6 +58,7 @@ void run_sim(const SimOptions& o) {
   p.duration_s = o.duration;
   p.packet_loss = o.packet_loss;
   p.jitter_s = o.jitter_ms * 1e-3;
+  p.realtime_priority = o.rt_priority;
   const auto s = parse_triple(o.start, "--start");
   p.plant.initial_pose = {s[0], s[1], s[2]};
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "sim: " + why);
@@ -97,6 +99,7 @@ struct ExecuteOptions {
   std::string trajectory, maneuver, part, vehicle, link, log;
   double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
   bool pose_sensor = false, json = false, lockstep = false;
+  int rt_priority = 0;
 };
 
 nlohmann::json result_json(const ex::ExecutionResult& r) {
@@ -118,6 +121,7 @@ nlohmann::json result_json(const ex::ExecutionResult& r) {
                        {"duplicate", r.drops.duplicate},
                        {"out_of_order", r.drops.out_of_order},
                        {"stale", r.drops.stale}}},
+          {"realtime_priority", r.realtime_priority},
           {"period_jitter_p99_9_ms", r.period_jitter_p999_s * 1e3},
           {"period_jitter_max_ms", r.period_jitter_max_s * 1e3},
           {"message", r.message}};
@@ -157,6 +161,7 @@ void run_execute(const ExecuteOptions& o) {
   p.settle_time_s = o.settle_s;
   p.use_pose_sensor = o.pose_sensor;
   p.lockstep = o.lockstep;
+  p.realtime_priority = o.rt_priority;
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "execute: " + why);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -207,6 +212,7 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--log", o->log, "Write the executed trajectory CSV here");
     cmd->add_flag("--json", o->json, "Print one JSON object with the outcome");
     cmd->add_flag("--lockstep", o->lockstep, "Drive a lock-step simulator's clock (sim --lockstep)");
+    cmd->add_option("--rt-priority", o->rt_priority, "Run the control loop in SCHED_FIFO at this priority (1..99), if permitted");
     cmd->callback([o] { run_execute(*o); });
   }
   {
@@ -225,6 +231,7 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--jitter-ms", o->jitter_ms, "Delay vehicle->executor packets by U(0, this), ms")->capture_default_str();
     cmd->add_option("--start", o->start, "Initial pose x,y,theta (m, m, rad)")->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "No event lines on stderr");
+    cmd->add_option("--rt-priority", o->rt_priority, "Run the physics loop in SCHED_FIFO at this priority (1..99), if permitted");
     cmd->callback([o] { run_sim(*o); });
   }
 }

@@ -19,6 +19,7 @@ std::string ExecutorParams::validate() const {
   if (!positive(settle_position_m) || !positive(settle_heading_rad)) return "settle tolerances must be > 0";
   if (!std::isfinite(rest_hold_s) || rest_hold_s < 0) return "rest_hold_s must be >= 0";
   if (!positive(step_reply_timeout_s) || !positive(start_timeout_s)) return "timeouts must be > 0";
+  if (realtime_priority < 0 || realtime_priority > 99) return "realtime_priority must be in [0, 99]";
   return {};
 }
 
@@ -226,6 +227,7 @@ ExecutionResult Session::run() {
   std::vector<std::uint64_t> wakes;
   if (!params_.lockstep) wakes.reserve(capacity);
   controller_.reset(trajectory_.samples.front().pose);
+  if (params_.realtime_priority > 0) result_.realtime_priority = set_realtime_priority(params_.realtime_priority);
 
   if (!wait_first_telemetry()) {
     result_.status = ExecutionStatus::Failed;

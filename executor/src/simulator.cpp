@@ -26,6 +26,7 @@ std::string SimulatorParams::validate() const {
   if (!std::isfinite(packet_loss) || packet_loss < 0 || packet_loss >= 1) return "packet_loss must be in [0, 1)";
   if (!std::isfinite(jitter_s) || jitter_s < 0 || jitter_s > 1) return "jitter_s must be in [0, 1] s";
   if (!std::isfinite(duration_s) || duration_s < 0) return "duration_s must be >= 0";
+  if (realtime_priority < 0 || realtime_priority > 99) return "realtime_priority must be in [0, 99]";
   return {};
 }
 
@@ -292,6 +293,7 @@ Endpoint Simulator::endpoint() const { return impl_->socket.local(); }
 void Simulator::set_event_sink(std::function<void(const SimulatorEvent&)> sink) { impl_->sink = std::move(sink); }
 
 void Simulator::run(const std::atomic<bool>& stop) {
+  if (impl_->params.realtime_priority > 0) set_realtime_priority(impl_->params.realtime_priority);
   if (impl_->params.lockstep) {
     impl_->run_lockstep(stop);
   } else {

@@ -7,6 +7,8 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <stdexcept>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -107,6 +109,13 @@ bool UdpSocket::wait_readable(std::int64_t timeout_ns) {
 bool UdpSocket::send_message(const Endpoint& to, const Message& m) {
   const std::size_t n = encode(m, send_buf_);
   return send_to(to, send_buf_.data(), n);
+}
+
+bool set_realtime_priority(int priority) {
+  if (priority < 1 || priority > 99) return false;
+  sched_param param{};
+  param.sched_priority = priority;
+  return ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param) == 0;
 }
 
 std::uint64_t monotonic_ns() {

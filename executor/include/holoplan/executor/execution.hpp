@@ -29,6 +29,7 @@ struct ExecutorParams {
   bool lockstep = false;               ///< drive the simulator's clock with Step messages
   double step_reply_timeout_s = 0.2;   ///< lock-step: wall time to wait for a step's reply
   double start_timeout_s = 2.0;        ///< wall time to wait for the first telemetry
+  int realtime_priority = 0;           ///< > 0: run the loop in SCHED_FIFO at this priority, if permitted
   std::string validate() const;        ///< empty when valid
 };
 
@@ -68,6 +69,7 @@ struct ExecutionResult {
   DropCounters drops;              ///< the executor's receive side
   /// Real time only: |actual period - nominal period| percentiles, s.
   double period_jitter_p50_s = 0, period_jitter_p99_s = 0, period_jitter_p999_s = 0, period_jitter_max_s = 0;
+  bool realtime_priority = false;     ///< the loop ran in SCHED_FIFO
   double stale_detect_latency_s = 0;  ///< for TelemetryStale: time from the last telemetry to the abort
   std::vector<ExecutedSample> log;    ///< one row per control cycle
   std::string message;                ///< human-readable detail

@@ -32,6 +32,7 @@ struct SimulatorParams {
   double jitter_s = 0;              ///< vehicle -> executor packets delayed by U(0, jitter)
   double duration_s = 0;            ///< stop after this much simulated time; 0 = until asked
   std::uint64_t link_seed = 7;      ///< the link faults' own generator
+  int realtime_priority = 0;        ///< > 0: run in SCHED_FIFO at this priority, if permitted
   std::string validate() const;     ///< empty when valid
 };
 

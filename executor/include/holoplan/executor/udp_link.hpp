@@ -51,6 +51,10 @@ class UdpSocket {
   PacketBuffer send_buf_{};
 };
 
+/// Puts the calling thread in SCHED_FIFO at `priority` (1..99); false when not permitted (then
+/// nothing changes). For the control loop and the simulator on a busy machine.
+bool set_realtime_priority(int priority);
+
 /// Monotonic clock, ns.
 std::uint64_t monotonic_ns();
 /// Sleeps until the monotonic clock reads `deadline_ns` (absolute; no drift across periods).
