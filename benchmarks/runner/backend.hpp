@@ -31,7 +31,8 @@ class Backend {
   virtual double prepare(const BenchMap& map) = 0;
   /// The footprint checker of the prepared map (queries are drawn with it).
   virtual const maps::FootprintChecker& checker() const = 0;
-  /// A lower bound on the path length of `query` on the prepared map (m), or NaN when none.
+  /// A lower bound on the path length of `query` on the prepared map (m): NaN when the backend has
+  /// none, +infinity when the query provably has no path (random queries are then drawn again).
   virtual double lower_bound(const BenchQuery& query) = 0;
   /// Runs one planner on one query and fills the measured fields of `record` (status through
   /// wall_time_s). Returns false when `cancel` cut the run short: the runner then drops it.

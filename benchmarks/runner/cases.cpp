@@ -102,7 +102,7 @@ std::vector<BenchQuery> station_queries(const BenchMap& map, int count, const ma
 }
 
 std::vector<BenchQuery> random_queries(const BenchMap& map, int count, const maps::FootprintChecker& checker,
-                                       std::uint32_t seed) {
+                                       std::uint32_t seed, const std::function<bool(const BenchQuery&)>& accept) {
   const maps::OccupancyGrid& g = map.grid;
   const double radius = checker.footprint().inscribed_radius();
   // Largest 4-connected region of cells where the inscribed disc fits.
@@ -165,10 +165,11 @@ std::vector<BenchQuery> random_queries(const BenchMap& map, int count, const map
     }
     return false;
   };
-  for (int attempt = 0; attempt < 50 * count && static_cast<int>(out.size()) < count; ++attempt) {
+  for (int attempt = 0; attempt < 20 * count && static_cast<int>(out.size()) < count; ++attempt) {
     BenchQuery q;
     if (!sample(q.start) || !sample(q.goal)) continue;
     if (std::hypot(q.goal.x - q.start.x, q.goal.y - q.start.y) < min_separation) continue;
+    if (accept && !accept(q)) continue;
     q.label = "random:" + std::to_string(out.size());
     out.push_back(q);
   }
@@ -263,7 +264,7 @@ BenchMap load_bench_map(const MapSpec& spec, const std::string& stations_path, d
 }
 
 std::vector<BenchQuery> make_queries(const BenchMap& map, const QuerySpec& spec, const maps::FootprintChecker& checker,
-                                     std::uint32_t seed) {
+                                     std::uint32_t seed, const std::function<bool(const BenchQuery&)>& accept) {
   QueryKind kind = spec.kind;
   if (kind == QueryKind::Auto)
     kind = !map.scen.empty() ? QueryKind::Scen : !map.stations.empty() ? QueryKind::Stations : QueryKind::Random;
@@ -276,7 +277,7 @@ std::vector<BenchQuery> make_queries(const BenchMap& map, const QuerySpec& spec,
       if (map.stations.empty()) throw std::invalid_argument("--queries stations: map " + map.spec.text + " has no stations");
       return station_queries(map, spec.count, checker, map_seed);
     default:
-      return random_queries(map, spec.count, checker, map_seed);
+      return random_queries(map, spec.count, checker, map_seed, accept);
   }
 }
 

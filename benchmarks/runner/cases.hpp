@@ -3,6 +3,7 @@
 /// The maps of a benchmark and the start/goal queries on each.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -62,11 +63,13 @@ BenchMap load_bench_map(const MapSpec& spec, const std::string& stations_path, d
 
 /// The queries for `map`: deterministic for the same map, spec, checker and seed. Every start and
 /// goal pose is free for `checker`; random ones are drawn in the largest 4-connected region of
-/// cells where the footprint's inscribed disc fits, and at least a quarter of that region's extent
-/// apart. Fewer than spec.count when the map does not offer more. Throws std::invalid_argument when
-/// the kind cannot apply (scen without a .scen file, stations without stations).
+/// cells where the footprint's inscribed disc fits, at least a quarter of that region's extent
+/// apart, and kept only when `accept` (if given) says so. Fewer than spec.count when the map does
+/// not offer more. Throws std::invalid_argument when the kind cannot apply (scen without a .scen
+/// file, stations without stations).
 std::vector<BenchQuery> make_queries(const BenchMap& map, const QuerySpec& spec, const maps::FootprintChecker& checker,
-                                     std::uint32_t seed);
+                                     std::uint32_t seed,
+                                     const std::function<bool(const BenchQuery&)>& accept = {});
 
 /// What the logs, summary and merge need to know about a map after it was unloaded; saved as
 /// maps/<id>.json in the output folder.

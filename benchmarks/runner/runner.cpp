@@ -119,15 +119,31 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
     }
     if (interrupt.load()) break;
     bar.show("loading " + spec.id);
+    const auto load_start = std::chrono::steady_clock::now();
     const BenchMap map = load_bench_map(spec, stations_for(config, i), vehicle.geometry.footprint_length,
                                         vehicle.geometry.footprint_width);
+    const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     const double build_s = backend.prepare(map);
     if (known_queries[i] < 0) {
-      queries = make_queries(map, config.queries, backend.checker(), config.seed);
+      bar.show("queries on " + spec.id);
+      // Random queries with no path even for the inscribed disc are drawn again; the bounds of the
+      // kept ones become their reference (unless the query has its own, e.g. a Moving AI optimum).
+      std::map<std::pair<std::string, std::string>, double> bounds;
+      auto pose_text = [](const maps::Pose2& p) { return format_number(p.x) + "," + format_number(p.y); };
+      auto bound_of = [&](const BenchQuery& q) {
+        const auto key = std::make_pair(pose_text(q.start), pose_text(q.goal));
+        if (!bounds.count(key)) bounds[key] = backend.lower_bound(q);
+        return bounds[key];
+      };
+      queries = make_queries(map, config.queries, backend.checker(), config.seed,
+                             [&](const BenchQuery& q) { return !std::isinf(bound_of(q)); });
       for (BenchQuery& q : queries)
         if (q.reference_kind.empty()) {
-          q.reference_length_m = backend.lower_bound(q);
-          if (std::isfinite(q.reference_length_m)) q.reference_kind = "lower_bound";
+          const double bound = bound_of(q);
+          if (std::isfinite(bound)) {
+            q.reference_length_m = bound;
+            q.reference_kind = "lower_bound";
+          }
         }
       save_map_info(info_path(config.out, spec.id), map_info(map, queries, build_s));
       const int estimated = static_cast<int>(
@@ -137,9 +153,13 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
                      config.shard_count).size());
       pending_estimate += actual - estimated;
       bar.set_total(pending_estimate);
-      if (static_cast<int>(queries.size()) < config.queries.count)
-        log << spec.id << ": only " << queries.size() << " queries (asked for " << config.queries.count << ")\n";
     }
+    bar.finish();
+    log << "map " << (i + 1) << "/" << specs.size() << " " << spec.id << " (" << map.format << " " << map.grid.width
+        << "x" << map.grid.height << " @ " << format_number(map.grid.resolution) << " m): loaded in "
+        << format_number(std::round(load_s * 1000) / 1000) << " s, planner context " << format_number(std::round(build_s * 1000) / 1000)
+        << " s, " << queries.size() << " queries"
+        << (static_cast<int>(queries.size()) < config.queries.count ? " (the map offers no more)" : "") << "\n";
     for (const RunKey& key : shard_keys(spec.id, static_cast<int>(queries.size()), planners, config.runs,
                                         config.shard_index, config.shard_count)) {
       if (done.count(key)) continue;

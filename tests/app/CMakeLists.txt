@@ -6,11 +6,9 @@ holoplan_add_test(test_map_cli SOURCES test_map_cli.cpp LIBS nlohmann_json::nloh
 holoplan_add_test(test_render_profiles SOURCES test_render_profiles.cpp LIBS holoplan_render PkgConfig::CAIRO)
 holoplan_add_test(test_render_cli SOURCES test_render_cli.cpp LIBS holoplan_render PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 # holoplan bench (issue 7): runner formats, the runner with a synthetic planner, and the CLI.
-if(HOLOPLAN_BUILD_BENCHMARKS)  # holoplan_bench lives in benchmarks/runner
-  holoplan_add_test(test_bench_formats SOURCES test_bench_formats.cpp LIBS holoplan_bench)
-  target_link_libraries(test_bench_formats PRIVATE PkgConfig::HOLOPLAN_BENCH_CAIRO)
-  holoplan_add_test(test_bench_runner SOURCES test_bench_runner.cpp LIBS holoplan_bench)
-  holoplan_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBS holoplan_bench)
-  add_dependencies(test_bench_cli holoplan)
-endif()
+holoplan_add_test(test_bench_formats SOURCES test_bench_formats.cpp LIBS holoplan_bench PkgConfig::HOLOPLAN_BENCH_CAIRO)
+holoplan_add_test(test_bench_runner SOURCES test_bench_runner.cpp LIBS holoplan_bench)
+holoplan_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBS holoplan_bench)
+add_dependencies(test_bench_cli holoplan)
+# end holoplan bench
 holoplan_add_test(test_execute_cli SOURCES test_execute_cli.cpp LIBS holoplan::executor nlohmann_json::nlohmann_json)

@@ -249,5 +249,32 @@ TEST(BenchRunner, RandomAndStationQueriesAreFreeAndDeterministic) {
   }
 }
 
+/// A backend whose "lower bound" proves every query going left (goal x < start x) impossible.
+class RightwardOnlyBackend : public SyntheticBackend {
+ public:
+  double lower_bound(const BenchQuery& q) override {
+    return q.goal.x < q.start.x ? INFINITY : SyntheticBackend::lower_bound(q);
+  }
+};
+
+TEST(BenchRunner, RandomQueriesWithoutAPathAreDrawnAgain) {
+  const std::string out = fresh_dir("rightward");
+  std::atomic<bool> interrupt{false};
+  std::ostringstream log;
+  BenchConfig c = small_config(out);
+  c.maps = {std::string(HOLOPLAN_SHARED_DIR) + "/maps/ros_nav2_bringup/depot.yaml"};
+  c.queries = {QueryKind::Random, 5};
+  c.runs = 1;
+  RightwardOnlyBackend b;
+  run_benchmark(c, b, interrupt, log);
+  const auto rows = read_runs_csv(out + "/runs.csv");
+  ASSERT_EQ(rows.size(), 5u * 3u);
+  for (const RunRecord& r : rows) {
+    EXPECT_GE(r.goal_x, r.start_x) << r.query_label;
+    EXPECT_NEAR(r.reference_length_m, std::hypot(r.goal_x - r.start_x, r.goal_y - r.start_y), 1e-9);
+  }
+  EXPECT_NE(log.str().find("map 1/1 ros_nav2_bringup_depot (map_server 604x307"), std::string::npos) << log.str();
+}
+
 }  // namespace
 }  // namespace holoplan::bench
