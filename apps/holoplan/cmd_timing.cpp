@@ -1,6 +1,132 @@
-// Placeholder until its module lands.
-#include "cli_common.hpp"
+// `holoplan timing`: a path CSV and a vehicle file in, a time-optimal trajectory (CSV or JSON) out.
+#include "timing_cli.hpp"
+
+#include "holoplan/kinematics/trajectory_io.hpp"
+#include "holoplan/planner/timing.hpp"
+
+#include <iostream>
+#include <memory>
 
 namespace holoplan::cli {
-void add_timing_command(CLI::App&) {}
+namespace kin = holoplan::kinematics;
+
+void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
+  CLI::Option* out = cmd.add_option("--out", o.out, "Trajectory file to write (.csv or .json)");
+  if (out_required) out->required();
+  cmd.add_option("--dt", o.dt, "Sample period of the trajectory, s")->check(CLI::PositiveNumber);
+  cmd.add_option("--format", o.format, "csv or json (default: from the --out extension)")
+      ->check(CLI::IsMember({"csv", "json"}));
+  cmd.add_option("--solver", o.solver, "ipopt, reachability, baseline (the paper's straight trapezoid) or trapezoid")
+      ->check(CLI::IsMember({"ipopt", "reachability", "baseline", "trapezoid"}));
+  cmd.add_option("--start-speed", o.start_speed, "Path speed at the first pose, m/s (default 0: from rest)");
+  cmd.add_option("--end-speed", o.end_speed, "Path speed at the last pose, m/s (default 0: to rest)");
+  cmd.add_flag("--no-motor-model", o.no_motor_model, "Ignore the vehicle file's motor and inertia data");
+}
+
+nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& vehicle, const TimingCliOptions& o) {
+  planner::TimingRequest req;
+  req.path = path;
+  req.vehicle = vehicle;
+  req.dt = o.dt;
+  req.start_speed = o.start_speed;
+  req.end_speed = o.end_speed;
+  req.use_motor_model = !o.no_motor_model;
+  try {
+    req.solver = planner::solver_from_string(o.solver);
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, std::string("--solver: ") + e.what());
+  }
+  std::string format = o.format;
+  if (format.empty()) {
+    const bool json_ext = o.out.size() >= 5 && o.out.compare(o.out.size() - 5, 5, ".json") == 0;
+    format = json_ext ? "json" : "csv";
+  }
+  if (format != "csv" && format != "json") throw CliError(kExitBadInput, "--format: '" + format + "' (csv or json)");
+
+  const planner::TimingResult r = planner::time_path(req);
+  switch (r.status) {
+    case planner::TimingStatus::Ok: break;
+    case planner::TimingStatus::InvalidRequest: throw CliError(kExitBadInput, "timing: " + r.message);
+    case planner::TimingStatus::Infeasible:
+    case planner::TimingStatus::LimitCheckFailed:
+      throw CliError(kExitTimingFailed, "timing failed: " + r.message);
+  }
+  try {
+    if (format == "json")
+      kin::write_trajectory_json(o.out, r.trajectory, vehicle);
+    else
+      kin::write_trajectory_csv(o.out, r.trajectory);
+  } catch (const std::exception& e) {
+    throw CliError(kExitFailure, e.what());
+  }
+  return nlohmann::json{{"duration", r.duration},
+                        {"timing_time_s", r.total_time_s},
+                        {"solver", r.solver},
+                        {"grid_points", r.grid_points},
+                        {"max_limit_ratio", r.max_limit_ratio},
+                        {"limiting", r.limiting},
+                        {"reachability_time_s", r.reachability_time_s},
+                        {"ipopt_time_s", r.ipopt_time_s},
+                        {"ipopt_iterations", r.ipopt_iterations},
+                        {"reachability_duration", r.reachability_duration},
+                        {"limit_ratios",
+                         {{"speed", r.limits.speed},
+                          {"acceleration", r.limits.acceleration},
+                          {"slip", r.limits.slip},
+                          {"current", r.limits.current},
+                          {"voltage", r.limits.voltage},
+                          {"jerk_not_enforced", r.limits.jerk}}},
+                        {"time_scale", r.time_scale},
+                        {"rest_stops", r.rest_stops},
+                        {"path_length", r.path_length},
+                        {"max_deviation_m", r.max_deviation},
+                        {"samples", r.trajectory.samples.size()},
+                        {"out", o.out},
+                        {"format", format},
+                        {"message", r.message}};
+}
+
+void add_timing_command(CLI::App& app) {
+  struct Options {
+    std::string path, vehicle;
+    TimingCliOptions timing;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("timing", "Time-optimal trajectory along a path under the vehicle's limits");
+  cmd->add_option("--path", o->path, "Path CSV (x,y,theta)")->required();
+  cmd->add_option("--vehicle", o->vehicle, "Vehicle YAML file")->required();
+  add_timing_options(*cmd, o->timing, true);
+  cmd->add_flag("--json", o->json, "Print a JSON summary on stdout");
+  cmd->callback([o] {
+    kin::Vehicle vehicle;
+    kin::Path path;
+    try {
+      vehicle = kin::load_vehicle_file(o->vehicle);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+    try {
+      path = kin::read_path_csv(o->path);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+    nlohmann::json summary;
+    try {
+      summary = run_timing_and_write(path, vehicle, o->timing);
+    } catch (const CliError& e) {
+      throw CliError(e.exit_code, o->path + ": " + e.what());
+    }
+    if (o->json) {
+      std::cout << summary.dump(2) << "\n";
+      return;
+    }
+    std::cout << "trajectory " << o->timing.out << ": " << summary["samples"].get<size_t>() << " samples, duration "
+              << summary["duration"].get<double>() << " s (" << summary["solver"].get<std::string>() << ", "
+              << summary["grid_points"].get<int>() << " grid points, largest limit ratio "
+              << summary["max_limit_ratio"].get<double>() << " on " << summary["limiting"].get<std::string>() << ")\n";
+    if (!summary["message"].get<std::string>().empty()) std::cout << "note: " << summary["message"].get<std::string>() << "\n";
+  });
+}
+
 }  // namespace holoplan::cli

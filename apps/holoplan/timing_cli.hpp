@@ -1,0 +1,37 @@
+// Shared by `holoplan timing` and `holoplan plan --out traj.csv`: time a path with the vehicle's
+// limits and write the trajectory (CSV or JSON), with the same options and summary everywhere.
+#pragma once
+
+#include "cli_common.hpp"
+
+#include "holoplan/kinematics/trajectory.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace holoplan::cli {
+
+struct TimingCliOptions {
+  std::string out;            ///< trajectory file to write
+  std::string format;         ///< "csv" or "json"; empty: from the extension of `out` (csv unless .json)
+  std::string solver = "ipopt";
+  double dt = 0.01;           ///< s
+  double start_speed = 0.0;   ///< path metres/s
+  double end_speed = 0.0;
+  bool no_motor_model = false;
+};
+
+/// Registers --out, --dt, --format, --solver, --start-speed, --end-speed, --no-motor-model on `cmd`.
+/// `out_required` makes --out required (timing) or optional (plan).
+void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required);
+
+/// Times `path` for `vehicle`, writes o.out atomically, and returns the summary (duration,
+/// timing_time_s, solver, grid_points, max_limit_ratio, limiting, reachability_time_s, ipopt_time_s,
+/// ipopt_iterations, samples, ...). Throws CliError: kExitBadInput for bad options or an unusable path,
+/// kExitTimingFailed when no trajectory meets the limits (nothing is written then).
+nlohmann::json run_timing_and_write(const kinematics::Path& path, const kinematics::Vehicle& vehicle,
+                                    const TimingCliOptions& o);
+
+}  // namespace holoplan::cli

@@ -1,0 +1,159 @@
+// `holoplan timing`: CSV and JSON trajectories, the --json summary, and the exit codes (2 bad input,
+// 4 timing failed) with no file left behind on failure.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "holoplan/kinematics/trajectory_io.hpp"
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace holoplan::testing {
+namespace {
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Own runner: file names carry the pid, since ctest may run this binary's tests in parallel.
+CliResult holoplan(const std::string& args) {
+  static int counter = 0;
+  const std::string err_path =
+      ::testing::TempDir() + "timing_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(++counter);
+  CliResult run;
+  FILE* pipe = ::popen((std::string(HOLOPLAN_CLI) + " " + args + " 2>" + err_path).c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_path);
+  std::stringstream ss;
+  ss << err.rdbuf();
+  run.err = ss.str();
+  fs::remove(err_path);
+  return run;
+}
+
+class TimingCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("holoplan_timing_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string file(const std::string& name, const std::string& contents = "") {
+    const std::string p = (dir_ / name).string();
+    if (!contents.empty()) std::ofstream(p) << contents;
+    return p;
+  }
+  std::string vehicle() const { return std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml"; }
+  std::string path_csv() {
+    return file("path.csv", "x,y,theta\n0,0,0\n0.5,0,0\n1.0,0.1,0.2\n1.5,0.3,0.4\n2.0,0.6,0.6\n");
+  }
+  fs::path dir_;
+};
+
+TEST_F(TimingCli, WritesACsvTrajectoryAndPrintsTheJsonSummary) {
+  const std::string out = file("traj.csv");
+  const CliResult r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // stdout is only the JSON
+  for (const char* key : {"duration", "timing_time_s", "solver", "grid_points", "max_limit_ratio",
+                          "reachability_time_s", "ipopt_time_s", "ipopt_iterations"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["solver"], "ipopt");
+  EXPECT_LE(j["max_limit_ratio"].get<double>(), 1.0 + 1e-6);
+  EXPECT_GT(j["ipopt_iterations"].get<int>(), 0);
+
+  std::ifstream in(out);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot", 0), 0u) << header;
+  const kinematics::TimedTrajectory t = kinematics::read_trajectory_csv(out);
+  ASSERT_GT(t.samples.size(), 10u);
+  EXPECT_NEAR(t.duration(), j["duration"].get<double>(), 1e-6);
+  EXPECT_NEAR(t.samples[1].t - t.samples[0].t, 0.01, 1e-9);
+  EXPECT_NEAR(t.samples.back().pose.x, 2.0, 1e-6);
+  EXPECT_NEAR(t.samples.back().pose.theta, 0.6, 1e-6);
+}
+
+TEST_F(TimingCli, JsonFormatCarriesTheVehicleAndItsLimits) {
+  const std::string out = file("traj.json");
+  const CliResult r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
+                         " --solver reachability --dt 0.02");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("duration"), std::string::npos);
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["vehicle"], "factory-agv");
+  EXPECT_DOUBLE_EQ(j["limits"]["rod_speed"].get<double>(), 48.0);
+  EXPECT_EQ(j["columns"][0], "t");
+  ASSERT_GT(j["samples"].size(), 2u);
+  EXPECT_NEAR(j["samples"][1][0].get<double>(), 0.02, 1e-9);
+}
+
+TEST_F(TimingCli, BaselineIsSlowerThanTheOptimum) {
+  const std::string path = path_csv();
+  const CliResult best = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("a.csv") +
+                            " --solver reachability --json");
+  const CliResult paper = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("b.csv") +
+                             " --solver baseline --json");
+  ASSERT_EQ(best.exit_code, 0) << best.err;
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  const nlohmann::json a = nlohmann::json::parse(best.out), b = nlohmann::json::parse(paper.out);
+  EXPECT_EQ(b["solver"], "baseline");
+  EXPECT_GT(b["duration"].get<double>(), a["duration"].get<double>());
+}
+
+TEST_F(TimingCli, BadInputExitsWithTwoAndWritesNothing) {
+  const std::string out = file("traj.csv");
+  CliResult r = holoplan("timing --path " + file("one.csv", "x,y,theta\n0,0,0\n") + " --vehicle " + vehicle() +
+                   " --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("at least two poses"), std::string::npos) << r.err;
+  r = holoplan("timing --path " + file("rep.csv", "x,y,theta\n0,0,0\n1,0,0\n1,0,0\n") + " --vehicle " + vehicle() +
+               " --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("rows 2 and 3: repeated pose"), std::string::npos) << r.err;
+  r = holoplan("timing --path " + file("jump.csv", "x,y,theta\n0,0,0\n1,0,3.5\n") + " --vehicle " + vehicle() +
+               " --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("heading jumps"), std::string::npos) << r.err;
+  r = holoplan("timing --path " + file("nan.csv", "x,y,theta\n0,0,0\nnan,0,0\n") + " --vehicle " + vehicle() +
+               " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = holoplan("timing --path " + file("missing.csv") + " --vehicle " + vehicle() + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = holoplan("timing --path " + path_csv() + " --vehicle " + file("nope.yaml") + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out + " --solver simplex");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(TimingCli, InfeasibleLimitsExitWithFourAndWriteNothing) {
+  const std::string out = file("traj.csv");
+  const CliResult r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
+                         " --start-speed 5 --json");
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("timing failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rod_speed"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace holoplan::testing
