@@ -25,6 +25,7 @@ namespace {
 
 struct RenderArgs {
   std::string map, stations, path, trajectory, executed, vehicle, out, profiles, size, crop = "auto", title;
+  std::string footprints_along = "planned";
   double resolution = 0.0;
   double footprint_interval = 0.33;
   int width = 0;
@@ -89,15 +90,15 @@ void run_render(const RenderArgs& a) {
     render::Scene scene;
     scene.grid = &map.grid;
     if (!a.stations.empty()) {
-      for (const maps::Station& s : load_or_fail([&] { return maps::load_stations(a.stations); })) {
-        scene.stations.push_back({s.name, s.pose});
-      }
+      scene.stations = render::station_marks(load_or_fail([&] { return maps::load_stations(a.stations); }));
     }
     scene.path = path ? &*path : nullptr;
     scene.planned = planned ? &*planned : nullptr;
     scene.executed = executed ? &*executed : nullptr;
     if (vehicle) scene.footprint = render::FootprintBox{vehicle->geometry.footprint_length, vehicle->geometry.footprint_width};
     scene.footprint_interval_s = a.footprint_interval;
+    scene.footprints_along = a.footprints_along == "executed" ? render::FootprintSource::Executed
+                                                               : render::FootprintSource::Planned;
 
     render::RenderOptions options;
     if (!a.size.empty()) std::tie(options.width_px, options.height_px) = parse_size(a.size);
@@ -159,6 +160,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--executed", a->executed, "Executed trajectory CSV, drawn against the planned one");
   cmd->add_option("--vehicle", a->vehicle, "Vehicle YAML: footprint size and limits");
   cmd->add_option("--footprint-interval", a->footprint_interval, "Seconds between drawn footprints (paper: 0.33)");
+  cmd->add_option("--footprints-along", a->footprints_along, "Trajectory the footprints follow")
+      ->check(CLI::IsMember({"planned", "executed"}));
   cmd->add_option("--size", a->size, "Canvas WIDTHxHEIGHT in pixels (default: longer side 1200; profiles 1000x900)");
   cmd->add_option("--width", a->width, "Canvas width in pixels; the height follows the map's aspect");
   cmd->add_option("--crop", a->crop, "auto: the known part of the map and the drawing; none: the whole grid")

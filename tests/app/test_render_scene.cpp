@@ -244,6 +244,32 @@ TEST_F(RenderScene, ExecutedIsDrawnAgainstPlannedAndStationsWithHeadings) {
   EXPECT_GT(layout.legend.width, 0.0);
 }
 
+TEST_F(RenderScene, FootprintsFollowTheExecutedRunWhenAsked) {
+  const maps::OccupancyGrid grid = load("ros_nav2_bringup/warehouse.yaml");
+  const kin::Geometry g = kin::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml").geometry;
+  const kin::TimedTrajectory planned = test::constant_velocity(g, {-10.0, 1.5, 0.0}, {0.5, 0.0, 0.0}, 8.0, 0.1);
+  kin::TimedTrajectory executed = planned;
+  for (kin::TrajectorySample& s : executed.samples) s.pose.y += 1.5;  // clear of the planned footprints
+  Scene scene;
+  scene.grid = &grid;
+  scene.planned = &planned;
+  scene.executed = &executed;
+  scene.footprint = FootprintBox{g.footprint_length, g.footprint_width};
+  scene.footprint_interval_s = 4.0;
+  scene.footprints_along = FootprintSource::Executed;
+  RenderOptions options;
+  options.height_px = 2400;
+  const std::string file = out();
+  const SceneLayout layout = render_scene(scene, options, file);
+  const Picture pic = test::read_png(file);
+  const double hw = 0.5 * g.footprint_width;
+  for (const kin::Pose& p : footprint_poses(executed, scene.footprint_interval_s)) {
+    // Left edge (body +y) of the executed footprint; none on the planned line's left.
+    EXPECT_LE(nearest_distance(pic, layout.view.u(p.x - 0.2), layout.view.v(p.y + hw), colors::kFootprint), 20) << p.x;
+    EXPECT_GT(nearest_distance(pic, layout.view.u(p.x - 0.2), layout.view.v(p.y - 1.5 + hw), colors::kFootprint), 60) << p.x;
+  }
+}
+
 TEST_F(RenderScene, SizeOptionsSetTheCanvas) {
   const maps::OccupancyGrid grid = load("ros_nav2_bringup/depot.yaml");
   Scene scene;

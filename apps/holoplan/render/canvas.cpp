@@ -3,12 +3,16 @@
 #include "holoplan/kinematics/trajectory_io.hpp"
 
 #include <cairo-svg.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 namespace holoplan::render {
 
@@ -27,6 +31,54 @@ namespace {
 cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
+}
+
+void append_png_bytes(png_structp png, png_bytep data, png_size_t length) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
+}
+void flush_nothing(png_structp) {}
+[[noreturn]] void png_failed(png_structp png, png_const_charp message) {
+  *static_cast<std::string*>(png_get_error_ptr(png)) = message;
+  png_longjmp(png, 1);
+}
+
+// RGB24 surface -> PNG bytes. Cairo's own writer uses zlib's default level with adaptive filters,
+// which takes most of the time for big pictures; a fast level with the SUB filter encodes several
+// times faster, and these flat-coloured pictures still compress well.
+std::string encode_png(cairo_surface_t* surface, const std::string& path) {
+  const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  std::string bytes, error;
+  std::vector<png_byte> row(static_cast<std::size_t>(w) * 3);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, png_failed, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error(path + ": out of memory for the PNG encoder");
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error(path + ": PNG encoding failed: " + error);
+  }
+  png_set_write_fn(png, &bytes, append_png_bytes, flush_nothing);
+  png_set_IHDR(png, info, w, h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 3);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_write_info(png, info);
+  for (int v = 0; v < h; ++v) {
+    const auto* px = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::size_t>(v) * stride);
+    for (int u = 0; u < w; ++u) {
+      row[3 * u] = static_cast<png_byte>(px[u] >> 16);
+      row[3 * u + 1] = static_cast<png_byte>(px[u] >> 8);
+      row[3 * u + 2] = static_cast<png_byte>(px[u]);
+    }
+    png_write_row(png, row.data());
+  }
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return bytes;
 }
 
 }  // namespace
@@ -62,8 +114,7 @@ void Canvas::save() {
   std::string bytes;
   if (format_ == PictureFormat::Png) {
     cairo_surface_flush(surface_);
-    const cairo_status_t s = cairo_surface_write_to_png_stream(surface_, append_bytes, &bytes);
-    if (s != CAIRO_STATUS_SUCCESS) throw std::runtime_error(path_ + ": PNG encoding failed: " + cairo_status_to_string(s));
+    bytes = encode_png(surface_, path_);
   } else {
     cairo_destroy(cr_);
     cr_ = nullptr;

@@ -317,6 +317,13 @@ PixelRect draw_scale_bar(cairo_t* cr, const ViewTransform& view) {
 
 }  // namespace
 
+std::vector<StationMark> station_marks(const std::vector<maps::Station>& stations) {
+  std::vector<StationMark> marks;
+  marks.reserve(stations.size());
+  for (const maps::Station& s : stations) marks.push_back({s.name, s.pose});
+  return marks;
+}
+
 std::string RenderOptions::validate() const {
   auto bad_side = [](int px) { return px != 0 && (px < kMinCanvasPx || px > kMaxCanvasPx); };
   const std::string range = " must be 0 (derived) or in [" + std::to_string(kMinCanvasPx) + ", " + std::to_string(kMaxCanvasPx) + "]";
@@ -404,13 +411,16 @@ SceneLayout render_scene(const Scene& scene, const RenderOptions& options, const
   if (scene.grid) draw_grid(cr, *scene.grid, view);
 
   std::vector<detail::LegendEntry> legend;
-  const kin::TimedTrajectory* timed = scene.planned ? scene.planned : scene.executed;
+  const bool executed_first = scene.footprints_along == FootprintSource::Executed;
+  const kin::TimedTrajectory* timed = executed_first ? (scene.executed ? scene.executed : scene.planned)
+                                                     : (scene.planned ? scene.planned : scene.executed);
   if (scene.footprint) {
     std::vector<kin::Pose> poses;
     std::string label;
     if (timed && !timed->samples.empty()) {
       poses = footprint_poses(*timed, scene.footprint_interval_s);
-      label = "footprint every " + format_seconds(scene.footprint_interval_s) + " s";
+      label = "footprint every " + format_seconds(scene.footprint_interval_s) + " s" +
+              (timed == scene.executed && scene.planned ? " (executed)" : "");
     } else if (scene.path && !scene.path->empty()) {
       poses = {scene.path->front(), scene.path->back()};
       label = "footprint at start and goal";

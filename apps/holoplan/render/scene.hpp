@@ -11,6 +11,8 @@
 ///     scene.grid = &loaded.grid;
 ///     scene.path = &path;
 ///     scene.planned = &trajectory;
+///     scene.executed = &executed;                      // optional, drawn over the plan
+///     scene.stations = render::station_marks(maps::load_stations("stations.yaml"));
 ///     scene.footprint = render::FootprintBox{vehicle.geometry.footprint_length,
 ///                                            vehicle.geometry.footprint_width};
 ///     render::render_scene(scene, render::RenderOptions{}, "plan.png");  // or .svg
@@ -20,6 +22,7 @@
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/maps/occupancy_grid.hpp"
+#include "holoplan/maps/stations.hpp"
 
 #include <optional>
 #include <string>
@@ -33,21 +36,29 @@ struct StationMark {
   maps::Pose2 pose;
 };
 
+/// Marks for the stations of a stations.yaml (maps::load_stations).
+std::vector<StationMark> station_marks(const std::vector<maps::Station>& stations);
+
 /// The vehicle's outer rectangle, centred on the pose: length along body x, width along body y, metres.
 struct FootprintBox {
   double length = 0.0;
   double width = 0.0;
 };
 
+/// Which trajectory the footprints are drawn along (the other one when it is missing). With neither,
+/// footprints are drawn at the path's first and last pose.
+enum class FootprintSource { Planned, Executed };
+
 /// What to draw. Pointers are borrowed, never owned; null means "not in this picture".
 struct Scene {
   const maps::OccupancyGrid* grid = nullptr;
   std::vector<StationMark> stations;
   const kinematics::Path* path = nullptr;                 ///< geometric path, drawn as one polyline
-  const kinematics::TimedTrajectory* planned = nullptr;   ///< timed reference; footprints are taken from it
-  const kinematics::TimedTrajectory* executed = nullptr;  ///< what the vehicle did; footprints from it when no plan
+  const kinematics::TimedTrajectory* planned = nullptr;   ///< timed reference
+  const kinematics::TimedTrajectory* executed = nullptr;  ///< what the vehicle did, drawn over the plan
   std::optional<FootprintBox> footprint;  ///< no footprints without it
   double footprint_interval_s = 0.33;     ///< time between drawn footprints (s); the last sample is always drawn
+  FootprintSource footprints_along = FootprintSource::Planned;
 };
 
 enum class Crop {
