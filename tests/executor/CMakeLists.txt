@@ -8,3 +8,4 @@ holoplan_add_test(test_executor_vehicle_plant SOURCES test_vehicle_plant.cpp LIB
 holoplan_add_test(test_executor_controller SOURCES test_controller.cpp LIBS holoplan::executor)
 holoplan_add_test(test_executor_maneuvers SOURCES test_maneuvers.cpp LIBS holoplan::executor)
 holoplan_add_test(test_executor_simulator SOURCES test_simulator.cpp LIBS holoplan::executor)
+holoplan_add_test(test_executor_no_allocation SOURCES test_no_allocation.cpp LIBS holoplan::executor)
