@@ -176,7 +176,7 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
       record.seed = run_seed(config.seed, spec.id, key.query, key.run);
       record.reference_length_m = q.reference_length_m;
       record.reference_kind = q.reference_kind;
-      bar.show(spec.id + " " + q.label + " " + key.planner);
+      bar.show(key.planner + " " + q.label + " " + spec.id);
       RunRequest request{&q, key.planner, record.seed, config.time_limit_s, &interrupt};
       bool finished = true;
       const auto t0 = std::chrono::steady_clock::now();
@@ -198,7 +198,7 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
       csv.append(record);
       done.insert(key);
       ++outcome.finished;
-      bar.tick(spec.id + " " + q.label + " " + key.planner);
+      bar.tick(key.planner + " " + q.label + " " + spec.id);
       if (config.max_runs > 0 && outcome.finished >= config.max_runs) {
         stop = true;
         break;
