@@ -14,6 +14,7 @@ holoplan_add_module(planner SOURCES
   src/path_postprocess.cpp
   src/plan.cpp
   src/ompl_planning.cpp
+  src/lower_bound.cpp
   src/timing/path_spline.cpp
   src/timing/constraint.cpp
   src/timing/grid.cpp

@@ -73,14 +73,62 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
     : checker_(&checker), factor_(std::max(1, factor)) {
   cols_ = (grid.width + factor_ - 1) / factor_;
   rows_ = (grid.height + factor_ - 1) / factor_;
+  fine_w_ = grid.width;
+  fine_h_ = grid.height;
   r_in_ = checker.footprint().inscribed_radius();
   const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
+  const std::size_t fine_n = static_cast<std::size_t>(fine_w_) * fine_h_;
   point_.resize(n);
   usable_.assign(n, 0);
+  fine_of_node_.assign(n, -1);
   pose_bits_.assign(n * 4, 0);
   edge_bits_.assign(n * 4, 0);
-  const maps::DistanceField& field = checker.distance_field();
-  const std::vector<float>& clear = field.cell_clearance_cells();
+  const bool unknown_blocks = checker.options().unknown_is_occupied;
+  // Bitmaps need cells small against the footprint (they grow it by up to half a cell diagonal);
+  // on coarse maps (e.g. Moving AI's 1 m cells) the exact checker is used instead.
+  bitmaps_ = 0.5 * std::sqrt(2.0) * grid.resolution <= 0.2 * r_in_;
+  // Axis layers (0 and pi/2): the footprint box grown by half a cell (every centre in the cell)
+  // against a 2-D prefix count of blocked cells. Touching counts, leaving the map is blocked.
+  if (bitmaps_) {
+    const int w = fine_w_, h = fine_h_;
+    std::vector<std::int32_t> prefix(static_cast<std::size_t>(w + 1) * (h + 1), 0);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i)
+        prefix[static_cast<std::size_t>(j + 1) * (w + 1) + i + 1] =
+            prefix[static_cast<std::size_t>(j) * (w + 1) + i + 1] + prefix[static_cast<std::size_t>(j + 1) * (w + 1) + i] -
+            prefix[static_cast<std::size_t>(j) * (w + 1) + i] + (grid.blocked(i, j, unknown_blocks) ? 1 : 0);
+    auto blocked_in = [&](int i0, int j0, int i1, int j1) {  // inclusive cell ranges
+      return prefix[static_cast<std::size_t>(j1 + 1) * (w + 1) + i1 + 1] - prefix[static_cast<std::size_t>(j0) * (w + 1) + i1 + 1] -
+             prefix[static_cast<std::size_t>(j1 + 1) * (w + 1) + i0] + prefix[static_cast<std::size_t>(j0) * (w + 1) + i0];
+    };
+    const double res = grid.resolution;
+    const double hl = checker.footprint().half_length() / res + 0.5 + 1e-9;
+    const double hw = checker.footprint().half_width() / res + 0.5 + 1e-9;
+    for (int layer : {0, 2}) {
+      // The grid frame may be rotated against the map frame: layer headings are map-frame angles.
+      const double rel = std::remainder(layer_heading(layer) - grid.origin.theta, kPi);
+      std::vector<std::uint8_t>& out = cfree_[layer];
+      out.assign(fine_n, 0);
+      if (std::fabs(std::remainder(rel, 0.5 * kPi)) > 1e-9) continue;  // not axis-aligned: lazy
+      const bool along_x = std::fabs(rel) < 0.25 * kPi;
+      const double a = along_x ? hl : hw, b = along_x ? hw : hl;
+      for (int j = 0; j < h; ++j) {
+        const double cy = j + 0.5;
+        for (int i = 0; i < w; ++i) {
+          const double cx = i + 0.5;
+          std::uint8_t v = 2;
+          if (cx - a > 0.0 && cx + a < w && cy - b > 0.0 && cy + b < h) {
+            const int i0 = static_cast<int>(std::ceil(cx - a)) - 1, i1 = static_cast<int>(std::floor(cx + a));
+            const int j0 = static_cast<int>(std::ceil(cy - b)) - 1, j1 = static_cast<int>(std::floor(cy + b));
+            v = blocked_in(std::max(0, i0), std::max(0, j0), std::min(w - 1, i1), std::min(h - 1, j1)) == 0 ? 1 : 2;
+          }
+          out[static_cast<std::size_t>(j) * w + i] = v;
+        }
+      }
+    }
+    for (int layer : {1, 3}) cfree_[layer].assign(fine_n, 0);
+  }
+  const std::vector<float>& clear = checker.distance_field().cell_clearance_cells();
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
       // The block's fine cell with the most clearance represents it (keeps narrow aisles whose
@@ -89,7 +137,7 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
       float best = -1.0f;
       for (int j = r * factor_; j < std::min(grid.height, (r + 1) * factor_); ++j) {
         for (int i = c * factor_; i < std::min(grid.width, (c + 1) * factor_); ++i) {
-          if (grid.blocked(i, j, checker.options().unknown_is_occupied)) continue;
+          if (grid.blocked(i, j, unknown_blocks)) continue;
           const float v = clear[static_cast<std::size_t>(j) * grid.width + i];
           if (v > best) best = v, best_col = i, best_row = j;
         }
@@ -97,10 +145,62 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
       const std::size_t k = static_cast<std::size_t>(r) * cols_ + c;
       if (best_col < 0) continue;
       point_[k] = grid.cell_center(best_col, best_row);
-      usable_[k] = field.distance(point_[k].x, point_[k].y) + 1e-9 >= r_in_ ||
-                   checker.distance_field().lower_bound(point_[k].x, point_[k].y) >= r_in_;
+      fine_of_node_[k] = best_row * fine_w_ + best_col;
+      for (int layer = 0; layer < kLayers / 2 && !usable_[k]; ++layer) usable_[k] = pose_free(static_cast<int>(k), layer);
     }
   }
+}
+
+bool SearchGraph::cell_free(int layer, int col, int row) const {
+  if (col < 0 || row < 0 || col >= fine_w_ || row >= fine_h_) return false;
+  std::uint8_t& v = cfree_[layer & 3][static_cast<std::size_t>(row) * fine_w_ + col];
+  if (v == 0) {
+    const maps::DistanceField& field = checker_->distance_field();
+    const double res = field.resolution();
+    double gx = (col + 0.5) * res, gy = (row + 0.5) * res;
+    const double c = std::cos(field.origin().theta), s = std::sin(field.origin().theta);
+    const maps::Pose2 p{field.origin().x + c * gx - s * gy, field.origin().y + s * gx + c * gy, layer_heading(layer)};
+    v = checker_->is_free_padded(p, 0.5 * std::sqrt(2.0) * res + 1e-9) ? 1 : 2;
+  }
+  return v == 1;
+}
+
+bool SearchGraph::segment_free(int layer, const maps::Point2& a, const maps::Point2& b) const {
+  if (!bitmaps_) {
+    const double th = layer_heading(layer);
+    return fast_motion_free(*checker_, {a.x, a.y, th}, {b.x, b.y, th});
+  }
+  const maps::DistanceField& field = checker_->distance_field();
+  double ax, ay, bx, by;
+  field.to_grid_cells(a.x, a.y, ax, ay);
+  field.to_grid_cells(b.x, b.y, bx, by);
+  int i = static_cast<int>(std::floor(ax)), j = static_cast<int>(std::floor(ay));
+  const int ie = static_cast<int>(std::floor(bx)), je = static_cast<int>(std::floor(by));
+  const double dx = bx - ax, dy = by - ay;
+  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  double t_max_x = dx != 0.0 ? (sx > 0 ? (i + 1 - ax) : (ax - i)) / std::fabs(dx) : inf;
+  double t_max_y = dy != 0.0 ? (sy > 0 ? (j + 1 - ay) : (ay - j)) / std::fabs(dy) : inf;
+  const double t_dx = dx != 0.0 ? 1.0 / std::fabs(dx) : inf, t_dy = dy != 0.0 ? 1.0 / std::fabs(dy) : inf;
+  const int limit = std::abs(ie - i) + std::abs(je - j) + 2;
+  for (int step = 0; step <= limit; ++step) {
+    if (!cell_free(layer, i, j)) return false;
+    if (i == ie && j == je) return true;
+    if (std::fabs(t_max_x - t_max_y) < 1e-12) {
+      // Through a cell corner: both side cells touch the segment.
+      if (!cell_free(layer, i + sx, j) || !cell_free(layer, i, j + sy)) return false;
+      i += sx, j += sy, t_max_x += t_dx, t_max_y += t_dy;
+    } else if (t_max_x < t_max_y) {
+      i += sx, t_max_x += t_dx;
+    } else {
+      j += sy, t_max_y += t_dy;
+    }
+    if (std::min(t_max_x, t_max_y) > 1.0 + 1e-12 && !(i == ie && j == je)) {
+      // Numerical drift: the end cell was passed by rounding; check it and stop.
+      return cell_free(layer, ie, je);
+    }
+  }
+  return cell_free(layer, ie, je);
 }
 
 void SearchGraph::coarse_of(double x, double y, int& col, int& row) const {
@@ -120,6 +220,10 @@ int SearchGraph::neighbour(int node, int dir) const {
 }
 
 bool SearchGraph::pose_free(int node, int layer) const {
+  if (bitmaps_) {
+    const int f = fine_of_node_[node];
+    return f >= 0 && cell_free(layer, f % fine_w_, f / fine_w_);
+  }
   std::uint8_t& bits = pose_bits_[static_cast<std::size_t>(node) * 4 + (layer & 3)];
   if (!(bits & 1)) {
     const maps::Pose2 p{point_[node].x, point_[node].y, layer_heading(layer)};
@@ -129,18 +233,16 @@ bool SearchGraph::pose_free(int node, int layer) const {
 }
 
 bool SearchGraph::edge_free(int node, int dir, int layer) const {
+  const int other = neighbour(node, dir);
+  if (other < 0) return false;
+  if (bitmaps_) return segment_free(layer, point_[node], point_[other]);
   std::uint16_t& bits = edge_bits_[static_cast<std::size_t>(node) * 4 + (layer & 3)];
   if (!((bits >> (2 * dir)) & 1)) {
-    const int other = neighbour(node, dir);
-    const double th = layer_heading(layer);
-    const bool free = other >= 0 && fast_motion_free(*checker_, {point_[node].x, point_[node].y, th},
-                                                     {point_[other].x, point_[other].y, th});
+    const bool free = segment_free(layer, point_[node], point_[other]);
     bits |= static_cast<std::uint16_t>((1 | (free ? 2 : 0)) << (2 * dir));
-    if (other >= 0) {
-      const int back = (dir + 4) & 7;
-      edge_bits_[static_cast<std::size_t>(other) * 4 + (layer & 3)] |=
-          static_cast<std::uint16_t>((1 | (free ? 2 : 0)) << (2 * back));
-    }
+    const int back = (dir + 4) & 7;
+    edge_bits_[static_cast<std::size_t>(other) * 4 + (layer & 3)] |=
+        static_cast<std::uint16_t>((1 | (free ? 2 : 0)) << (2 * back));
   }
   return (bits >> (2 * dir)) & 2;
 }
@@ -167,7 +269,7 @@ struct HeapEntry {
 }  // namespace
 
 SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
-                                  double rotation_weight, const StopCondition& stop) {
+                                  double rotation_weight, bool rotations, const StopCondition& stop) {
   SearchOutcome out;
   const int n_nodes = graph.node_count();
   const int S = n_nodes, G = n_nodes + 1;
@@ -218,9 +320,11 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
     const maps::Point2 p = position(node_of(a)), q = position(node_of(b));
     return std::hypot(p.x - q.x, p.y - q.y);
   };
+  // Weighted A* on large graphs (bounded suboptimality 1.5, recovered mostly by the shortcut).
+  const double eps = n_nodes > 100000 ? 1.5 : 1.0;
   auto h = [&](int s) {
     const maps::Point2 p = position(node_of(s));
-    return std::hypot(p.x - goal.x, p.y - goal.y) + rw * circular_distance(heading(node_of(s), layer_of(s)), goal.theta);
+    return eps * std::hypot(p.x - goal.x, p.y - goal.y) + rw * circular_distance(heading(node_of(s), layer_of(s)), goal.theta);
   };
   // Layer of an exact heading, or -1 when it is between layers (then: lo/hi neighbours).
   auto exact_layer = [&](double theta, int& lo, int& hi) {
@@ -236,6 +340,10 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
   int s_lo = 0, s_hi = 0, g_lo = 0, g_hi = 0;
   const int s_layer = exact_layer(start.theta, s_lo, s_hi);
   const int g_layer = exact_layer(goal.theta, g_lo, g_hi);
+  if (!checker.is_free(start) || !checker.is_free(goal) || (!rotations && (s_layer < 0 || g_layer != s_layer))) {
+    out.kind = SearchOutcome::Kind::Exhausted;  // one layer cannot turn
+    return out;
+  }
   const int start_state = state(S, s_layer >= 0 ? s_layer : kLayers);
   const int goal_state = state(G, g_layer >= 0 ? g_layer : kLayers);
 
@@ -294,7 +402,10 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
     const int ps = parent_[s];
     if (ps != s && ps != fb_parent_[s]) {
       const maps::Pose2 a = pose(ps), b = pose(s);
-      if (!fast_motion_free(checker, a, b)) {
+      const bool special = node_of(ps) >= n_nodes || node_of(s) >= n_nodes;
+      const bool free = graph.segment_free(layer_of(s), {a.x, a.y}, {b.x, b.y}) ||
+                        (special && fast_motion_free(checker, a, b));
+      if (!free) {
         g_[s] = fb_g_[s];
         parent_[s] = fb_parent_[s];
         if (parent_[s] < 0) continue;
@@ -322,6 +433,7 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
     }
     // Rotations to the adjacent layers.
     for (int d : {1, kLayers - 1}) {
+      if (!rotations) break;
       const int l2 = (layer + d) % kLayers;
       bool free;
       if (node < n_nodes) {
@@ -355,7 +467,8 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
           const int other = r * graph.cols() + c;
           if (!graph.usable(other) || !graph.pose_free(other, layer)) continue;
           const maps::Point2 q = graph.point(other);
-          if (!fast_motion_free(checker, here, {q.x, q.y, here.theta})) continue;
+          if (!graph.segment_free(layer, {here.x, here.y}, q) && !fast_motion_free(checker, here, {q.x, q.y, here.theta}))
+            continue;
           relax(s, state(other, layer), dist(s, state(other, layer)), true);
         }
       }
@@ -363,7 +476,8 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
     // The goal from nearby nodes (and from the start).
     if (node != G && near_goal(node)) {
       const maps::Pose2 to{goal.x, goal.y, here.theta};
-      if (checker.is_free(to) && fast_motion_free(checker, here, to)) relax(s, state(G, layer), dist(s, state(G, layer)), true);
+      if (checker.is_free(to) && (graph.segment_free(layer, {here.x, here.y}, {to.x, to.y}) || fast_motion_free(checker, here, to)))
+        relax(s, state(G, layer), dist(s, state(G, layer)), true);
     }
   }
   out.expansions = expansions;

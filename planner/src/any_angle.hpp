@@ -31,9 +31,15 @@ class SearchGraph {
   /// Coarse cell of a map point (may be outside).
   void coarse_of(double x, double y, int& col, int& row) const;
 
-  // Lazily cached validity (layer taken mod pi: the footprint is symmetric under a half turn).
+  // Validity at the layers' headings (layer taken mod pi: the footprint is symmetric under a half
+  // turn), from per-layer configuration-space bitmaps on the fine grid: a fine cell is free when
+  // the footprint is free for EVERY centre position in the cell's square (conservative). Axis
+  // layers are computed at construction (prefix sums), diagonal ones lazily.
   bool pose_free(int node, int layer) const;
   bool edge_free(int node, int dir, int layer) const;   // grid edge to neighbour `dir` (0..7)
+  /// Centre segment a -> b at the layer's heading, by walking the fine cells it touches.
+  bool segment_free(int layer, const maps::Point2& a, const maps::Point2& b) const;
+  bool cell_free(int layer, int col, int row) const;
   bool rotation_free(int node, int layer) const;        // rotation layer -> layer + 1
   int neighbour(int node, int dir) const;               // -1 outside
 
@@ -46,6 +52,10 @@ class SearchGraph {
   double r_in_ = 0.0;
   std::vector<maps::Point2> point_;
   std::vector<std::uint8_t> usable_;
+  int fine_w_ = 0, fine_h_ = 0;
+  bool bitmaps_ = false;  // configuration-space bitmaps (fine maps) or exact cached checks
+  mutable std::vector<std::uint8_t> cfree_[4];  // per fine cell: 0 unknown, 1 free, 2 blocked
+  std::vector<int> fine_of_node_;               // fine cell index of each node (-1: none)
   // per (node, layer mod 4): bit0 known, bit1 free; bit2 rot known, bit3 rot free
   mutable std::vector<std::uint8_t> pose_bits_;
   // per (node, layer mod 4): 2 bits per direction (known, free)
@@ -67,11 +77,13 @@ struct SearchOutcome {
   long expansions = 0;
 };
 
-/// Scratch memory for one search at a time (reused across queries).
+/// Scratch memory for one search at a time (reused across queries). run(): Lazy Theta* from start
+/// to goal over (node, layer) states; `rotations` false keeps to the start's layer (then start and
+/// goal headings must be the same layer heading, else Exhausted at once).
 class AnyAngleSearch {
  public:
   SearchOutcome run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
-                    double rotation_weight, const StopCondition& stop);
+                    double rotation_weight, bool rotations, const StopCondition& stop);
 
  private:
   std::vector<float> g_;

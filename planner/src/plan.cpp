@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
 
@@ -51,31 +52,51 @@ Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, co
   stages.push_back("shortcut");
   if (sparse_out) *sparse_out = sparse;
   const double spacing = request.output_spacing;
-  Path base = densify(sparse, spacing, request.output_rotation_step);
-  struct Candidate {
-    Path path;
-    std::vector<std::string> stages;
-  };
-  std::vector<Candidate> candidates;
+  // Candidates, best first; the first collision-free one is returned.
   HeadingPassParams hp;
-  hp.sample_spacing = std::min(spacing, 0.05);
+  hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.02, 0.25);
+  // The heading pass can only help when the path turns more than start and goal force.
+  double rotation = 0.0;
+  for (std::size_t i = 1; i < sparse.size(); ++i) rotation += std::fabs(sparse[i].theta - sparse[i - 1].theta);
+  const double needed = std::fabs(std::remainder(request.goal.theta - request.start.theta, 2.0 * 3.14159265358979323846));
+  const bool heading_pass = rotation > needed + 1e-6;
+  auto accept = [&](Path candidate, std::initializer_list<const char*> names) {
+    pin_ends(candidate, request.start, request.goal);
+    if (first_collision(candidate, checker) >= 0) return Path{};
+    for (const char* n : names) stages.push_back(n);
+    return candidate;
+  };
+  Path rounded;
   if (request.smooth) {
     const double cut = 2.0 * checker.footprint().circumscribed_radius();
-    Path rounded = round_corners(sparse, checker, cut, spacing);
-    if (auto h = assign_headings(rounded, checker, request.start.theta, request.goal.theta, hp))
-      candidates.push_back({densify(*h, spacing, request.output_rotation_step), {"smooth", "heading-pass"}});
-    candidates.push_back({rounded, {"smooth"}});
+    rounded = round_corners(sparse, checker, cut, spacing);
+    if (heading_pass) {
+      if (auto h = assign_headings(rounded, checker, request.start.theta, request.goal.theta, hp)) {
+        Path c = accept(densify(*h, spacing, request.output_rotation_step), {"smooth", "heading-pass"});
+        if (!c.empty()) return c;
+      }
+    }
+    Path c = accept(rounded, {"smooth"});
+    if (!c.empty()) return c;
   }
-  if (auto h = assign_headings(sparse, checker, request.start.theta, request.goal.theta, hp))
-    candidates.push_back({densify(*h, spacing, request.output_rotation_step), {"heading-pass"}});
-  candidates.push_back({base, {}});
-  for (Candidate& c : candidates) {
-    pin_ends(c.path, request.start, request.goal);
-    if (first_collision(c.path, checker) < 0) {
-      stages.insert(stages.end(), c.stages.begin(), c.stages.end());
-      return c.path;
+  if (heading_pass) {
+    if (auto h = assign_headings(sparse, checker, request.start.theta, request.goal.theta, hp)) {
+      Path c = accept(densify(*h, spacing, request.output_rotation_step), {"heading-pass"});
+      if (!c.empty()) return c;
     }
   }
+  if (Path c = accept(densify(sparse, spacing, request.output_rotation_step), {}); !c.empty()) return c;
+  if (heading_pass) return {};
+  // The path turns only as much as it must, but maybe in the wrong place (e.g. in place at the
+  // goal where the footprint cannot turn): let the heading pass move the turn.
+  if (request.smooth) {
+    if (auto h = assign_headings(rounded, checker, request.start.theta, request.goal.theta, hp)) {
+      Path c = accept(densify(*h, spacing, request.output_rotation_step), {"smooth", "heading-pass"});
+      if (!c.empty()) return c;
+    }
+  }
+  if (auto h = assign_headings(sparse, checker, request.start.theta, request.goal.theta, hp))
+    return accept(densify(*h, spacing, request.output_rotation_step), {"heading-pass"});
   return {};
 }
 
@@ -219,17 +240,42 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     return finish(PlanStatus::Solved, "");
   }
   if (request.planner == kDefaultPlanner) {
-    detail::SearchOutcome s = ctx.search.run(ctx.graph, request.start, request.goal, request.cost.rotation_weight(), stop);
-    result.stages.push_back("search");
-    if (s.kind == detail::SearchOutcome::Kind::Found) {
-      raw = to_path(s.waypoints);
-    } else {
-      search_exhausted = s.kind == detail::SearchOutcome::Kind::Exhausted;
-      tried.push_back(std::string("any-angle search: ") + (search_exhausted ? "no path on the search graph"
-                                                                             : "stopped") +
-                      " after " + std::to_string(s.expansions) + " expansions");
-      if (!stop.should_stop()) raw = run_ompl("RRTConnect", true);
-    }
+    // 1. One heading layer (no turns in the search), at the start heading, then at the goal heading;
+    //    the heading pass places the turn between them. 2. All layers. 3. OMPL RRTConnect.
+    const double rw = request.cost.rotation_weight();
+    auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name) -> bool {
+      detail::SearchOutcome o = ctx.search.run(ctx.graph, s, g, rw, rotations, stop);
+      result.stages.push_back(name);
+      if (o.kind != detail::SearchOutcome::Kind::Found) {
+        if (rotations) {
+          search_exhausted = o.kind == detail::SearchOutcome::Kind::Exhausted;
+          tried.push_back(std::string("any-angle search with heading layers: ") +
+                          (search_exhausted ? "no path on the search graph" : "stopped") + " after " +
+                          std::to_string(o.expansions) + " expansions");
+        }
+        return false;
+      }
+      Path candidate = to_path(o.waypoints);
+      // Single-layer searches ran at one heading; the true start/goal headings are pinned by
+      // rotations in place at the ends (moved by the heading pass where they do not fit).
+      if (std::fabs(std::remainder(s.theta - request.start.theta, 2 * 3.14159265358979323846)) > 1e-12)
+        candidate.insert(candidate.begin(), {request.start.x, request.start.y, request.start.theta});
+      if (std::fabs(std::remainder(g.theta - request.goal.theta, 2 * 3.14159265358979323846)) > 1e-12)
+        candidate.push_back({request.goal.x, request.goal.y, request.goal.theta});
+      unwrap_headings(candidate);
+      Path dense = postprocess(ctx, request, candidate, result.stages, &result.waypoints);
+      if (dense.empty()) return false;
+      result.path = std::move(dense);
+      return true;
+    };
+    const maps::Pose2 goal_at_start{request.goal.x, request.goal.y, request.start.theta};
+    const maps::Pose2 start_at_goal{request.start.x, request.start.y, request.goal.theta};
+    if (attempt(request.start, goal_at_start, false, "search:start-heading") ||
+        (!stop.should_stop() && std::fabs(std::remainder(request.goal.theta - request.start.theta, 2 * 3.14159265358979323846)) > 1e-12 &&
+         attempt(start_at_goal, request.goal, false, "search:goal-heading")) ||
+        (!stop.should_stop() && attempt(request.start, request.goal, true, "search:layers")))
+      return finish(PlanStatus::Solved, "");
+    if (!stop.should_stop()) raw = run_ompl("RRTConnect", true);
   } else {
     raw = run_ompl(request.planner, request.first_solution_only);
   }
