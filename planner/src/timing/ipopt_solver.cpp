@@ -25,40 +25,9 @@ struct NlpRow {
   ConstraintRow row;
 };
 
-double row_value(const TimingGrid& grid, const std::vector<double>& b, int i, bool far_end, const ConstraintRow& row) {
-  const double a = (b[i + 1] - b[i]) / (2.0 * (grid.s[i + 1] - grid.s[i]));
-  const double bn = std::max(far_end ? b[i + 1] : b[i], 0.0);
-  return row.ca * a + row.cb * bn + row.cv * std::sqrt(bn);
-}
-
-// Distance of the row's value from its nearer bound, in units of half its range (<= 0: violated).
-double row_slack(const TimingGrid& grid, const std::vector<double>& b, int i, bool far_end, const ConstraintRow& row) {
-  const double v = row_value(grid, b, i, far_end, row);
-  const double half = 0.5 * (row.hi - row.lo);
-  return std::min(row.hi - v, v - row.lo) / half;
-}
-
-// Largest relative violation of any row of any grid by the profiles b.
-double worst_violation(const std::vector<const TimingGrid*>& grids, const std::vector<std::vector<double>>& b) {
-  double worst = 0.0;
-  for (size_t g = 0; g < grids.size(); ++g) {
-    const TimingGrid& grid = *grids[g];
-    for (int i = 0; i + 1 < grid.size(); ++i)
-      for (int end = 0; end < 2; ++end) {
-        const ConstraintRow* rows = grid.rows_at(i + end);
-        for (int r = 0; r < grid.rows_per_point; ++r)
-          worst = std::max(worst, -row_slack(grid, b[g], i, end == 1, rows[r]));
-      }
-  }
-  return worst;
-}
-
 class TimingNlp final : public Ipopt::TNLP {
  public:
-  // With `slack_share` > 0, rows whose value at the warm start is farther than slack_share x half their
-  // range from both bounds are left out (they are checked after the solve).
-  TimingNlp(const std::vector<const TimingGrid*>& grids, const std::vector<std::vector<double>>& warm_b,
-            double slack_share)
+  TimingNlp(const std::vector<const TimingGrid*>& grids, const std::vector<std::vector<double>>& warm_b)
       : grids_(grids), warm_b_(warm_b) {
     int offset = 0;
     for (size_t g = 0; g < grids.size(); ++g) {
@@ -75,7 +44,6 @@ class TimingNlp final : public Ipopt::TNLP {
           for (int r = 0; r < grid.rows_per_point; ++r) {
             const ConstraintRow& row = rows[r];
             if (row.ca == 0.0 && row.cb == 0.0 && row.cv == 0.0) continue;
-            if (slack_share > 0.0 && row_slack(grid, warm_b[g], i, end == 1, row) > slack_share) continue;
             rows_.push_back(NlpRow{static_cast<int>(g), i, end == 1, row});
           }
         }
@@ -316,36 +284,29 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("linear_solver", "mumps");
   app->Options()->SetStringValue("hessian_approximation", "exact");
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetNumericValue("tol", settings.tolerance);
   app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time);
   app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
-  // The warm start sits on active limits: keep it close instead of pushing it far into the interior.
+  // The warm start is (near) optimal and sits on active limits: start with a tiny barrier parameter and
+  // keep it monotone (the adaptive rule jumps back to a large one and walks away from the warm start),
+  // and push the start only slightly into the interior. Measured on the test paths: fewer iterations.
+  app->Options()->SetStringValue("mu_strategy", "monotone");
+  app->Options()->SetNumericValue("mu_init", 1e-7);
   app->Options()->SetNumericValue("bound_push", 1e-6);
   app->Options()->SetNumericValue("bound_frac", 1e-6);
   app->Options()->SetNumericValue("slack_bound_push", 1e-6);
   app->Options()->SetNumericValue("slack_bound_frac", 1e-6);
-  // Adaptive mu otherwise jumps back to a large barrier parameter after a few steps and walks far
-  // away from the warm start.
-  app->Options()->SetNumericValue("mu_init", 1e-6);
-  app->Options()->SetNumericValue("mu_max", 1e-4);
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status != Ipopt::Solve_Succeeded) {
     out.status = status_name(status);
     return out;
   }
-  // First with the rows that are near their bounds at the warm start; if the solution then breaks a
-  // row left out, once more with all rows.
-  for (double slack_share : {settings.slack_share, 0.0}) {
-    Ipopt::SmartPtr<TimingNlp> nlp = new TimingNlp(grids, warm_b, slack_share);
-    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-    out.status = status_name(status);
-    if (Ipopt::IsValid(app->Statistics())) out.iterations += app->Statistics()->IterationCount();
-    out.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-    if (!out.ok) return out;
-    out.b = nlp->solution_;
-    if (slack_share <= 0.0 || worst_violation(grids, out.b) <= settings.row_tolerance) break;
-  }
+  Ipopt::SmartPtr<TimingNlp> nlp = new TimingNlp(grids, warm_b);
+  status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  out.status = status_name(status);
+  if (Ipopt::IsValid(app->Statistics())) out.iterations = app->Statistics()->IterationCount();
+  out.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  if (out.ok) out.b = nlp->solution_;
   return out;
 }
 

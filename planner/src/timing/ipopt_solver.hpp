@@ -12,11 +12,6 @@ struct IpoptSettings {
   double max_cpu_time = 2.0;  ///< s
   int max_iterations = 300;
   double tolerance = 1e-7;
-  /// Rows farther than this share of half their range from both bounds at the warm start are left
-  /// out of the first solve (0: keep all).
-  double slack_share = 0.0;
-  /// Relative violation of a left-out row that triggers a solve with all rows.
-  double row_tolerance = 1e-6;
 };
 
 struct IpoptOutcome {

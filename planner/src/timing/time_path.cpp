@@ -269,7 +269,9 @@ TimingResult time_path(const TimingRequest& request) {
         if (request.grid_points > 0 || points >= kMaxIpoptPoints || out_of_time ||
             duration <= result.reachability_duration * (1.0 + kIpoptGridGap))
           break;
-        points = std::min(2 * points, kMaxIpoptPoints);
+        // The gap shrinks about like 1 / points (first-order discretisation): aim at the accepted gap.
+        const double gap = duration / result.reachability_duration - 1.0;
+        points = std::clamp(static_cast<int>(points * gap / (0.7 * kIpoptGridGap)), 2 * points, kMaxIpoptPoints);
         refinements = 0;
         for (std::vector<double>& r : refined) r.clear();
       }

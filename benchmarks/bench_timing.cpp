@@ -1,0 +1,98 @@
+// Timing benchmarks: the reachability solver alone (grid built once) at N = 100, 1000, 2000 on a
+// 3-DOF spline path with speed and acceleration limits (TOPP-RA's own C++ seidel solver, measured on
+// this machine: 0.08 / 0.73 / 1.47 ms); time_path end to end with Ipopt and with reachability; and the
+// paper's straight-line trapezoid against the optimum (counters: duration_s, baseline_s, gain).
+#include "holoplan/planner/timing.hpp"
+#include "holoplan/planner/timing/grid.hpp"
+#include "holoplan/planner/timing/reachability.hpp"
+
+#include "timing_paths_for_tests.hpp"
+
+#include <benchmark/benchmark.h>
+
+namespace {
+namespace kin = holoplan::kinematics;
+namespace pl = holoplan::planner;
+namespace tm = holoplan::planner::timing;
+using namespace holoplan::planner::testing;
+
+kin::Path station_path() {
+  std::mt19937_64 rng(5);
+  return planner_like(rng);  // ~9.9 m, two smoothed corners, 1.2 rad of heading change, 3 cm poses
+}
+
+void BM_ReachabilitySolve(benchmark::State& state) {
+  const kin::Vehicle v = factory_agv();
+  const tm::PathSpline spline(s_curve(3.0, 1.0, 60), v.geometry.slip_ratio());
+  const auto constraints = tm::vehicle_constraints(v, false);
+  const tm::TimingGrid grid =
+      tm::make_timing_grid(spline, tm::uniform_grid(spline, static_cast<int>(state.range(0))), constraints);
+  tm::ReachabilitySolver solver;
+  std::vector<double> b;
+  for (auto _ : state) {
+    const tm::ReachabilityOutcome o = solver.solve(grid, b);
+    benchmark::DoNotOptimize(&o);
+    benchmark::DoNotOptimize(b.data());
+  }
+  state.counters["duration_s"] = tm::profile_duration(grid.s, b);
+}
+BENCHMARK(BM_ReachabilitySolve)->Arg(100)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+void BM_ReachabilityGridAndSolve(benchmark::State& state) {
+  const kin::Vehicle v = factory_agv();
+  const tm::PathSpline spline(s_curve(3.0, 1.0, 60), v.geometry.slip_ratio());
+  const auto constraints = tm::vehicle_constraints(v, false);
+  tm::ReachabilitySolver solver;
+  std::vector<double> b;
+  for (auto _ : state) {
+    const tm::TimingGrid grid =
+        tm::make_timing_grid(spline, tm::adaptive_grid(spline, static_cast<int>(state.range(0))), constraints);
+    const tm::ReachabilityOutcome o = solver.solve(grid, b);
+    benchmark::DoNotOptimize(&o);
+  }
+}
+BENCHMARK(BM_ReachabilityGridAndSolve)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void time_path_benchmark(benchmark::State& state, const kin::Path& path, pl::Solver solver, bool motor) {
+  pl::TimingRequest req;
+  req.path = path;
+  req.vehicle = factory_agv();
+  req.solver = solver;
+  req.use_motor_model = motor;
+  pl::TimingResult r;
+  for (auto _ : state) {
+    r = pl::time_path(req);
+    // A pointer, not the double: benchmark 1.7's DoNotOptimize("+m,r") can corrupt a double in GCC.
+    benchmark::DoNotOptimize(r.trajectory.samples.data());
+  }
+  req.solver = pl::Solver::Baseline;
+  const pl::TimingResult baseline = pl::time_path(req);
+  req.solver = pl::Solver::PathTrapezoid;
+  const pl::TimingResult trapezoid = pl::time_path(req);
+  state.counters["duration_s"] = r.duration;
+  state.counters["paper_baseline_s"] = baseline.duration;     // straight line first -> last pose
+  state.counters["path_trapezoid_s"] = trapezoid.duration;    // trapezoid along the same path
+  state.counters["gain_vs_trapezoid"] = trapezoid.duration / r.duration;
+  state.counters["grid_points"] = r.grid_points;
+  state.counters["ipopt_iterations"] = r.ipopt_iterations;
+  state.counters["ipopt_ms"] = r.ipopt_time_s * 1e3;
+  state.counters["reachability_ms"] = r.reachability_time_s * 1e3;
+  state.counters["reachability_duration_s"] = r.reachability_duration;
+  if (!r.ok() || r.solver != (solver == pl::Solver::Ipopt ? "ipopt" : "reachability")) state.SkipWithError(r.solver.c_str());
+}
+
+void BM_TimePathStation(benchmark::State& state) {
+  time_path_benchmark(state, station_path(), state.range(0) ? pl::Solver::Ipopt : pl::Solver::Reachability,
+                      state.range(1) != 0);
+}
+BENCHMARK(BM_TimePathStation)->ArgNames({"ipopt", "motor"})->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_TimePathArc(benchmark::State& state) {
+  time_path_benchmark(state, arc(1.5, 1.5, 80), state.range(0) ? pl::Solver::Ipopt : pl::Solver::Reachability,
+                      state.range(1) != 0);
+}
+BENCHMARK(BM_TimePathArc)->ArgNames({"ipopt", "motor"})->Args({0, 0})->Args({1, 0})->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
