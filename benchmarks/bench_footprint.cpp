@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "holoplan/maps/distance_field.hpp"
+#include "holoplan/maps/factory_generator.hpp"
 #include "holoplan/maps/fcl_checker.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/map_loader.hpp"
@@ -70,6 +71,29 @@ void BM_DistanceFieldStata(benchmark::State& state) {
   state.counters["cells"] = static_cast<double>(map.grid.cell_count());
 }
 BENCHMARK(BM_DistanceFieldStata)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", min_of);
+
+// A generated 100 m x 100 m factory floor at 5 cm: 2000 x 2000 = 4 M cells of walls, racks,
+// machines and aisles sized for the 1.2 m x 0.8 m vehicle.
+const OccupancyGrid& factory_grid() {
+  static const OccupancyGrid grid = [] {
+    FactoryParams params;
+    params.seed = 3;
+    params.width_m = 100.0;
+    params.height_m = 100.0;
+    return generate_factory(params).grid;
+  }();
+  return grid;
+}
+
+void BM_DistanceFieldFactory(benchmark::State& state) {
+  const OccupancyGrid& g = factory_grid();
+  for (auto _ : state) {
+    DistanceField field(g);
+    benchmark::DoNotOptimize(field.corner_cells().data());
+  }
+  state.counters["cells"] = static_cast<double>(g.cell_count());
+}
+BENCHMARK(BM_DistanceFieldFactory)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", min_of);
 
 void BM_CheckerBuild(benchmark::State& state) {
   const OccupancyGrid g = synthetic_grid(2048);
@@ -156,6 +180,20 @@ Scene& octomap_scene() {
   return *scenes().back();
 }
 
+Scene& factory_scene() {
+  for (auto& s : scenes())
+    if (s->name == "factory_4M_agv1.2x0.8") return *s;
+  auto s = std::make_unique<Scene>();
+  s->name = "factory_4M_agv1.2x0.8";
+  s->grid = factory_grid();
+  s->footprint = Footprint{1.2, 0.8};
+  s->df = std::make_unique<FootprintChecker>(s->grid, s->footprint);
+  s->fcl_grid = std::make_unique<FclGridChecker>(s->grid, s->footprint);
+  s->poses = make_poses(s->grid, 0.0);
+  scenes().push_back(std::move(s));
+  return *scenes().back();
+}
+
 Scene& scene(int id) {
   switch (id) {
     case 0: return grid_scene("willow_0.5x0.5", "ros_willow_2010_turtlebot/willow-2010-02-18-0.10.yaml", 0.0, {0.5, 0.5});
@@ -164,10 +202,11 @@ Scene& scene(int id) {
     case 3: return grid_scene("warehouse_agv1.2x0.8", "ros_nav2_bringup/warehouse.yaml", 0.0, {1.2, 0.8});
     case 4: return grid_scene("Berlin_1_256_1m_0.5x0.5", "movingai_mapf/Berlin_1_256.map", 1.0, {0.5, 0.5});
     case 5: return grid_scene("stata_0.5x0.5", "ros_stata_basement_mit/stata_basement.yaml", 0.0, {0.5, 0.5});
-    default: return octomap_scene();
+    case 6: return octomap_scene();
+    default: return factory_scene();
   }
 }
-constexpr int kScenes = 7;
+constexpr int kScenes = 8;
 
 template <typename Checker>
 std::size_t run(const Checker& checker, const std::vector<Pose2>& poses, std::size_t& i) {

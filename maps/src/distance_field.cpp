@@ -24,7 +24,8 @@ inline float sqrt_down(float d) { return std::sqrt(d) * (1.0f - 0x1p-21f); }
 // d[q] = min_p (q - p)^2 + f[p]. All in integers: the intersection abscissae
 // s = (F(q) - F(p)) / (2 (q - p)), F(x) = f[x] + x^2, are kept as fractions and compared by cross
 // multiplication, so the envelope is exact. d is rounded to float. v, zn, zd, big_f, zf are
-// scratch of n.
+// scratch of n. Square is the integer type of the squared distances.
+template <typename Square>
 void squared_edt_1d(const std::int32_t* __restrict g, int n, float* __restrict d, int* v, std::int64_t* zn, std::int64_t* zd,
                     std::int64_t* big_f, double* zf) {
   for (int q = 0; q < n; ++q) {
@@ -59,8 +60,8 @@ void squared_edt_1d(const std::int32_t* __restrict g, int n, float* __restrict d
       const double z = zf[k + 1];
       end = z < 0.0 ? -1 : (z >= n - 1 ? n - 1 : static_cast<int>(z));
     }
-    const std::int64_t p = v[k];
-    const std::int64_t gp2 = static_cast<std::int64_t>(g[p]) * g[p];
+    const Square p = v[k];
+    const Square gp2 = static_cast<Square>(g[p]) * g[p];
     for (; q <= end; ++q) d[q] = static_cast<float>((q - p) * (q - p) + gp2);
   }
 }
@@ -158,6 +159,8 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
   std::vector<double> zf(n1);
   std::vector<int> v(n1);
   std::vector<std::int32_t> column(n1);
+  // Squared distances fit int32 (whose conversion to float vectorises) below 32768 cells a side.
+  const bool small = width_ < 32768 && height_ < 32768;
   resize_large(cell_cells_, grid.cell_count());
   for (int j = vh - 1; j >= 0; --j) {
     float* row = g + static_cast<std::size_t>(j) * vw;
@@ -166,7 +169,24 @@ DistanceField::DistanceField(const OccupancyGrid& grid, const DistanceFieldOptio
     } else {
       backward_column(row, vw, column.data());
     }
-    squared_edt_1d(column.data(), vw, d.data(), v.data(), zn.data(), zd.data(), big_f.data(), zf.data());
+    // A blocked corner (column distance 0) is nearer than every site beyond it, for every corner on
+    // its side: so the row splits at blocked corners into independent pieces, and runs of blocked
+    // corners (walls, unknown space) cost nothing. Corners 0 and vw - 1 are always blocked.
+    for (int lo = 0; lo < vw - 1;) {
+      int hi = lo + 1;
+      while (column[hi] != 0) ++hi;
+      if (hi == lo + 1) {
+        d[lo] = 0.0f;
+      } else if (small) {
+        squared_edt_1d<std::int32_t>(column.data() + lo, hi - lo + 1, d.data() + lo, v.data(), zn.data(), zd.data(),
+                                     big_f.data(), zf.data());
+      } else {
+        squared_edt_1d<std::int64_t>(column.data() + lo, hi - lo + 1, d.data() + lo, v.data(), zn.data(), zd.data(),
+                                     big_f.data(), zf.data());
+      }
+      lo = hi;
+    }
+    d[vw - 1] = 0.0f;
     for (int i = 0; i < vw; ++i) row[i] = sqrt_down(d[i]);
     if (j < height_) {
       const float* hi = row + vw;

@@ -144,6 +144,22 @@ FootprintChecker::FootprintChecker(const OccupancyGrid& grid, const Footprint& f
     }
   }
 
+  // Block summary: the smallest code in each kSummary x kSummary block (0 only if every cell is
+  // blocked), small enough to stay in cache, so most random poses never touch the cell codes.
+  summary_width_ = (width_ + kSummary - 1) / kSummary;
+  const int summary_height = (height_ + kSummary - 1) / kSummary;
+  summary_.assign(static_cast<std::size_t>(summary_width_) * summary_height, 255);
+  std::vector<std::uint8_t> any_free(summary_.size(), 0);
+  for (int r = 0; r < height_; ++r)
+    for (int c = 0; c < width_; ++c) {
+      const std::size_t sk = static_cast<std::size_t>(r / kSummary) * summary_width_ + c / kSummary;
+      const std::uint8_t code = cell_code_[static_cast<std::size_t>(r) * width_ + c];
+      any_free[sk] |= code != 0;
+      summary_[sk] = std::min<std::uint8_t>(summary_[sk], std::max<std::uint8_t>(code, 1));
+    }
+  for (std::size_t sk = 0; sk < summary_.size(); ++sk)
+    if (!any_free[sk]) summary_[sk] = 0;
+
   // Boundary cells: blocked with a free in-map 4-neighbour. The nearest point of the blocked set
   // to a free rectangle lies on an edge between a blocked and a free cell, or on the map border
   // (handled separately).
@@ -191,25 +207,37 @@ bool FootprintChecker::any_blocked_in_row(int row, int col_first, int col_last) 
   return (bits[w1] & last) != 0;
 }
 
+namespace {
+
+// The rectangle's extent: inside the open map area? (Touching the border counts as leaving.)
+bool inside_map(double cx, double cy, const Chains& ch, int width, int height) {
+  return cx + ch.lx > 0.0 && cy + ch.by > 0.0 && cx + ch.rx < width && cy + ch.ty < height;
+}
+
+}  // namespace
+
+bool FootprintChecker::scan_free(double cx, double cy, const void* chains) const {
+  const Chains& ch = *static_cast<const Chains*>(chains);
+  const double y_lo = cy + ch.by, y_hi = cy + ch.ty;
+  // Rows whose closed strip [row, row+1] meets [y_lo, y_hi] (all coordinates are > 0 here).
+  const int r0 = std::max(0, ceil_minus_one_pos(y_lo));
+  const int r1 = std::min(height_ - 1, floor_pos(y_hi));
+  for (int row = r0; row <= r1; ++row) {
+    const double y0 = std::max(y_lo, static_cast<double>(row)) - cy;
+    const double y1 = std::min(y_hi, row + 1.0) - cy;
+    const int c0 = std::max(0, ceil_minus_one_pos(cx + min_x_in(ch, y0, y1)));
+    const int c1 = std::min(width_ - 1, floor_pos(cx + max_x_in(ch, y0, y1)));
+    if (c0 <= c1 && any_blocked_in_row(row, c0, c1)) return false;
+  }
+  return true;
+}
+
 bool FootprintChecker::box_free_exact(const Box& box) const {
   Rect r = box;
   r.a += kTouchTolerance;
   r.b += kTouchTolerance;
   const Chains ch = make_chains(r);
-  const double y_lo = box.cy + ch.by, y_hi = box.cy + ch.ty;
-  // Touching the map border counts as leaving the map.
-  if (!(box.cx + ch.lx > 0.0 && y_lo > 0.0 && box.cx + ch.rx < width_ && y_hi < height_)) return false;
-  // Rows whose closed strip [row, row+1] meets [y_lo, y_hi] (all coordinates are > 0 here).
-  const int r0 = std::max(0, ceil_minus_one_pos(y_lo));
-  const int r1 = std::min(height_ - 1, floor_pos(y_hi));
-  for (int row = r0; row <= r1; ++row) {
-    const double y0 = std::max(y_lo, static_cast<double>(row)) - box.cy;
-    const double y1 = std::min(y_hi, row + 1.0) - box.cy;
-    const int c0 = std::max(0, ceil_minus_one_pos(box.cx + min_x_in(ch, y0, y1)));
-    const int c1 = std::min(width_ - 1, floor_pos(box.cx + max_x_in(ch, y0, y1)));
-    if (c0 <= c1 && any_blocked_in_row(row, c0, c1)) return false;
-  }
-  return true;
+  return inside_map(box.cx, box.cy, ch, width_, height_) && scan_free(box.cx, box.cy, &ch);
 }
 
 bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) const {
@@ -217,8 +245,7 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
   field_.to_grid_cells(pose.x, pose.y, cx, cy);
   if (!(cx > 0.0 && cy > 0.0 && cx < width_ && cy < height_)) return false;  // also NaN
   if (!std::isfinite(pose.theta)) return false;
-  const int col = static_cast<int>(cx), row = static_cast<int>(cy);
-  const std::size_t k = static_cast<std::size_t>(row) * width_ + col;
+  const std::size_t k = static_cast<std::size_t>(cy) * width_ + static_cast<std::size_t>(cx);
   extra_padding = std::max(0.0, extra_padding);  // also maps NaN to 0
   const double extra = extra_padding / resolution_;
   const double a = footprint_.half_length() / resolution_ + extra + kTouchTolerance;
@@ -226,39 +253,57 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
   // Fast path 1: the whole circumscribed disc lies in the centre cell's clearance. One byte per
   // cell holds both answers, so a random pose costs one cache line.
   const double circumscribed = std::sqrt(a * a + b * b);
+  const int summary = summary_[static_cast<std::size_t>(cy) / kSummary * summary_width_ +
+                               static_cast<std::size_t>(cx) / kSummary];
+  if (summary == 0) return false;  // the centre's block is all blocked
+  if (code_clearance(summary) > circumscribed) return true;
   const int code = cell_code_[k];
   if (code == 0) return false;  // the centre cell is blocked
   if (code_clearance(code) > circumscribed) return true;
-  // Fast path 2: a blocked point lies inside the inscribed disc (distance via the nearest corner,
-  // an upper bound by the triangle inequality; 1e-6 covers the float storage).
-  const int i = col + (cx - col >= 0.5), j = row + (cy - row >= 0.5);
-  const double corner = field_.corner_cells()[static_cast<std::size_t>(j) * (width_ + 1) + i];
-  const double upper = corner * (1.0 + 1e-6) + 1e-6 + std::sqrt((cx - i) * (cx - i) + (cy - j) * (cy - j));
-  if (upper < std::min(a, b)) return false;
-  Box box = make_box(pose, extra_padding);
-  // Large boxes (in cells) are split into near-square pieces, each decided by its own disc fast
-  // paths or exact test: only the pieces near an obstacle pay for the row scan. The closed pieces
-  // cover the closed box exactly, so the answer is unchanged.
+  const Box box = make_box(pose, extra_padding);
+  // Large boxes (in cells) are split into near-square pieces: first any piece centre or box corner
+  // on a blocked cell means collision; then each piece is free by its disc or by its own exact
+  // scan, so only the pieces near an obstacle pay for rows. The closed pieces cover the closed box
+  // exactly, so the answer is unchanged.
   const double piece = std::max(kPieceCells, 0.5 * std::min(box.a, box.b));
-  const int nx = std::min(8, static_cast<int>(box.a / piece - 1e-9) + 1);  // ceil
-  const int ny = std::min(8, static_cast<int>(box.b / piece - 1e-9) + 1);
+  const int nx = std::min(kMaxPieces, static_cast<int>(box.a / piece - 1e-9) + 1);  // ceil
+  const int ny = std::min(kMaxPieces, static_cast<int>(box.b / piece - 1e-9) + 1);
   if (nx * ny == 1) return box_free_exact(box);
-  Box part = box;
-  part.a = box.a / nx;
-  part.b = box.b / ny;
-  const double radius = std::sqrt(part.a * part.a + part.b * part.b) + kTouchTolerance;
+  Rect whole = box;
+  whole.a += kTouchTolerance;
+  whole.b += kTouchTolerance;
+  if (!inside_map(box.cx, box.cy, make_chains(whole), width_, height_)) return false;
+  for (int corner_id = 0; corner_id < 4; ++corner_id) {
+    const double sa = (corner_id & 1) ? box.a : -box.a, sb = (corner_id & 2) ? box.b : -box.b;
+    const double qx = box.cx + sa * box.c - sb * box.s, qy = box.cy + sa * box.s + sb * box.c;
+    if (cell_code_[static_cast<std::size_t>(qy) * width_ + static_cast<std::size_t>(qx)] == 0) return false;
+  }
+  Rect part = box;
+  part.a = box.a / nx + kTouchTolerance;
+  part.b = box.b / ny + kTouchTolerance;
+  const Chains part_chains = make_chains(part);
+  const double radius = std::sqrt(part.a * part.a + part.b * part.b);
+  double px[kMaxPieces * kMaxPieces], py[kMaxPieces * kMaxPieces];
+  int open[kMaxPieces * kMaxPieces];  // pieces the disc test cannot clear
+  int open_code[kMaxPieces * kMaxPieces];
+  int n_open = 0;
   for (int iy = 0; iy < ny; ++iy)
     for (int ix = 0; ix < nx; ++ix) {
-      const double ox = (2 * ix + 1 - nx) * part.a, oy = (2 * iy + 1 - ny) * part.b;
-      part.cx = box.cx + ox * box.c - oy * box.s;
-      part.cy = box.cy + ox * box.s + oy * box.c;
-      if (!(part.cx > 0.0 && part.cy > 0.0 && part.cx < width_ && part.cy < height_)) return false;
-      const std::size_t pk = static_cast<std::size_t>(part.cy) * width_ + static_cast<std::size_t>(part.cx);
-      const int part_code = cell_code_[pk];
+      const double ox = (2 * ix + 1 - nx) * (box.a / nx), oy = (2 * iy + 1 - ny) * (box.b / ny);
+      const int id = iy * nx + ix;
+      px[id] = box.cx + ox * box.c - oy * box.s;
+      py[id] = box.cy + ox * box.s + oy * box.c;
+      const int part_code = cell_code_[static_cast<std::size_t>(py[id]) * width_ + static_cast<std::size_t>(px[id])];
       if (part_code == 0) return false;
       if (code_clearance(part_code) > radius) continue;
-      if (!box_free_exact(part)) return false;
+      // Keep the open pieces sorted by clearance: the tightest is the likeliest to collide.
+      int at = n_open++;
+      for (; at > 0 && open_code[at - 1] > part_code; --at) open[at] = open[at - 1], open_code[at] = open_code[at - 1];
+      open[at] = id;
+      open_code[at] = part_code;
     }
+  for (int o = 0; o < n_open; ++o)
+    if (!scan_free(px[open[o]], py[open[o]], &part_chains)) return false;
   return true;
 }
 

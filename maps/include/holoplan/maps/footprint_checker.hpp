@@ -49,12 +49,12 @@ struct Clearance {
 /// made with the rectangle grown by kTouchTolerance (1e-9 cells) so rounding can only turn free into
 /// collision, never the reverse.
 ///
-/// How: centre cell clearance > circumscribed radius => free; centre cell blocked, or an upper
-/// bound of the centre distance < inscribed radius => collision; otherwise the rotated rectangle is
+/// How: centre cell clearance > circumscribed radius => free; centre cell blocked => collision;
+/// otherwise the rotated rectangle is
 /// scan-converted row by row (exact x-range of the rectangle within each cell row) and each row's
 /// range is tested against a one-bit-per-cell bitmap of blocked cells, O(rows) per check. Boxes many
-/// cells across are first split into near-square pieces with their own disc fast paths, so only the
-/// pieces near an obstacle are scanned.
+/// cells across are first split into near-square pieces: a piece centre or box corner on a blocked
+/// cell => collision; pieces inside their centre's clearance are free; only the rest are scanned.
 ///
 /// Immutable after construction: every method is const, thread-safe, and allocation-free.
 class FootprintChecker {
@@ -93,6 +93,7 @@ class FootprintChecker {
   Box make_box(const Pose2& pose, double extra_padding) const;
   bool box_free(const Box& box) const;
   bool box_free_exact(const Box& box) const;
+  bool scan_free(double cx, double cy, const void* chains) const;  // chains: internal Chains
   bool blocked_cell(int col, int row) const { return cell_code_[static_cast<std::size_t>(row) * width_ + col] == 0; }
   // A cell code's clearance lower bound in cells (see cell_code_).
   static double code_clearance(int code) { return 0.25 * (code - 1); }
@@ -110,12 +111,16 @@ class FootprintChecker {
   double resolution_ = 1.0;
   // Per cell: 0 = blocked, else 1 + the cell clearance in quarter cells, rounded down, capped at 254.
   std::vector<std::uint8_t> cell_code_;
+  static constexpr int kSummary = 4;    // cells per side of a summary block
+  int summary_width_ = 0;
+  std::vector<std::uint8_t> summary_;  // per block: min cell code, 0 if all cells are blocked
   int words_per_row_ = 0;
   std::vector<std::uint64_t> row_bits_;     // blocked cells, one bit each, rows padded to 64 bits
   // Blocked cells with a free 4-neighbour (the only ones a nearest obstacle can be), bucketed in
   // square blocks of kBlock cells for the clearance search (CSR layout).
   static constexpr int kBlock = 16;
   static constexpr double kPieceCells = 4.0;  // smallest half-size of a piece of a split box, cells
+  static constexpr int kMaxPieces = 8;        // per side
   int blocks_x_ = 0;
   int blocks_y_ = 0;
   std::vector<std::int32_t> block_start_;   // blocks_x*blocks_y + 1
