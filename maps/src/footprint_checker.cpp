@@ -273,35 +273,46 @@ bool FootprintChecker::is_free_padded(const Pose2& pose, double extra_padding) c
   whole.a += kTouchTolerance;
   whole.b += kTouchTolerance;
   if (!inside_map(box.cx, box.cy, make_chains(whole), width_, height_)) return false;
+  // Probe points inside the closed box: the 4 corners, then the piece centres.
+  double px[4 + kMaxPieces * kMaxPieces], py[4 + kMaxPieces * kMaxPieces];
   for (int corner_id = 0; corner_id < 4; ++corner_id) {
     const double sa = (corner_id & 1) ? box.a : -box.a, sb = (corner_id & 2) ? box.b : -box.b;
-    const double qx = box.cx + sa * box.c - sb * box.s, qy = box.cy + sa * box.s + sb * box.c;
-    if (cell_code_[static_cast<std::size_t>(qy) * width_ + static_cast<std::size_t>(qx)] == 0) return false;
+    px[corner_id] = box.cx + sa * box.c - sb * box.s;
+    py[corner_id] = box.cy + sa * box.s + sb * box.c;
   }
+  const int n_probes = 4 + nx * ny;
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      const double ox = (2 * ix + 1 - nx) * (box.a / nx), oy = (2 * iy + 1 - ny) * (box.b / ny);
+      const int id = 4 + iy * nx + ix;
+      px[id] = box.cx + ox * box.c - oy * box.s;
+      py[id] = box.cy + ox * box.s + oy * box.c;
+    }
+  // A probe in an all-blocked summary block is a collision, found in cache; then the cell codes.
+  for (int id = 0; id < n_probes; ++id)
+    if (summary_[static_cast<std::size_t>(py[id]) / kSummary * summary_width_ +
+                 static_cast<std::size_t>(px[id]) / kSummary] == 0)
+      return false;
+  for (int id = 0; id < 4; ++id)
+    if (cell_code_[static_cast<std::size_t>(py[id]) * width_ + static_cast<std::size_t>(px[id])] == 0) return false;
   Rect part = box;
   part.a = box.a / nx + kTouchTolerance;
   part.b = box.b / ny + kTouchTolerance;
   const Chains part_chains = make_chains(part);
   const double radius = std::sqrt(part.a * part.a + part.b * part.b);
-  double px[kMaxPieces * kMaxPieces], py[kMaxPieces * kMaxPieces];
   int open[kMaxPieces * kMaxPieces];  // pieces the disc test cannot clear
   int open_code[kMaxPieces * kMaxPieces];
   int n_open = 0;
-  for (int iy = 0; iy < ny; ++iy)
-    for (int ix = 0; ix < nx; ++ix) {
-      const double ox = (2 * ix + 1 - nx) * (box.a / nx), oy = (2 * iy + 1 - ny) * (box.b / ny);
-      const int id = iy * nx + ix;
-      px[id] = box.cx + ox * box.c - oy * box.s;
-      py[id] = box.cy + ox * box.s + oy * box.c;
-      const int part_code = cell_code_[static_cast<std::size_t>(py[id]) * width_ + static_cast<std::size_t>(px[id])];
-      if (part_code == 0) return false;
-      if (code_clearance(part_code) > radius) continue;
-      // Keep the open pieces sorted by clearance: the tightest is the likeliest to collide.
-      int at = n_open++;
-      for (; at > 0 && open_code[at - 1] > part_code; --at) open[at] = open[at - 1], open_code[at] = open_code[at - 1];
-      open[at] = id;
-      open_code[at] = part_code;
-    }
+  for (int id = 4; id < n_probes; ++id) {
+    const int part_code = cell_code_[static_cast<std::size_t>(py[id]) * width_ + static_cast<std::size_t>(px[id])];
+    if (part_code == 0) return false;
+    if (code_clearance(part_code) > radius) continue;
+    // Keep the open pieces sorted by clearance: the tightest is the likeliest to collide.
+    int at = n_open++;
+    for (; at > 0 && open_code[at - 1] > part_code; --at) open[at] = open[at - 1], open_code[at] = open_code[at - 1];
+    open[at] = id;
+    open_code[at] = part_code;
+  }
   for (int o = 0; o < n_open; ++o)
     if (!scan_free(px[open[o]], py[open[o]], &part_chains)) return false;
   return true;
