@@ -91,6 +91,7 @@ bool PlannerBackend::run(const RunRequest& request, RunRecord& record) {
                                                                   : planner::Solver::PathTrapezoid;
     const planner::TimingResult timed = planner::time_path(timing_request);
     record.timing_status = planner::to_string(timed.status);
+    if (!timed.ok() && !timed.message.empty()) record.timing_status += ": " + timed.message;
     record.timing_solve_time_s = timed.total_time_s;
     if (timed.ok()) {
       record.timed = true;

@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
-#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -71,7 +70,7 @@ struct RunRecord {
   double length_ratio = kNaN;        ///< path_length_m / reference_length_m
 
   bool timed = false;                   ///< the timing produced a trajectory
-  std::string timing_status;            ///< the timing's own status word ("" when not run)
+  std::string timing_status;            ///< the timing's status word, and its message when not ok ("" = not run)
   double trajectory_duration_s = kNaN;  ///< s
   double timing_solve_time_s = kNaN;    ///< s
   double peak_motor_speed_ratio = kNaN; ///< max over motors and time of |rate| / limit
