@@ -1,8 +1,10 @@
 // `holoplan plan`: one SE(2) path on a map, between two stations or two poses, written as path CSV.
 #include "cli_common.hpp"
+#include "timing_cli.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/map_loader.hpp"
 #include "holoplan/maps/stations.hpp"
 #include "holoplan/planner/plan.hpp"
@@ -28,6 +30,7 @@ struct PlanOptions {
   std::string path_out;
   bool json = false;
   bool verbose = false;
+  TimingCliOptions timing;  ///< --out etc.: plan + timing in one go
 };
 
 maps::Pose2 station_pose(const std::vector<maps::Station>& stations, const std::string& name, const std::string& file) {
@@ -112,6 +115,25 @@ void run_plan(const PlanOptions& o) {
       throw CliError(kExitFailure, e.what());
     }
   }
+  nlohmann::json timing;
+  if (!o.timing.out.empty()) {
+    timing = run_timing_and_write(result.path, vehicle, o.timing);
+    // The spline through the path deviates a little from it: re-check the timed poses.
+    const bool csv = o.timing.format == "csv" || (o.timing.format.empty() && o.timing.out.size() >= 4 &&
+                                                  o.timing.out.substr(o.timing.out.size() - 4) != "json");
+    if (csv) {
+      const kinematics::TimedTrajectory traj = kinematics::read_trajectory_csv(o.timing.out);
+      kinematics::Path poses;
+      for (const auto& sample : traj.samples) poses.push_back(sample.pose);
+      bool free = true;
+      for (const auto& p : poses) free = free && context->checker().is_free({p.x, p.y, p.theta});
+      const long hit = free ? planner::first_collision(*context, poses) : 0;
+      timing["trajectory_collision_free"] = free && hit < 0;
+      if (!(free && hit < 0))
+        std::cerr << "holoplan: warning: the timed trajectory " << o.timing.out
+                  << " leaves the collision-free path (spline deviation); see max_deviation\n";
+    }
+  }
   if (o.json) {
     nlohmann::json j = {{"status", planner::to_string(result.status)},
                         {"path_length", result.cost.translation_length},
@@ -123,6 +145,7 @@ void run_plan(const PlanOptions& o) {
                         {"planner", result.planner},
                         {"stages", result.stages},
                         {"poses", result.path.size()}};
+    if (!timing.is_null()) j["timing"] = timing;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "solved with " << result.planner << " in " << result.planning_time_s << " s: length "
@@ -159,6 +182,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--padding", o->padding, "Safety padding around the footprint, m (default 0)");
   cmd->add_option("--path-out", o->path_out, "Write the path here (CSV x,y,theta)");
   cmd->add_flag("--json", o->json, "Print one JSON object");
+  add_timing_options(*cmd, o->timing, false);
   cmd->add_flag("--verbose", o->verbose, "Show OMPL's log and the pipeline stages");
   cmd->callback([o] { run_plan(*o); });
 }

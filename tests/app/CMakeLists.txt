@@ -2,8 +2,8 @@
 holoplan_add_test(test_vehicle_cli SOURCES test_vehicle_cli.cpp LIBS nlohmann_json::nlohmann_json)
 # render (pictures): scene and profiles through the library, and the CLI.
 holoplan_add_test(test_render_scene SOURCES test_render_scene.cpp LIBS holoplan_render PkgConfig::CAIRO)
-holoplan_add_test(test_map_cli SOURCES test_map_cli.cpp LIBS nlohmann_json::nlohmann_json)
 holoplan_add_test(test_render_profiles SOURCES test_render_profiles.cpp LIBS holoplan_render PkgConfig::CAIRO)
+holoplan_add_test(test_map_cli SOURCES test_map_cli.cpp LIBS nlohmann_json::nlohmann_json)
 holoplan_add_test(test_render_cli SOURCES test_render_cli.cpp LIBS holoplan_render PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 # holoplan bench (issue 7): runner formats, the runner with a synthetic planner, and the CLI.
 holoplan_add_test(test_bench_formats SOURCES test_bench_formats.cpp LIBS holoplan_bench PkgConfig::HOLOPLAN_BENCH_CAIRO)
@@ -15,3 +15,8 @@ holoplan_add_test(test_execute_cli SOURCES test_execute_cli.cpp LIBS holoplan::e
 # holoplan timing (issue 5).
 holoplan_add_test(test_timing_cli SOURCES test_timing_cli.cpp LIBS holoplan::kinematics nlohmann_json::nlohmann_json)
 add_dependencies(test_timing_cli holoplan)
+holoplan_add_test(test_demo_cli SOURCES test_demo_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_demo_cli holoplan)
+# holoplan plan (issue 4).
+holoplan_add_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_plan_cli holoplan)

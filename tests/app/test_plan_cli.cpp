@@ -1,0 +1,84 @@
+// `holoplan plan`: path CSV, --json, station queries, OMPL quiet, and the exit codes 0 / 2 / 3.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+#include <fstream>
+#include <string>
+
+namespace holoplan::testing {
+namespace {
+
+std::string factory_args() {
+  return "plan --map " + source_path("data/factory/factory.yaml") + " --vehicle " +
+         source_path("vehicles/factory-agv.yaml") + " --stations " + source_path("data/factory/stations.yaml");
+}
+
+// A 20 x 10 Moving AI map with a closed box on the right (goal inside it is unreachable).
+std::string boxed_map() {
+  const std::string path = ::testing::TempDir() + "plan_cli_boxed.map";
+  std::ofstream out(path);
+  out << "type octile\nheight 10\nwidth 20\nmap\n";
+  for (int row = 0; row < 10; ++row) {
+    std::string line(20, '.');
+    if (row == 2 || row == 8) line.replace(12, 7, "@@@@@@@");
+    if (row > 2 && row < 8) line[12] = line[18] = '@';
+    out << line << "\n";
+  }
+  return path;
+}
+
+std::string movingai_args(const std::string& map) {
+  return "plan --map " + map + " --resolution 1 --vehicle " + source_path("vehicles/movingai-0.5m.yaml");
+}
+
+TEST(PlanCli, StationsToPathCsvAndJson) {
+  const std::string csv = ::testing::TempDir() + "plan_cli_path.csv";
+  const CliRun r = run_cli(factory_args() + " --from dock_1 --to press_1 --json --path-out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // stdout carries only the JSON
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["planner"], "holoplan");
+  for (const char* key : {"path_length", "rotation", "slip_distance", "planning_time_s"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GT(j["path_length"].get<double>(), 0.0);
+  EXPECT_NEAR(j["slip_distance"].get<double>(), 0.35 * j["rotation"].get<double>(), 1e-9);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "x,y,theta");
+  EXPECT_EQ(r.err.find("Info:"), std::string::npos) << "OMPL log lines stay off";
+}
+
+TEST(PlanCli, PosesWithAnOmplPlanner) {
+  const std::string csv = ::testing::TempDir() + "plan_cli_rrt.csv";
+  const CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 10.5,8.5,0 --planner RRTConnect --seed 3 --path-out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("RRTConnect"), std::string::npos);
+}
+
+TEST(PlanCli, BadInputExitsTwoAndNamesIt) {
+  const std::string map = boxed_map();
+  CliRun r = run_cli(movingai_args(map) + " --start 12.5,5.5,0 --goal 1.5,1.5,0");  // start on the box wall
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("start"), std::string::npos) << r.err;
+  r = run_cli(movingai_args(map) + " --start 1.5,1.5,0 --goal 40,5,0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("goal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("outside"), std::string::npos) << r.err;
+  r = run_cli(movingai_args(map) + " --start 1.5,1.5,0 --goal 3.5,1.5,0 --planner NoSuch");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("BIT*"), std::string::npos) << "lists the valid names: " << r.err;
+  r = run_cli(factory_args() + " --from dock_1 --to nowhere");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nowhere"), std::string::npos) << r.err;
+}
+
+TEST(PlanCli, UnreachableGoalExitsThreeAndSaysWhatWasTried) {
+  const CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --time-limit 0.3");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("tried"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace holoplan::testing

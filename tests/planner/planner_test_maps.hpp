@@ -1,0 +1,66 @@
+// Small synthetic maps for the planner tests.
+#pragma once
+
+#include <cmath>
+
+#include "holoplan/maps/fcl_checker.hpp"
+#include "holoplan/maps/footprint_checker.hpp"
+#include "holoplan/maps/occupancy_grid.hpp"
+#include "holoplan/kinematics/trajectory.hpp"
+
+namespace holoplan::planner::testing {
+
+/// 20 m x 10 m at 0.1 m/cell, a wall across x = 10 m with a 1.2 m gap at y in [7, 8.2], and
+/// (when `walled_goal`) a closed box around (16, 2).
+inline maps::OccupancyGrid wall_map(bool walled_goal = false, double yaw = 0.0) {
+  maps::OccupancyGrid g;
+  g.width = 200;
+  g.height = 100;
+  g.resolution = 0.1;
+  g.origin = {0.0, 0.0, yaw};
+  g.cells.assign(g.cell_count(), maps::CellState::Free);
+  for (int row = 0; row < g.height; ++row) {
+    if (row >= 70 && row < 82) continue;
+    for (int col = 99; col <= 101; ++col) g.set(col, row, maps::CellState::Occupied);
+  }
+  if (walled_goal) {
+    for (int i = 140; i <= 180; ++i) {
+      g.set(i, 0 + 2, maps::CellState::Occupied);
+      g.set(i, 40, maps::CellState::Occupied);
+    }
+    for (int j = 2; j <= 40; ++j) {
+      g.set(140, j, maps::CellState::Occupied);
+      g.set(180, j, maps::CellState::Occupied);
+    }
+  }
+  return g;
+}
+
+inline maps::Footprint small_footprint() {
+  maps::Footprint f;
+  f.length = 0.8;
+  f.width = 0.5;
+  return f;
+}
+
+/// Re-checks a path independently: every pose and poses every 1 cm / 0.5 degree between
+/// consecutive poses, with the FCL reference checker and the distance-field checker.
+inline bool path_free_independently(const kinematics::Path& path, const maps::OccupancyGrid& grid,
+                                    const maps::Footprint& footprint) {
+  maps::FclGridChecker fcl(grid, footprint);
+  maps::FootprintChecker fast(grid, footprint);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const kinematics::Pose& a = path[i];
+    const kinematics::Pose& b = i + 1 < path.size() ? path[i + 1] : path[i];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max(len / 0.01, std::fabs(b.theta - a.theta) / 0.0087))));
+    for (int k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      const maps::Pose2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)};
+      if (!fcl.is_free(p) || !fast.is_free(p)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace holoplan::planner::testing

@@ -1,0 +1,78 @@
+// Post-processing: densify, unwrap, shortcut and the heading pass keep validity and do what they say.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "holoplan/maps/footprint_checker.hpp"
+#include "holoplan/planner/path_postprocess.hpp"
+#include "planner_test_maps.hpp"
+
+namespace holoplan::planner {
+namespace {
+
+TEST(Postprocess, DensifyRespectsSpacingAndKeepsEnds) {
+  const kinematics::Path p = {{0, 0, 0}, {1, 0, 0}, {1, 0, 1.0}};
+  const kinematics::Path d = densify(p, 0.03, 0.05);
+  EXPECT_DOUBLE_EQ(d.front().x, 0.0);
+  EXPECT_DOUBLE_EQ(d.back().theta, 1.0);
+  for (std::size_t i = 1; i < d.size(); ++i) {
+    EXPECT_LE(std::hypot(d[i].x - d[i - 1].x, d[i].y - d[i - 1].y), 0.03 + 1e-12);
+    EXPECT_LE(std::fabs(d[i].theta - d[i - 1].theta), 0.05 + 1e-12);
+  }
+}
+
+TEST(Postprocess, UnwrapKeepsStepsUnderPi) {
+  kinematics::Path p = {{0, 0, 3.0}, {0, 0, -3.0}, {0, 0, 3.1}};
+  unwrap_headings(p);
+  EXPECT_NEAR(p[1].theta, -3.0 + 2 * M_PI, 1e-12);
+  EXPECT_LT(std::fabs(p[2].theta - p[1].theta), M_PI);
+}
+
+TEST(Postprocess, HeadingPassRemovesNeedlessRotation) {
+  const maps::OccupancyGrid grid = testing::wall_map();
+  const maps::FootprintChecker checker(grid, testing::small_footprint());
+  // A sampler-style path with random headings in open space.
+  kinematics::Path p = {{2, 2, 0}, {4, 3, 2.0}, {6, 2, -1.0}, {8, 3, 0.7}};
+  const auto h = assign_headings(p, checker, 0.0, 0.0);
+  ASSERT_TRUE(h.has_value());
+  double rot = 0;
+  for (std::size_t i = 1; i < h->size(); ++i) rot += std::fabs((*h)[i].theta - (*h)[i - 1].theta);
+  EXPECT_NEAR(rot, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(h->back().x, 8.0);
+  EXPECT_EQ(first_collision(*h, checker), -1);
+}
+
+TEST(Postprocess, HeadingPassTurnsOnlyWhereForcedAndEndsAtTheGoalHeading) {
+  // A 0.7 m wide corridor along x: a 0.8 x 0.5 footprint only fits near heading 0 or pi inside.
+  maps::OccupancyGrid g;
+  g.width = 120, g.height = 60, g.resolution = 0.05;
+  g.cells.assign(g.cell_count(), maps::CellState::Free);
+  for (int i = 40; i < 120; ++i)
+    for (int j = 0; j < 60; ++j)
+      if (j < 16 || j >= 30) g.set(i, j, maps::CellState::Occupied);
+  const maps::FootprintChecker checker(g, testing::small_footprint());
+  // Start in the open part at heading pi/2, drive into the corridor, end at heading 0.
+  const kinematics::Path p = {{1.0, 1.15, 1.5707963}, {5.5, 1.15, 0.0}};
+  const auto h = assign_headings(p, checker, 1.5707963, 0.0);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_EQ(first_collision(*h, checker), -1);
+  double rot = 0;
+  for (std::size_t i = 1; i < h->size(); ++i) rot += std::fabs((*h)[i].theta - (*h)[i - 1].theta);
+  EXPECT_NEAR(rot, 1.5707963, 1e-6);  // the one quarter turn, no more
+  EXPECT_NEAR(h->back().theta, 0.0, 1e-12);
+}
+
+TEST(Postprocess, ShortcutDropsWaypointsAndStaysFree) {
+  const maps::OccupancyGrid grid = testing::wall_map();
+  const maps::FootprintChecker checker(grid, testing::small_footprint());
+  const kinematics::Path p = {{2, 2, 0}, {3, 2.5, 0}, {4, 2, 0}, {5, 2.5, 0}, {6, 2, 0}};
+  const kinematics::Path s = shortcut(p, checker, CostParams{});
+  EXPECT_EQ(s.size(), 2u);
+  EXPECT_EQ(first_collision(densify(s, 0.03, 0.05), checker), -1);
+  // Through the wall: kept around it.
+  const kinematics::Path q = {{8, 2, 0}, {9, 7.6, 0}, {11, 7.6, 0}, {12, 2, 0}};
+  EXPECT_EQ(shortcut(q, checker, CostParams{}).size(), 4u);
+}
+
+}  // namespace
+}  // namespace holoplan::planner
