@@ -77,7 +77,8 @@ void run_sim(const SimOptions& o) {
   const bool quiet = o.quiet;
   sim->set_event_sink([quiet](const ex::SimulatorEvent& e) {
     if (quiet) return;
-    std::fprintf(stderr, "sim: t=%.3f %s x=%.4f y=%.4f theta=%.4f\n", e.t, e.what, e.pose.x, e.pose.y, e.pose.theta);
+    std::fprintf(stderr, "sim: t=%.3f %s x=%.4f y=%.4f theta=%.4f last_command_t=%.3f\n", e.t, e.what, e.pose.x,
+                 e.pose.y, e.pose.theta, e.last_command_t);
     std::fflush(stderr);
   });
   std::signal(SIGINT, on_signal);

@@ -77,6 +77,7 @@ struct Simulator::Impl {
     ev.plant = e;
     ev.what = what;
     ev.pose = plant.pose();
+    ev.last_command_t = plant.last_command_time();
     sink(ev);
   }
 

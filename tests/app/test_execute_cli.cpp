@@ -190,12 +190,14 @@ TEST(ExecuteCli, ExecutorKilledMidRunTheSimulatorsWatchdogStopsTheVehicle) {
   // The simulator's log: "sim: t=T watchdog_tripped ..." then "sim: t=T at_rest_after_watchdog ...".
   const std::string log = slurp(sim.err);
   std::smatch trip, rest;
-  ASSERT_TRUE(std::regex_search(log, trip, std::regex("t=([0-9.]+) watchdog_tripped"))) << log;
+  ASSERT_TRUE(std::regex_search(log, trip, std::regex("t=([0-9.]+) watchdog_tripped.*last_command_t=([0-9.]+)"))) << log;
   ASSERT_TRUE(std::regex_search(log, rest, std::regex("t=([0-9.]+) at_rest_after_watchdog"))) << log;
   const double t_trip = std::stod(trip[1]), t_rest = std::stod(rest[1]);
-  std::printf("[executor killed] watchdog tripped at t=%.3f s, vehicle at rest at t=%.3f s (%.0f ms later)\n", t_trip,
-              t_rest, (t_rest - t_trip) * 1e3);
+  std::printf("[executor killed] last command at t=%s s, watchdog tripped at t=%.3f s, vehicle at rest at t=%.3f s\n",
+              trip[2].str().c_str(), t_trip, t_rest);
   EXPECT_GT(t_rest, t_trip);
+  // Simulated time: the trip comes one watchdog period (100 ms, one 1 ms physics step of slack) after the last command.
+  EXPECT_NEAR(t_trip - std::stod(trip[2]), 0.100, 0.0015);
   EXPECT_EQ(log.find("stopped"), std::string::npos);  // nobody sent Stop: the watchdog did it
 }
 

@@ -42,6 +42,7 @@ struct SimulatorEvent {
   PlantEvent plant = PlantEvent::None;
   const char* what = "";  ///< e.g. "watchdog_tripped", "peer 127.0.0.1:5000"
   kinematics::Pose pose;  ///< true pose then
+  double last_command_t = 0;  ///< simulated time of the last valid command
 };
 
 /// Counters of the simulator's side of the link.

@@ -58,6 +58,8 @@ class VehiclePlant {
   PlantEvent step(double dt);
 
   double time() const { return time_; }
+  /// Simulated time of the last valid command, s.
+  double last_command_time() const { return last_command_time_; }
   const kinematics::Pose& pose() const { return pose_; }
   std::int64_t encoder_count(int motor) const { return motors_[motor].counts; }
   /// Encoder-differenced velocity over the loop window, rad/s at the driven shaft.
