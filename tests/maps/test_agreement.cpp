@@ -17,6 +17,7 @@
 #include <random>
 #include <string>
 
+#include "holoplan/maps/factory_generator.hpp"
 #include "holoplan/maps/fcl_checker.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/map_loader.hpp"
@@ -142,6 +143,20 @@ INSTANTIATE_TEST_SUITE_P(
         GridCase{"movingai_mapf/Berlin_1_256.map", 1.0, {0.5, 0.5, 0.0}, true},
         GridCase{"movingai_mapf/room-64-64-8.map", 1.0, {1.5, 0.7, 0.0}, true},
         GridCase{"movingai_mapf/maze-128-128-2.map", 0.5, {0.8, 0.3, 0.0}, true}));
+
+// The generated factory floor the project plans on: aisles sized for the 1.2 m x 0.8 m vehicle, so
+// most poses are near an obstacle and the split-box path of FootprintChecker is exercised.
+TEST(FactoryAgreement, DistanceFieldAndFclAgreeOnFree) {
+  FactoryParams params;
+  params.seed = 11;
+  const OccupancyGrid grid = generate_factory(params).grid;
+  for (const Footprint& fp : {Footprint{1.2, 0.8, 0.0}, Footprint{1.2, 0.8, 0.05}}) {
+    const FootprintChecker checker(grid, fp);
+    const FclGridChecker reference(grid, fp);
+    report("factory 40x30 m, padding " + std::to_string(fp.padding), compare(grid, checker, reference,
+                                                                              poses_per_map() / 2, 5u, 0.5));
+  }
+}
 
 // OctoMap: the floor-plane slice of the vehicle's height band vs the vehicle box against the 3-D
 // OcTree. The band edges sit mid-leaf (e.g. 0.2 and 1.0 m against 0.08 m leaves) so no box face

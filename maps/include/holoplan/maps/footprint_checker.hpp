@@ -49,8 +49,8 @@ struct Clearance {
 /// made with the rectangle grown by kTouchTolerance (1e-9 cells) so rounding can only turn free into
 /// collision, never the reverse.
 ///
-/// How: centre cell clearance > circumscribed radius => free; centre cell blocked => collision;
-/// otherwise the rotated rectangle is
+/// How: centre cell clearance > circumscribed radius => free (a 4x4-cell block summary decides
+/// this first, in cache); centre cell blocked => collision; otherwise the rotated rectangle is
 /// scan-converted row by row (exact x-range of the rectangle within each cell row) and each row's
 /// range is tested against a one-bit-per-cell bitmap of blocked cells, O(rows) per check. Boxes many
 /// cells across are first split into near-square pieces: a piece centre or box corner on a blocked
