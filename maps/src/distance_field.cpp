@@ -211,7 +211,7 @@ DistanceSample DistanceField::sample(double x, double y) const {
   double gx, gy;
   to_grid_cells(x, y, gx, gy);
   DistanceSample out;
-  if (!(gx >= 0.0 && gy >= 0.0 && gx <= width_ && gy <= height_)) return out;  // also NaN
+  if (width_ == 0 || !(gx >= 0.0 && gy >= 0.0 && gx <= width_ && gy <= height_)) return out;  // also NaN
   const int i = std::min(static_cast<int>(gx), width_ - 1);
   const int j = std::min(static_cast<int>(gy), height_ - 1);
   const double fx = gx - i, fy = gy - j;
@@ -233,7 +233,7 @@ DistanceSample DistanceField::sample(double x, double y) const {
 double DistanceField::lower_bound(double x, double y) const {
   double gx, gy;
   to_grid_cells(x, y, gx, gy);
-  if (!(gx >= 0.0 && gy >= 0.0 && gx <= width_ && gy <= height_)) return 0.0;
+  if (width_ == 0 || !(gx >= 0.0 && gy >= 0.0 && gx <= width_ && gy <= height_)) return 0.0;
   const int i = std::min(static_cast<int>(gx), width_ - 1);
   const int j = std::min(static_cast<int>(gy), height_ - 1);
   const double fx = gx - i, fy = gy - j;

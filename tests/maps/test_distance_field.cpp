@@ -1,6 +1,7 @@
 // DistanceField against brute force: exact corner distances, exact cell clearances, safe lower
 // bounds, and the bilinear gradient.
 #include "holoplan/maps/distance_field.hpp"
+#include "holoplan/maps/footprint_checker.hpp"
 
 #include <gtest/gtest.h>
 
@@ -126,6 +127,13 @@ TEST(DistanceField, GradientOfTheBilinearFieldMatchesFiniteDifferences) {
     EXPECT_NEAR(s.dy, fy, 1e-5);
   }
   EXPECT_GT(compared, 300);
+}
+
+TEST(DistanceField, DefaultConstructedAnswersZero) {
+  const DistanceField field;
+  EXPECT_EQ(field.distance(0.0, 0.0), 0.0);
+  EXPECT_EQ(field.lower_bound(0.0, 0.0), 0.0);
+  EXPECT_FALSE(FootprintChecker().is_free({0.0, 0.0, 0.0}));
 }
 
 TEST(DistanceField, RejectsEmptyGrids) {
