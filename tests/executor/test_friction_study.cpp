@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace ex = holoplan::executor;
 namespace kin = holoplan::kinematics;
@@ -35,6 +37,23 @@ ex::ExecutionResult run(const kin::Vehicle& v, const kin::TimedTrajectory& traj,
   ex::SimulatorThread sim(v, sp);
   return ex::execute(traj, v, ep, sim.endpoint());
 }
+// RMS of the true tracking error over each fig10 part, from the log.
+std::string per_part(const ex::Maneuver& m, const ex::ExecutionResult& r) {
+  std::string out;
+  for (const ex::ManeuverPart& p : m.parts) {
+    double sum = 0;
+    int n = 0;
+    for (const ex::ExecutedSample& s : r.log) {
+      if (s.t < p.t_begin || s.t > p.t_end || !s.has_truth) continue;
+      sum += std::pow(s.reference.x - s.truth.x, 2) + std::pow(s.reference.y - s.truth.y, 2);
+      ++n;
+    }
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " %s %.1f mm", p.name.c_str(), n ? 1e3 * std::sqrt(sum / n) : 0.0);
+    out += buf;
+  }
+  return out;
+}
 }  // namespace
 
 TEST(FrictionStudy, AbsoluteSensorKeepsFig10WithinTwentyMillimetres) {
@@ -50,6 +69,8 @@ TEST(FrictionStudy, AbsoluteSensorKeepsFig10WithinTwentyMillimetres) {
                 open.final_heading_error_rad * 57.29578, dr.rms_tracking_error_m, dr.final_position_error_m,
                 dr.final_heading_error_rad * 57.29578, fused.rms_tracking_error_m, fused.final_position_error_m,
                 fused.final_heading_error_rad * 57.29578);
+    std::printf("  per part RMS: open loop%s\n  dead reckoning%s\n  with sensor%s\n", per_part(m, open).c_str(),
+                per_part(m, dr).c_str(), per_part(m, fused).c_str());
     EXPECT_EQ(fused.status, ex::ExecutionStatus::Completed) << fused.message;
     EXPECT_LE(fused.rms_tracking_error_m, 0.020);
     EXPECT_LT(fused.rms_tracking_error_m, dr.rms_tracking_error_m);
