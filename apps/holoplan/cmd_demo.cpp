@@ -1,6 +1,221 @@
-// Placeholder until its module lands.
+// `holoplan demo`: the whole chain on the bundled factory floor. Plan between two stations, time the
+// path under the vehicle's motor and slip limits, start the vehicle simulator, execute over the UDP
+// link, and write the path, the trajectory, the executed log, a summary and pictures to one folder.
 #include "cli_common.hpp"
 
+#include "holoplan/executor/execution.hpp"
+#include "holoplan/executor/simulator.hpp"
+#include "holoplan/kinematics/trajectory_io.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/maps/map_loader.hpp"
+#include "holoplan/maps/stations.hpp"
+#include "holoplan/planner/plan.hpp"
+#include "holoplan/planner/timing.hpp"
+#include "render/profiles.hpp"
+#include "render/scene.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
 namespace holoplan::cli {
-void add_demo_command(CLI::App&) {}
+namespace {
+namespace fs = std::filesystem;
+
+struct DemoOptions {
+  std::string map = "data/factory/factory.yaml";
+  std::string stations = "data/factory/stations.yaml";
+  std::string vehicle = "vehicles/factory-agv.yaml";
+  std::string from = "dock_1";
+  std::string to = "dock_4";
+  std::string out = "out/demo";
+  std::uint32_t seed = 1;
+  double time_limit = 5.0;
+  bool real_time = false;
+  bool json = false;
+};
+
+// Bundled files are found relative to the working directory first, then to the source tree.
+std::string bundled(const std::string& path) {
+  if (fs::exists(path) || fs::path(path).is_absolute()) return path;
+  const fs::path in_source = fs::path(HOLOPLAN_SOURCE_DIR) / path;
+  return fs::exists(in_source) ? in_source.string() : path;
+}
+
+template <typename F>
+auto or_bad_input(F&& f) {
+  try {
+    return f();
+  } catch (const CliError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, e.what());
+  }
+}
+
+void progress(const DemoOptions& o, const std::string& line) {
+  if (!o.json) std::cerr << line << "\n";
+}
+
+void run_demo(const DemoOptions& o) {
+  const kinematics::Vehicle vehicle = or_bad_input([&] { return kinematics::load_vehicle_file(bundled(o.vehicle)); });
+  const maps::LoadedMap map = or_bad_input([&] { return maps::load_map(bundled(o.map)); });
+  const auto stations = or_bad_input([&] { return maps::load_stations(bundled(o.stations)); });
+  const maps::Station* from = maps::find_station(stations, o.from);
+  const maps::Station* to = maps::find_station(stations, o.to);
+  if (!from) throw CliError(kExitBadInput, o.stations + ": no station named '" + o.from + "'");
+  if (!to) throw CliError(kExitBadInput, o.stations + ": no station named '" + o.to + "'");
+
+  // Everything is written into a staging folder and moved into place at the end: an aborted demo
+  // leaves no half-written output behind.
+  const fs::path out(o.out);
+  const fs::path staging = out.string() + ".partial";
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  auto file = [&](const char* name) { return (staging / name).string(); };
+
+  // 1. Plan.
+  planner::PlannerContext context(map.grid, planner::vehicle_footprint(vehicle));
+  planner::PlanRequest request;
+  request.start = from->pose;
+  request.goal = to->pose;
+  request.seed = o.seed;
+  request.cost.slip_ratio = vehicle.geometry.slip_ratio();
+  const planner::PlanResult plan = planner::plan(context, request, planner::StopCondition::after(o.time_limit));
+  if (!plan.solved()) {
+    fs::remove_all(staging);
+    throw CliError(planner::is_bad_input(plan.status) ? kExitBadInput : kExitNoPath,
+                   std::string("planning ") + o.from + " -> " + o.to + " failed (" + planner::to_string(plan.status) +
+                       "): " + plan.message);
+  }
+  kinematics::write_path_csv(file("path.csv"), plan.path);
+  progress(o, "planned " + o.from + " -> " + o.to + ": " + std::to_string(plan.cost.translation_length) + " m, " +
+                  std::to_string(plan.cost.rotation) + " rad in " + std::to_string(plan.planning_time_s) + " s");
+
+  // 2. Time the path under the motor-speed, motor-acceleration and slip limits.
+  planner::TimingRequest timing_request;
+  timing_request.path = plan.path;
+  timing_request.vehicle = vehicle;
+  const planner::TimingResult timing = planner::time_path(timing_request);
+  if (!timing.ok()) {
+    fs::remove_all(staging);
+    throw CliError(kExitTimingFailed, std::string("timing failed (") + planner::to_string(timing.status) + "): " +
+                                          timing.message);
+  }
+  // The spline through the path may deviate from it slightly: re-check every sample of the trajectory.
+  kinematics::Path timed_poses;
+  for (const auto& s : timing.trajectory.samples) timed_poses.push_back(s.pose);
+  if (const long hit = planner::first_collision(context, timed_poses); hit >= 0) {
+    fs::remove_all(staging);
+    throw CliError(kExitTimingFailed, "the timed trajectory collides at t = " +
+                                          std::to_string(timing.trajectory.samples[hit].t) + " s");
+  }
+  kinematics::write_trajectory_csv(file("trajectory.csv"), timing.trajectory);
+  kinematics::write_trajectory_json(file("trajectory.json"), timing.trajectory, vehicle);
+  progress(o, "timed: " + std::to_string(timing.duration) + " s by " + timing.solver + ", largest limit ratio " +
+                  std::to_string(timing.max_limit_ratio) + " (" + timing.limiting + ")");
+
+  // 3. Simulator and executor over the UDP link (lock-step unless --real-time).
+  executor::SimulatorParams sim;
+  sim.lockstep = !o.real_time;
+  sim.plant.seed = o.seed;
+  sim.plant.initial_pose = timing.trajectory.samples.front().pose;
+  executor::SimulatorThread simulator(vehicle, sim);
+  executor::ExecutorParams exec;
+  exec.lockstep = !o.real_time;
+  const executor::ExecutionResult run =
+      executor::execute(timing.trajectory, vehicle, exec, executor::parse_link_url(simulator.link_url()));
+  simulator.stop();
+  executor::write_execution_log_csv(file("executed.csv"), run);
+  progress(o, std::string("executed over ") + simulator.link_url() + ": " + executor::to_string(run.status) +
+                  ", final error " + std::to_string(run.final_position_error_m * 1000) + " mm, RMS " +
+                  std::to_string(run.rms_tracking_error_m * 1000) + " mm");
+
+  // 4. Pictures.
+  const kinematics::TimedTrajectory executed = executor::executed_trajectory(run);
+  render::Scene scene;
+  scene.grid = &map.grid;
+  scene.stations = render::station_marks(stations);
+  scene.path = &plan.path;
+  scene.planned = &timing.trajectory;
+  scene.executed = &executed;
+  scene.footprint = render::FootprintBox{vehicle.geometry.footprint_length, vehicle.geometry.footprint_width};
+  scene.footprint_interval_s = 2.0;
+  render::RenderOptions picture;
+  picture.title = "holoplan demo: " + o.from + " -> " + o.to;
+  render::render_scene(scene, picture, file("plan.png"));
+  render::ProfileOptions profile;
+  profile.executed = &executed;
+  profile.title = "motor speeds, slip speed and body twist against the limits";
+  render::render_profiles(timing.trajectory, vehicle, file("profiles.png"), profile);
+
+  nlohmann::json summary = {
+      {"map", bundled(o.map)},
+      {"vehicle", vehicle.name},
+      {"from", o.from},
+      {"to", o.to},
+      {"plan",
+       {{"status", planner::to_string(plan.status)},
+        {"planner", plan.planner},
+        {"path_length", plan.cost.translation_length},
+        {"rotation", plan.cost.rotation},
+        {"slip_distance", plan.cost.slip_distance},
+        {"planning_time_s", plan.planning_time_s}}},
+      {"timing",
+       {{"duration", timing.duration},
+        {"solver", timing.solver},
+        {"grid_points", timing.grid_points},
+        {"timing_time_s", timing.total_time_s},
+        {"max_limit_ratio", timing.max_limit_ratio},
+        {"limiting", timing.limiting}}},
+      {"execution",
+       {{"status", executor::to_string(run.status)},
+        {"stop_reason", executor::to_string(run.stop_reason)},
+        {"mode", o.real_time ? "real-time" : "lock-step"},
+        {"final_position_error_m", run.final_position_error_m},
+        {"final_heading_error_deg", run.final_heading_error_rad * 180.0 / M_PI},
+        {"rms_tracking_error_m", run.rms_tracking_error_m},
+        {"max_tracking_error_m", run.max_tracking_error_m},
+        {"errors_from_ground_truth", run.errors_from_ground_truth}}},
+      {"files", {"path.csv", "trajectory.csv", "trajectory.json", "executed.csv", "plan.png", "profiles.png"}},
+  };
+  kinematics::write_file_atomically(file("summary.json"), summary.dump(2) + "\n");
+
+  fs::remove_all(out);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  fs::rename(staging, out);
+  if (o.json) {
+    std::cout << summary.dump() << "\n";
+  } else {
+    std::cout << "demo written to " << out.string() << "/: path.csv trajectory.csv trajectory.json executed.csv "
+              << "plan.png profiles.png summary.json\n";
+  }
+  if (run.status != executor::ExecutionStatus::Completed) {
+    throw CliError(kExitFailure, std::string("execution did not complete: ") + executor::to_string(run.stop_reason) +
+                                     (run.message.empty() ? "" : " (" + run.message + ")"));
+  }
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& app) {
+  auto o = std::make_shared<DemoOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Plan, time and execute (on the simulator, over UDP) a station-to-station run on the bundled factory map");
+  cmd->add_option("--map", o->map, "Map file")->capture_default_str();
+  cmd->add_option("--stations", o->stations, "Stations file")->capture_default_str();
+  cmd->add_option("--vehicle", o->vehicle, "Vehicle file")->capture_default_str();
+  cmd->add_option("--from", o->from, "Start station")->capture_default_str();
+  cmd->add_option("--to", o->to, "Goal station")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder (replaced)")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed for the planner and the simulator")->capture_default_str();
+  cmd->add_option("--time-limit", o->time_limit, "Planning time limit, s")->capture_default_str();
+  cmd->add_flag("--real-time", o->real_time, "Run the simulator in real time instead of lock-step");
+  cmd->add_flag("--json", o->json, "Print the summary as one JSON object");
+  cmd->callback([o] { run_demo(*o); });
+}
+
 }  // namespace holoplan::cli

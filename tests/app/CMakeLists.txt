@@ -15,6 +15,8 @@ holoplan_add_test(test_execute_cli SOURCES test_execute_cli.cpp LIBS holoplan::e
 # holoplan timing (issue 5).
 holoplan_add_test(test_timing_cli SOURCES test_timing_cli.cpp LIBS holoplan::kinematics nlohmann_json::nlohmann_json)
 add_dependencies(test_timing_cli holoplan)
+holoplan_add_test(test_demo_cli SOURCES test_demo_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_demo_cli holoplan)
 # holoplan plan (issue 4).
 holoplan_add_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_plan_cli holoplan)
