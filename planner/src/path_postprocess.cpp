@@ -34,6 +34,9 @@ Path densify(const Path& path, double spacing, double rotation_step) {
     const Pose& b = path[i];
     const double len = std::hypot(b.x - a.x, b.y - a.y);
     const double rot = std::fabs(b.theta - a.theta);
+    // A zero-length piece (e.g. where two rounded corners meet) would repeat a pose, which the
+    // timing rejects: skip it.
+    if (len < 1e-6 && rot < 1e-6) continue;
     const int n = std::max(1, static_cast<int>(std::ceil(std::max(len / spacing, rot / rotation_step) - 1e-9)));
     for (int k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;

@@ -74,5 +74,18 @@ TEST(Postprocess, ShortcutDropsWaypointsAndStaysFree) {
   EXPECT_EQ(shortcut(q, checker, CostParams{}).size(), 4u);
 }
 
+
+// Regression: where two rounded corners met, densify repeated a pose and the timing rejected the
+// demo's path ("path rows 1164 and 1165: repeated pose").
+TEST(Postprocess, DensifyNeverRepeatsAPose) {
+  const kinematics::Path p = {{0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {1, 1, 0.5}, {1, 1, 0.5}};
+  const kinematics::Path d = densify(p, 0.03, 0.05);
+  for (std::size_t i = 1; i < d.size(); ++i) {
+    EXPECT_GT(std::hypot(d[i].x - d[i - 1].x, d[i].y - d[i - 1].y) + std::fabs(d[i].theta - d[i - 1].theta), 1e-6)
+        << "at " << i;
+  }
+  EXPECT_DOUBLE_EQ(d.back().y, 1.0);
+}
+
 }  // namespace
 }  // namespace holoplan::planner
