@@ -15,6 +15,7 @@ holoplan_add_module(planner SOURCES
   src/plan.cpp
   src/ompl_planning.cpp
   src/lower_bound.cpp
+  src/roadmap.cpp
   src/timing/path_spline.cpp
   src/timing/constraint.cpp
   src/timing/grid.cpp

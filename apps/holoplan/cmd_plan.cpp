@@ -9,6 +9,7 @@
 #include "holoplan/maps/stations.hpp"
 #include "holoplan/planner/plan.hpp"
 #include "holoplan/planner/planner_registry.hpp"
+#include "holoplan/planner/roadmap.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,8 @@ struct PlanOptions {
   bool json = false;
   bool verbose = false;
   TimingCliOptions timing;  ///< --out etc.: plan + timing in one go
+  bool roadmap = false;      ///< answer on a stored PRM* roadmap next to the map
+  double roadmap_build_time = 5.0;
 };
 
 maps::Pose2 station_pose(const std::vector<maps::Station>& stations, const std::string& name, const std::string& file) {
@@ -105,7 +108,26 @@ void run_plan(const PlanOptions& o) {
   } catch (const std::exception& e) {
     throw CliError(kExitBadInput, e.what());
   }
-  const planner::PlanResult result = planner::plan(*context, request, planner::StopCondition::after(o.time_limit));
+  planner::PlanResult result;
+  nlohmann::json roadmap_info;
+  if (o.roadmap) {
+    planner::RoadmapOptions ro;
+    ro.build_time_s = o.roadmap_build_time;
+    ro.seed = o.seed;
+    if (const std::string p = ro.validate(); !p.empty()) throw CliError(kExitBadInput, p);
+    const std::string file = planner::default_roadmap_path(o.map, vehicle.name.empty() ? "vehicle" : vehicle.name);
+    try {
+      const planner::Roadmap roadmap = planner::Roadmap::load_or_build(*context, o.map, file, ro);
+      const planner::RoadmapInfo& info = roadmap.info();
+      roadmap_info = {{"file", file}, {"loaded", info.loaded}, {"vertices", info.vertices}, {"edges", info.edges},
+                      {"components", info.components}, {"time_s", info.build_time_s}};
+      result = roadmap.plan(*context, request, planner::StopCondition::after(o.time_limit));
+    } catch (const std::runtime_error& e) {
+      throw CliError(kExitFailure, e.what());
+    }
+  } else {
+    result = planner::plan(*context, request, planner::StopCondition::after(o.time_limit));
+  }
   if (planner::is_bad_input(result.status)) throw CliError(kExitBadInput, result.message);
   if (!result.solved()) throw CliError(kExitNoPath, result.message);
   if (!o.path_out.empty()) {
@@ -146,6 +168,7 @@ void run_plan(const PlanOptions& o) {
                         {"stages", result.stages},
                         {"poses", result.path.size()}};
     if (!timing.is_null()) j["timing"] = timing;
+    if (!roadmap_info.is_null()) j["roadmap"] = roadmap_info;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "solved with " << result.planner << " in " << result.planning_time_s << " s: length "
@@ -183,6 +206,9 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--path-out", o->path_out, "Write the path here (CSV x,y,theta)");
   cmd->add_flag("--json", o->json, "Print one JSON object");
   add_timing_options(*cmd, o->timing, false);
+  cmd->add_flag("--roadmap", o->roadmap,
+                "Answer on a PRM* roadmap stored next to the map (<map>.<vehicle>.roadmap; built when missing or stale)");
+  cmd->add_option("--roadmap-build-time", o->roadmap_build_time, "Seconds to grow a new roadmap (default 5)");
   cmd->add_flag("--verbose", o->verbose, "Show OMPL's log and the pipeline stages");
   cmd->callback([o] { run_plan(*o); });
 }

@@ -46,6 +46,12 @@ OmplOutcome solve_ompl(const PlannerContext::Impl& context, const std::string& n
 OmplOutcome solve_baseline(PlannerContext::Impl& context, const maps::Pose2& start, const maps::Pose2& goal,
                            std::uint32_t seed, const StopCondition& stop);
 
+/// The common post-processing of plan(): shortcut, corner rounding, heading pass, densify, each
+/// kept only when the result stays collision-free; empty when even the input collides.
+kinematics::Path postprocess(const PlannerContext::Impl& context, const PlanRequest& request,
+                             const kinematics::Path& waypoints, std::vector<std::string>& stages,
+                             kinematics::Path* sparse_out);
+
 /// OMPL's console output on or off (process-wide).
 void set_ompl_verbose(bool verbose);
 

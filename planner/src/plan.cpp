@@ -43,6 +43,10 @@ void pin_ends(Path& path, const maps::Pose2& start, const maps::Pose2& goal) {
   path.back() = {goal.x, goal.y, last + std::remainder(goal.theta - last, 2.0 * 3.14159265358979323846)};
 }
 
+}  // namespace
+
+namespace detail {
+
 // Shortcut, corner rounding, heading pass, densify; each later step only kept when the result
 // stays collision-free. Returns the dense path (empty when even the input is not free).
 Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, const Path& waypoints,
@@ -100,6 +104,10 @@ Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, co
   return {};
 }
 
+}  // namespace detail
+
+namespace {
+using detail::postprocess;
 }  // namespace
 
 StopCondition StopCondition::after(double seconds) {
