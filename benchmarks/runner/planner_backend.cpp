@@ -5,13 +5,9 @@
 #include <cmath>
 
 #include "holoplan/maps/footprint_checker.hpp"
+#include "holoplan/planner/lower_bound.hpp"
 #include "holoplan/planner/plan.hpp"
 #include "holoplan/planner/timing.hpp"
-// The planner's inscribed-disc lower bound, when this planner version has it.
-#if __has_include("holoplan/planner/lower_bound.hpp")
-#include "holoplan/planner/lower_bound.hpp"
-#define HOLOPLAN_BENCH_HAS_LOWER_BOUND 1
-#endif
 
 namespace holoplan::bench {
 
@@ -46,13 +42,8 @@ double PlannerBackend::prepare(const BenchMap& map) {
 const maps::FootprintChecker& PlannerBackend::checker() const { return context_->checker(); }
 
 double PlannerBackend::lower_bound(const BenchQuery& query) {
-#ifdef HOLOPLAN_BENCH_HAS_LOWER_BOUND
   const planner::LowerBound bound = planner::disc_lower_bound(*context_, query.start, query.goal);
   return bound.connected ? bound.length : INFINITY;
-#else
-  (void)query;
-  return kNaN;
-#endif
 }
 
 bool PlannerBackend::run(const RunRequest& request, RunRecord& record) {
