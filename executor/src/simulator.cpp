@@ -61,7 +61,7 @@ struct Simulator::Impl {
 
   Impl(const kin::Vehicle& v, const SimulatorParams& p, const Endpoint& listen)
       : vehicle(v), params(p), plant(v, p.plant), socket(listen),
-        stamper(static_cast<std::uint32_t>(Random(p.plant.seed ^ 0x5157u).bits())), link_rng(p.link_seed),
+        stamper(static_cast<std::uint32_t>(Random(p.plant.seed ^ monotonic_ns()).bits())), link_rng(p.link_seed),
         sensor_rng(p.plant.seed * 7919u + 13u) {
     shared_pose = plant.pose();
   }
