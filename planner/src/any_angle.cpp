@@ -86,7 +86,7 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
   const bool unknown_blocks = checker.options().unknown_is_occupied;
   // Bitmaps need cells small against the footprint (they grow it by up to half a cell diagonal);
   // on coarse maps (e.g. Moving AI's 1 m cells) the exact checker is used instead.
-  bitmaps_ = 0.5 * std::sqrt(2.0) * grid.resolution <= 0.2 * r_in_;
+  bitmaps_ = 0.5 * std::sqrt(2.0) * grid.resolution <= 0.3 * r_in_;
   // Axis layers (0 and pi/2): the footprint box grown by half a cell (every centre in the cell)
   // against a 2-D prefix count of blocked cells. Touching counts, leaving the map is blocked.
   if (bitmaps_) {

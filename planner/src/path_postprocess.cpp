@@ -69,6 +69,43 @@ Path shortcut(const Path& waypoints, const maps::FootprintChecker& checker, cons
   return out;
 }
 
+Path tighten(const Path& waypoints, const maps::FootprintChecker& checker, int passes) {
+  Path w = waypoints;
+  if (w.size() < 3) return w;
+  auto free_between = [&](const Pose& a, const Pose& b) { return detail::fast_motion_free(checker, to_pose2(a), to_pose2(b)); };
+  for (int pass = 0; pass < passes; ++pass) {
+    bool moved = false;
+    for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+      const Pose& p = w[i - 1];
+      const Pose& q = w[i + 1];
+      const Pose c = w[i];
+      // Target: the closest point to c on the chord p-q (the corner moves straight towards it).
+      const double dx = q.x - p.x, dy = q.y - p.y, l2 = dx * dx + dy * dy;
+      if (l2 < 1e-18) continue;
+      const double t = std::clamp(((c.x - p.x) * dx + (c.y - p.y) * dy) / l2, 0.0, 1.0);
+      const double tx = p.x + t * dx, ty = p.y + t * dy;
+      if (std::hypot(tx - c.x, ty - c.y) < 1e-4) continue;
+      double lo = 0.0, hi = 1.0;
+      for (int k = 0; k < 7; ++k) {  // largest free fraction of the move, by bisection
+        const double m = k == 0 ? 1.0 : 0.5 * (lo + hi);
+        const Pose cand{c.x + m * (tx - c.x), c.y + m * (ty - c.y), c.theta};
+        if (free_between(p, cand) && free_between(cand, q)) {
+          lo = m;
+          if (k == 0) break;
+        } else {
+          hi = m;
+        }
+      }
+      if (lo > 0.0) {
+        w[i] = {c.x + lo * (tx - c.x), c.y + lo * (ty - c.y), c.theta};
+        moved = true;
+      }
+    }
+    if (!moved) break;
+  }
+  return w;
+}
+
 Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker, double max_cut, double spacing) {
   const std::size_t n = waypoints.size();
   if (n <= 2 || max_cut <= 0.0) return densify(waypoints, spacing, 0.05);

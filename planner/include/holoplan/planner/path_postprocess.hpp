@@ -27,6 +27,11 @@ void unwrap_headings(kinematics::Path& path);
 kinematics::Path shortcut(const kinematics::Path& waypoints, const maps::FootprintChecker& checker,
                           const CostParams& cost);
 
+/// String pulling: moves each interior waypoint straight towards the chord of its neighbours as far
+/// as both adjacent motions stay free (bisection), for up to `passes` sweeps. Keeps headings and the
+/// end points; never lengthens the path.
+kinematics::Path tighten(const kinematics::Path& waypoints, const maps::FootprintChecker& checker, int passes = 4);
+
 struct HeadingPassParams {
   int headings = 72;             ///< discrete headings on the circle (aligned with the start heading)
   double sample_spacing = 0.05;  ///< m between the samples headings are chosen at
