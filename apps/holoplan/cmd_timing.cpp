@@ -68,6 +68,8 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
                         {"reachability_time_s", r.reachability_time_s},
                         {"ipopt_time_s", r.ipopt_time_s},
                         {"ipopt_iterations", r.ipopt_iterations},
+                        {"ipopt_to_reachability_time_ratio",
+                         r.reachability_time_s > 0.0 ? r.ipopt_time_s / r.reachability_time_s : 0.0},
                         {"reachability_duration", r.reachability_duration},
                         {"limit_ratios",
                          {{"speed", r.limits.speed},

@@ -2,11 +2,14 @@
 // paths, every limit on the resampled output, boundary speeds, baselines, bad requests.
 #include "holoplan/planner/timing.hpp"
 
+#include "holoplan/kinematics/trajectory_io.hpp"
+
 #include "timing_paths_for_tests.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace holoplan::planner {
@@ -97,6 +100,36 @@ TEST(TimePath, MotorModelIpoptMatchesReachabilityAndKeepsTheMotorLimits) {
     EXPECT_LE(i.limits.voltage, 1.0 + 1e-6);
     expect_samples_within_limits(i.trajectory, v);
   }
+}
+
+TEST(TimePath, NoisyPolylineStillMeetsEveryLimit) {
+  // 0.5 mm of noise on 3 cm poses makes |q''| spiky between the grid points: the refinement and the
+  // final check must still deliver a trajectory within the limits.
+  std::mt19937_64 rng(11);
+  const kin::Path path = planner_like(rng, 0.0005);
+  for (Solver s : {Solver::Reachability, Solver::PathTrapezoid}) {
+    const TimingResult r = run(path, factory_agv(), s);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+    expect_samples_within_limits(r.trajectory, factory_agv());
+  }
+}
+
+// Regression: on this planner path (holoplan plan, data/factory dock_1 -> dock_2, factory-agv) the
+// spline's round-off gave thetadot = 4.9e-324, which the trajectory CSV reader rejects.
+TEST(TimePath, RegressionNoSubnormalValuesInTheTrajectory) {
+  const kin::Path path =
+      kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/planner_dock_1_dock_2.csv");
+  const TimingResult r = run(path, factory_agv(), Solver::Reachability);
+  ASSERT_TRUE(r.ok()) << r.message;
+  for (const auto& s : r.trajectory.samples)
+    for (double v : {s.pose.x, s.pose.y, s.pose.theta, s.velocity.x_dot, s.velocity.y_dot, s.velocity.theta_dot,
+                     s.actuators.phi_dot, s.actuators.psi_f_dot, s.actuators.psi_r_dot})
+      ASSERT_NE(std::fpclassify(v), FP_SUBNORMAL) << "t = " << s.t;
+  const std::string out = ::testing::TempDir() + "timing_regression_subnormal.csv";
+  kin::write_trajectory_csv(out, r.trajectory);
+  EXPECT_EQ(kin::read_trajectory_csv(out).samples.size(), r.trajectory.samples.size());
+  std::remove(out.c_str());
 }
 
 TEST(TimePath, MotorModelOnlyEverSlowsTheMotion) {

@@ -12,6 +12,10 @@ namespace kin = holoplan::kinematics;
 
 namespace {
 
+// Subnormal values (e.g. a heading rate of 1e-320 from round-off in the spline) become zero: other
+// tools' number parsers reject them.
+double flush(double x) { return std::fpclassify(x) == FP_SUBNORMAL ? 0.0 : x; }
+
 double interval_time(double ds, double b0, double b1) {
   return 2.0 * ds / (std::sqrt(std::max(b0, 0.0)) + std::sqrt(std::max(b1, 0.0)));
 }
@@ -54,10 +58,11 @@ kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin
     path.evaluate(s, q, dq, ddq);
     kin::TrajectorySample sample;
     sample.t = t;
-    sample.pose = kin::Pose{q.x(), q.y(), q.z()};
-    const Eigen::Vector3d v = dq * (sdot / k);
+    sample.pose = kin::Pose{flush(q.x()), flush(q.y()), flush(q.z())};
+    const Eigen::Vector3d v = (dq * (sdot / k)).unaryExpr(&flush);
     sample.velocity = kin::world_twist_from(v);
-    sample.actuators = kin::actuator_rates_from(kin::world_to_actuator(geometry, q.z()) * v);
+    sample.actuators =
+        kin::actuator_rates_from((kin::world_to_actuator(geometry, q.z()) * v).unaryExpr(&flush).eval());
     traj.samples.push_back(sample);
     if (world_acceleration) world_acceleration->push_back((dq * sddot + ddq * sdot * sdot) / (k * k));
   };
