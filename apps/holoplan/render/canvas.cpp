@@ -3,6 +3,7 @@
 #include "holoplan/kinematics/trajectory_io.hpp"
 
 #include <cairo-svg.h>
+#include <fontconfig/fontconfig.h>
 #include <png.h>
 
 #include <algorithm>
@@ -11,6 +12,8 @@
 #include <csetjmp>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -81,10 +84,19 @@ std::string encode_png(cairo_surface_t* surface, const std::string& path) {
   return bytes;
 }
 
+// Cairo's toy text keeps font faces and a fontconfig configuration for the life of the process;
+// releasing them at exit keeps leak checkers (the sanitizer builds) quiet about memory that is not ours.
+void release_font_caches() {
+  cairo_debug_reset_static_data();
+  FcFini();
+}
+
 }  // namespace
 
 Canvas::Canvas(const std::string& out_path, int width_px, int height_px)
     : path_(out_path), format_(picture_format_of(out_path)) {
+  static std::once_flag registered;
+  std::call_once(registered, [] { std::atexit(release_font_caches); });
   if (format_ == PictureFormat::Png) {
     surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_px, height_px);
   } else {

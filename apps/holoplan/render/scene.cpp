@@ -279,15 +279,67 @@ void draw_station(cairo_t* cr, const ViewTransform& view, const StationMark& st)
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 1.0);
   cairo_stroke(cr);
-  if (!st.name.empty()) {
-    // Put the name on the side away from the arrow.
-    const bool right = du <= 0.3;
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    detail::draw_text(cr, st.name, u + (right ? 9 : -9), v + (dv < 0 ? 9 : -9), detail::kFontPx,
-                      right ? detail::HAlign::Left : detail::HAlign::Right,
-                      dv < 0 ? detail::VAlign::Top : detail::VAlign::Bottom, true);
+  cairo_restore(cr);
+}
+
+double overlap(const PixelRect& a, const PixelRect& b) {
+  const double w = std::min(a.left + a.width, b.left + b.width) - std::max(a.left, b.left);
+  const double h = std::min(a.top + a.height, b.top + b.height) - std::max(a.top, b.top);
+  return w > 0 && h > 0 ? w * h : 0.0;
+}
+
+// Station names: each goes to the first of four spots around its marker (preferring the side away
+// from its arrow) that overlaps no marker, arrow or name placed before it, else to the least crowded.
+void draw_station_labels(cairo_t* cr, const ViewTransform& view, const std::vector<StationMark>& stations) {
+  std::vector<PixelRect> taken;
+  for (const StationMark& st : stations) {
+    const double u = view.u(st.pose.x), v = view.v(st.pose.y);
+    const double tu = u + 22.0 * std::cos(st.pose.theta), tv = v - 22.0 * std::sin(st.pose.theta);
+    taken.push_back({u - 7, v - 7, 14, 14});
+    taken.push_back({std::min(u, tu) - 4, std::min(v, tv) - 4, std::fabs(tu - u) + 8, std::fabs(tv - v) + 8});
+  }
+  constexpr double kGap = 8.0, kHeight = 13.0;
+  cairo_save(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  for (const StationMark& st : stations) {
+    if (st.name.empty()) continue;
+    const double u = view.u(st.pose.x), v = view.v(st.pose.y);
+    const double du = std::cos(st.pose.theta), dv = -std::sin(st.pose.theta);
+    const double w = detail::text_width(cr, st.name, detail::kFontPx);
+    const double right = u + kGap, left = u - kGap - w, below = v + 3, above = v - 3 - kHeight;
+    const double h_first = du <= 0.3 ? right : left, h_second = du <= 0.3 ? left : right;
+    const double v_first = dv < 0 ? below : above, v_second = dv < 0 ? above : below;
+    const PixelRect spots[] = {{h_first, v_first, w, kHeight}, {h_first, v_second, w, kHeight},
+                               {h_second, v_first, w, kHeight}, {h_second, v_second, w, kHeight}};
+    const PixelRect* best = &spots[0];
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (const PixelRect& spot : spots) {
+      double cost = 0.0;
+      for (const PixelRect& t : taken) cost += overlap(spot, t);
+      if (cost < best_cost) { best_cost = cost; best = &spot; }
+      if (cost == 0.0) break;
+    }
+    taken.push_back(*best);
+    detail::draw_text(cr, st.name, best->left, best->top, detail::kFontPx, detail::HAlign::Left, detail::VAlign::Top, true);
   }
   cairo_restore(cr);
+}
+
+// The plot corner (top right, top left, bottom right) for a legend of `size` that covers the fewest
+// drawn points; the scale bar has the bottom left.
+PixelRect legend_spot(const ViewTransform& view, const PixelRect& size, const std::vector<std::pair<double, double>>& points) {
+  constexpr double kInset = 8.0;
+  const double l = view.plot_left + kInset, r = view.plot_left + view.plot_width() - kInset - size.width;
+  const double t = view.plot_top + kInset, b = view.plot_top + view.plot_height() - kInset - size.height;
+  const PixelRect spots[] = {{r, t, size.width, size.height}, {l, t, size.width, size.height}, {r, b, size.width, size.height}};
+  PixelRect best = spots[0];
+  std::size_t best_count = std::numeric_limits<std::size_t>::max();
+  for (const PixelRect& spot : spots) {
+    std::size_t n = 0;
+    for (const auto& [u, v] : points) n += spot.contains(u, v);
+    if (n < best_count) { best_count = n; best = spot; }
+  }
+  return best;
 }
 
 PixelRect draw_scale_bar(cairo_t* cr, const ViewTransform& view) {
@@ -430,11 +482,11 @@ SceneLayout render_scene(const Scene& scene, const RenderOptions& options, const
   }
   auto pose_of_sample = [](const kin::TrajectorySample& s) { return s.pose; };
   if (scene.path && !scene.path->empty()) {
-    draw_polyline(cr, view, *scene.path, [](const kin::Pose& p) { return p; }, colors::kPath, 3.0);
+    draw_polyline(cr, view, *scene.path, [](const kin::Pose& p) { return p; }, colors::kPath, 6.5);
     legend.push_back({"path", colors::kPath, detail::LegendStyle::Line});
   }
   if (scene.planned && !scene.planned->samples.empty()) {
-    draw_polyline(cr, view, scene.planned->samples, pose_of_sample, colors::kPlanned, 2.0);
+    draw_polyline(cr, view, scene.planned->samples, pose_of_sample, colors::kPlanned, 4.0);
     legend.push_back({"planned trajectory", colors::kPlanned, detail::LegendStyle::Line});
   }
   if (scene.executed && !scene.executed->samples.empty()) {
@@ -442,11 +494,21 @@ SceneLayout render_scene(const Scene& scene, const RenderOptions& options, const
     legend.push_back({"executed trajectory", colors::kExecuted, detail::LegendStyle::Line});
   }
   for (const StationMark& st : scene.stations) draw_station(cr, view, st);
+  draw_station_labels(cr, view, scene.stations);
   if (!scene.stations.empty()) legend.push_back({"station (heading)", colors::kStation, detail::LegendStyle::Marker});
 
   if (!legend.empty()) {
-    const PixelRect size = detail::legend_size(cr, legend);
-    layout.legend = detail::draw_legend(cr, legend, plot.left + plot.width - size.width - 8, plot.top + 8);
+    std::vector<std::pair<double, double>> drawn;
+    auto add = [&](const kin::Pose& p) { drawn.emplace_back(view.u(p.x), view.v(p.y)); };
+    if (scene.path) for (const kin::Pose& p : *scene.path) add(p);
+    for (const kin::TimedTrajectory* t : {scene.planned, scene.executed}) {
+      if (t) for (const kin::TrajectorySample& s : t->samples) add(s.pose);
+    }
+    for (const StationMark& st : scene.stations) {
+      for (int i = 0; i < 20; ++i) add({st.pose.x, st.pose.y, 0.0});  // a station weighs like a stretch of path
+    }
+    const PixelRect spot = legend_spot(view, detail::legend_size(cr, legend), drawn);
+    layout.legend = detail::draw_legend(cr, legend, spot.left, spot.top);
   }
   layout.scale_bar = draw_scale_bar(cr, view);
   cairo_restore(cr);

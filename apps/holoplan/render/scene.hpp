@@ -110,7 +110,8 @@ struct PixelRect {
 /// What render_scene drew where: tests and callers use it to find things on the canvas.
 struct SceneLayout {
   ViewTransform view;
-  PixelRect legend;     ///< drawn over the plot (top right); empty when there is nothing to list
+  PixelRect legend;     ///< over the plot, in the corner (top right, top left, bottom right) covering the
+                        ///< fewest drawn points; empty when there is nothing to list
   PixelRect scale_bar;  ///< drawn over the plot (bottom left), box included
 };
 
