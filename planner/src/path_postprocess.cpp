@@ -86,7 +86,7 @@ Path tighten(const Path& waypoints, const maps::FootprintChecker& checker, int p
       const double tx = p.x + t * dx, ty = p.y + t * dy;
       if (std::hypot(tx - c.x, ty - c.y) < 1e-4) continue;
       double lo = 0.0, hi = 1.0;
-      for (int k = 0; k < 7; ++k) {  // largest free fraction of the move, by bisection
+      for (int k = 0; k < 5; ++k) {  // largest free fraction of the move, by bisection
         const double m = k == 0 ? 1.0 : 0.5 * (lo + hi);
         const Pose cand{c.x + m * (tx - c.x), c.y + m * (ty - c.y), c.theta};
         if (free_between(p, cand) && free_between(cand, q)) {

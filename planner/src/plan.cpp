@@ -52,7 +52,7 @@ namespace detail {
 Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, const Path& waypoints,
                  std::vector<std::string>& stages, Path* sparse_out) {
   const maps::FootprintChecker& checker = ctx.checker;
-  Path sparse = tighten(shortcut(waypoints, checker, request.cost), checker);
+  Path sparse = tighten(shortcut(waypoints, checker, request.cost), checker, 2);
   stages.push_back("shortcut");
   if (sparse_out) *sparse_out = sparse;
   const double spacing = request.output_spacing;
