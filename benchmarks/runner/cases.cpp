@@ -203,6 +203,10 @@ MapSpec parse_map_spec(const std::string& text, double default_resolution) {
     s.resolution = parse_double(text.substr(at + 1), "--maps " + text);
   }
   const fs::path p(s.file);
+  // The default resolution is only for the formats that carry none (an OctoMap slice would take it
+  // as its grid size); "@RES" applies to any format.
+  const std::string ext = p.extension().string();
+  if (at == std::string::npos && ext != ".map" && ext != ".pgm" && ext != ".png") s.resolution = 0.0;
   const std::string parent = p.parent_path().filename().string();
   s.id = (parent.empty() ? "" : parent + "_") + p.stem().string();
   return s;

@@ -23,7 +23,7 @@ namespace holoplan::bench {
 struct MapSpec {
   std::string text;          ///< as given
   std::string file;          ///< empty for a generated factory
-  double resolution = 0.0;   ///< m per cell for .map / bare images ("@RES" or --resolution)
+  double resolution = 0.0;   ///< m per cell: "@RES", else --resolution for .map / bare images, else 0
   bool factory = false;
   std::uint64_t factory_seed = 1;
   std::string id;            ///< "<parent folder>_<file stem>" or "factory_seed<N>"; names the log and plots

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -27,6 +28,37 @@ constexpr const char* kBaseline = "ompl-baseline";
 std::string csv_path(const std::string& out) { return (fs::path(out) / "runs.csv").string(); }
 std::string meta_path(const std::string& out) { return (fs::path(out) / "bench.json").string(); }
 std::string info_path(const std::string& out, const std::string& id) { return (fs::path(out) / "maps" / (id + ".json")).string(); }
+std::string journal_path(const std::string& out) { return (fs::path(out) / "running.txt").string(); }
+
+/// The run in progress, on disk: if the process dies during a run (a planner crash, a kill), the
+/// next start finds it here. The first such death is retried; a second one records the run as a
+/// crash so a resume cannot die on the same run forever.
+struct Journal {
+  std::string key;  ///< csv of map, query, planner, run
+  int deaths = 0;   ///< times a process died during this run
+};
+
+std::string key_text(const RunKey& k) {
+  return csv_escape(k.map) + "," + std::to_string(k.query) + "," + csv_escape(k.planner) + "," + std::to_string(k.run);
+}
+
+Journal read_journal(const std::string& out) {
+  std::ifstream in(journal_path(out));
+  Journal j;
+  std::string line;
+  if (in >> j.deaths && std::getline(in, line) && std::getline(in, j.key)) return j;
+  return {};
+}
+
+void write_journal(const std::string& out, const Journal& j) {
+  const std::string text = std::to_string(j.deaths) + "\n" + j.key + "\n";
+  std::FILE* f = std::fopen(journal_path(out).c_str(), "wb");
+  if (!f) throw std::runtime_error(journal_path(out) + ": cannot write");
+  std::fputs(text.c_str(), f);
+  std::fflush(f);
+  ::fdatasync(::fileno(f));
+  std::fclose(f);
+}
 
 bool same_identity(const std::string& a, const std::string& b) { return nlohmann::json::parse(a) == nlohmann::json::parse(b); }
 
@@ -91,6 +123,7 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
   std::set<RunKey> done;
   for (const RunRecord& r : read_runs_csv(csv_path(config.out), /*repair=*/true)) done.insert(r.key);
   CsvAppender csv(csv_path(config.out));
+  const Journal inherited = read_journal(config.out);  // the run a previous process died in, if any
 
   // Pending runs: exact for maps seen before (their query lists are saved), estimated otherwise.
   BenchOutcome outcome;
@@ -177,17 +210,28 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
       record.reference_length_m = q.reference_length_m;
       record.reference_kind = q.reference_kind;
       bar.show(key.planner + " " + q.label + " " + spec.id);
-      RunRequest request{&q, key.planner, record.seed, config.time_limit_s, &interrupt};
+      Journal journal{key_text(key), 0};
+      if (inherited.key == journal.key) journal.deaths = inherited.deaths + 1;
       bool finished = true;
       const auto t0 = std::chrono::steady_clock::now();
-      try {
-        finished = backend.run(request, record);
-      } catch (const std::exception& e) {
-        record.status = std::string("crash: ") + e.what();
+      if (journal.deaths >= 2) {
+        record.status = "crash: the process died during this run twice";
         record.ompl_status = OmplStatus::Crash;
-        record.solved = false;
+        log << key.planner << " on " << spec.id << " " << q.label << ": the process died during this run twice; "
+            << "recorded as a crash\n";
+      } else {
+        write_journal(config.out, journal);
+        RunRequest request{&q, key.planner, record.seed, config.time_limit_s, &interrupt};
+        try {
+          finished = backend.run(request, record);
+        } catch (const std::exception& e) {
+          record.status = std::string("crash: ") + e.what();
+          record.ompl_status = OmplStatus::Crash;
+          record.solved = false;
+        }
       }
       if (!finished || interrupt.load()) {  // cut short: not a measurement, leave it for the resume
+        fs::remove(journal_path(config.out));
         stop = true;
         break;
       }
@@ -196,6 +240,7 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
       if (record.solved && std::isfinite(record.reference_length_m) && record.reference_length_m > 0.0)
         record.length_ratio = record.path_length_m / record.reference_length_m;
       csv.append(record);
+      fs::remove(journal_path(config.out));
       done.insert(key);
       ++outcome.finished;
       bar.tick(key.planner + " " + q.label + " " + spec.id);

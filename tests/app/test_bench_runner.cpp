@@ -249,6 +249,38 @@ TEST(BenchRunner, RandomAndStationQueriesAreFreeAndDeterministic) {
   }
 }
 
+TEST(BenchRunner, ARunTheProcessDiedInTwiceIsRecordedAsACrash) {
+  const std::string out = fresh_dir("journal");
+  std::atomic<bool> interrupt{false};
+  std::ostringstream log;
+  BenchConfig c = small_config(out);
+  c.maps.resize(1);
+  c.runs = 1;
+  c.max_runs = 1;
+  SyntheticBackend first;
+  run_benchmark(c, first, interrupt, log);  // writes maps/ and the first run
+  EXPECT_FALSE(fs::exists(out + "/running.txt"));
+  // As if a process had died once during run (query 1, "a") and then once during (query 2, "a").
+  std::ofstream(out + "/running.txt") << "1\nmovingai_lacam_random_random-32-32-10,2,a,0\n";
+  c.max_runs = 0;
+  SyntheticBackend second;
+  run_benchmark(c, second, interrupt, log);
+  const auto rows = read_runs_csv(out + "/runs.csv");
+  ASSERT_EQ(rows.size(), 9u);
+  int crashes = 0;
+  for (const RunRecord& r : rows)
+    if (r.ompl_status == OmplStatus::Crash) {
+      ++crashes;
+      EXPECT_EQ(r.key.query, 2);
+      EXPECT_EQ(r.key.planner, "a");
+      EXPECT_FALSE(r.solved);
+    }
+  EXPECT_EQ(crashes, 1);
+  EXPECT_EQ(second.calls, 7);  // 8 missing runs, one not run again
+  EXPECT_NE(log.str().find("died during this run twice"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out + "/running.txt"));
+}
+
 /// A backend whose "lower bound" proves every query going left (goal x < start x) impossible.
 class RightwardOnlyBackend : public SyntheticBackend {
  public:
