@@ -98,7 +98,7 @@ void print_row(const char* name, const std::vector<Sample>& v, bool ratio_to_ref
     ++solved;
     if (ratio_to_reference && s.reference > 0) {
       ratio.push_back(s.length / s.reference);
-      at_or_under += s.length <= s.reference * (1 + 1e-9) + 1e-9;
+      at_or_under += s.length <= s.reference * (1 + 1e-5);  // scen files round the optimum (arena: 5 decimals)
     }
   }
   std::printf("| %-28s | %4d/%-4zu | %8.2f | %8.2f | %8.2f | %8.2f | %8.2f |", name, solved, v.size(), quantile(t, 0.5),
