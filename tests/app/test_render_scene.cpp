@@ -297,6 +297,10 @@ TEST_F(RenderScene, SizeOptionsSetTheCanvas) {
     }
   }
   EXPECT_GE(b.scale, c.scale - 1e-9);
+  RenderOptions huge;
+  huge.width_px = huge.height_px = 10000;  // each side allowed, the whole too big
+  EXPECT_TRUE(huge.validate().empty());
+  EXPECT_THROW(compute_view(scene, huge), std::invalid_argument);
   RenderOptions bad;
   bad.width_px = 50;
   EXPECT_FALSE(bad.validate().empty());

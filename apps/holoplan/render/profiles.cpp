@@ -103,6 +103,10 @@ std::string ProfileOptions::validate() const {
   const std::string range = " must be in [" + std::to_string(kMinProfileSidePx) + ", " + std::to_string(kMaxCanvasPx) + "]";
   if (bad(width_px)) return "width_px = " + std::to_string(width_px) + range;
   if (bad(height_px)) return "height_px = " + std::to_string(height_px) + range;
+  if (double(width_px) * height_px > kMaxCanvasPixels) {
+    return std::to_string(width_px) + "x" + std::to_string(height_px) + " is more than " +
+           std::to_string(int(kMaxCanvasPixels / 1e6)) + " million pixels";
+  }
   return "";
 }
 

@@ -427,6 +427,10 @@ ViewTransform compute_view(const Scene& scene, const RenderOptions& options) {
   if (H == 0) H = clamp_side(std::round((W - mh) * world_h / world_w + mv));
   if (W == 0) W = clamp_side(std::round((H - mv) * world_w / world_h + mh));
 
+  if (W * H > kMaxCanvasPixels) {
+    throw std::invalid_argument("render options: a " + std::to_string(int(W)) + "x" + std::to_string(int(H)) +
+                                " canvas is more than " + std::to_string(int(kMaxCanvasPixels / 1e6)) + " million pixels");
+  }
   ViewTransform view;
   view.width_px = static_cast<int>(W);
   view.height_px = static_cast<int>(H);

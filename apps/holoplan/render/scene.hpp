@@ -83,6 +83,8 @@ struct RenderOptions {
 /// Smallest and largest canvas side accepted, pixels.
 constexpr int kMinCanvasPx = 200;
 constexpr int kMaxCanvasPx = 16000;
+/// Largest canvas accepted, pixels in all (a PNG canvas holds 4 bytes a pixel while it is drawn).
+constexpr double kMaxCanvasPixels = 64e6;
 
 /// Where the map frame lands on the canvas: pixel u grows to the right, v downwards; the plot area's
 /// top-left pixel corner shows (x_min, y_max). Equal scale on both axes. A world point falls in pixel
