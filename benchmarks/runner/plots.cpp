@@ -177,14 +177,23 @@ PanelLayout draw_panel(cairo_t* cr, const Panel& panel, const PixelRect& area) {
   const std::size_t n = std::max<std::size_t>(1, panel.series.size());
   const double slot = area.width / n;
   const double box = std::min(44.0, 0.55 * slot);
+  // Names that would run into each other go on two staggered rows.
+  bool stagger = false;
+  cairo_set_font_size(cr, kFont - 1);
+  for (const Series& s : panel.series) {
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, s.name.c_str(), &ext);
+    stagger = stagger || ext.x_advance > slot - 6.0;
+  }
   for (std::size_t i = 0; i < panel.series.size(); ++i) {
     const Series& s = panel.series[i];
     const double u = area.left + (i + 0.5) * slot;
     layout.category_u.push_back(u);
     const Rgb color = series_color(i);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, s.name, u, area.top + area.height + 14, kFont - 1, Align::Center);
-    text(cr, s.note, u, area.top + area.height + 29, kFont - 2, Align::Center);
+    const double row = stagger && i % 2 == 1 ? 26.0 : 0.0;
+    text(cr, s.name, u, area.top + area.height + 14 + row, kFont - 1, Align::Center);
+    text(cr, s.note, u, area.top + area.height + 27 + row, kFont - 2, Align::Center);
     const double q05 = percentile(s.values, 5), q25 = percentile(s.values, 25), q50 = percentile(s.values, 50),
                  q75 = percentile(s.values, 75), q95 = percentile(s.values, 95);
     layout.median_v.push_back(std::isfinite(q50) ? v(q50) : NAN);
@@ -231,7 +240,7 @@ std::vector<PanelLayout> render_distributions(const std::string& path, const std
   cairo_set_source_rgb(cr, 0, 0, 0);
   text(cr, title, 0.5 * width_px, 18, kFont + 2, Align::Center);
   std::vector<PanelLayout> layouts;
-  const double left = 75, gap = 85, top = 40, bottom = 50;
+  const double left = 75, gap = 85, top = 40, bottom = 72;
   const std::size_t n = std::max<std::size_t>(1, panels.size());
   const double w = (width_px - left - 20 - gap * (n - 1)) / n;
   for (std::size_t i = 0; i < panels.size(); ++i)
