@@ -235,6 +235,19 @@ TEST(TimePath, BaselinesAreFeasibleAndSlowerThanOptimal) {
   EXPECT_NEAR(paper.duration / best.duration, 1.0, 1e-3);
 }
 
+TEST(TimePath, IpoptFailureFallsBackToReachabilityAndSaysSo) {
+  TimingRequest req;
+  req.path = arc(1.0, 1.5, 60);
+  req.vehicle = factory_agv();
+  req.ipopt_max_iterations = 1;  // Ipopt cannot converge in one iteration
+  const TimingResult r = time_path(req);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.solver, "reachability (ipopt failed: Maximum_Iterations_Exceeded)");
+  EXPECT_NE(r.message.find("Maximum_Iterations_Exceeded"), std::string::npos);
+  EXPECT_NEAR(r.duration, r.reachability_duration, 1e-3 * r.duration);
+  EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+}
+
 TEST(TimePath, BadRequestsSayWhatIsWrong) {
   TimingRequest req;
   req.vehicle = prototype();
