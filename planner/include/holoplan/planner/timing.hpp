@@ -14,7 +14,17 @@
 /// (ratio <= 1 + 1e-6); if the grid solution overshoots a limit between grid points, the whole
 /// trajectory is slowed uniformly by the factor `time_scale` (>= 1) until it passes.
 /// Jerk limits (rod_jerk, sprocket_jerk) are not enforced: the profile has piecewise-constant path
-/// acceleration; their ratio is reported in `limits.jerk`.
+/// acceleration, so actuator accelerations step at grid points; the finite-difference jerk at dt is
+/// reported in `limits.jerk` (uniform slow-down cannot fix steps, so it is not attempted).
+///
+/// Solvers. Reachability runs on ~1000 points (adaptive in curvature, plus every spline knot), refined
+/// where a limit breaks between grid points. Ipopt runs on a smaller grid chosen among those points
+/// where the reachability profile bends (from 150 points, grown towards the accepted gap of 0.3% to
+/// the fine grid's duration, at most 600), warm-started from reachability on that grid; the
+/// discretisation (rows at both ends of each constant-acceleration interval) is conservative and
+/// first order in the spacing, so Ipopt's duration is slightly above the fine reachability's. With the
+/// motor model Ipopt handles the back-EMF term exactly, reachability by tangent/chord bounds
+/// re-linearised until converged. Times in the result are wall clock.
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
