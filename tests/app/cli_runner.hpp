@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace holoplan::testing {
 
@@ -19,7 +20,9 @@ struct CliRun {
 /// Runs `holoplan <args>` (args are passed to the shell as written).
 inline CliRun run_cli(const std::string& args) {
   static int counter = 0;
-  const std::string err_path = ::testing::TempDir() + "cli_stderr_" + std::to_string(++counter) + ".txt";
+  // ctest runs test processes in parallel: the pid keeps their stderr files apart.
+  const std::string err_path = ::testing::TempDir() + "cli_stderr_" + std::to_string(::getpid()) + "_" +
+                               std::to_string(++counter) + ".txt";
   const std::string command = std::string(HOLOPLAN_CLI) + " " + args + " 2>" + err_path;
   CliRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
