@@ -51,6 +51,9 @@ OccupancyGrid load_octomap_slice(const std::string& path, const OctomapSlicePara
                             static_cast<float>(params.z_max));
   for (auto it = tree->begin_leafs_bbx(lo, hi), end = tree->end_leafs_bbx(); it != end; ++it) {
     const double half = it.getSize() / 2.0;
+    // begin_leafs_bbx also yields pruned (larger) leaves that only come near the band: keep a leaf
+    // only when its true extent meets it.
+    if (it.getZ() + half < params.z_min || it.getZ() - half > params.z_max) continue;
     const double cx = it.getX(), cy = it.getY();
     const int c0 = std::max(0, static_cast<int>(std::floor((cx - half - x0) / res + kEps)));
     const int c1 = std::min(grid.width - 1, static_cast<int>(std::ceil((cx + half - x0) / res - kEps)) - 1);

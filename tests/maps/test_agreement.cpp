@@ -171,9 +171,7 @@ struct OctoCase {
 
 class OctomapAgreement : public ::testing::TestWithParam<OctoCase> {};
 
-// The slice built here from the leaves' true extents. (load_octomap_slice relies on
-// begin_leafs_bbx, which also returns pruned leaves that only come near the band; reported to
-// maps-io. Switch to load_octomap_slice once it filters them.)
+// An independent slice built here from every leaf's true extent, the reference for load_octomap_slice.
 OccupancyGrid exact_slice(const std::string& path, double z_min, double z_max) {
   octomap::OcTree tree(0.1);
   if (!tree.readBinary(path)) throw std::runtime_error("cannot read " + path);
@@ -200,12 +198,39 @@ OccupancyGrid exact_slice(const std::string& path, double z_min, double z_max) {
   return g;
 }
 
+// Regression: load_octomap_slice marked columns occupied from pruned leaves below the band
+// (geb079: a leaf spanning z 0-0.16 m for a band from 0.2 m), so the checker disagreed with FCL.
+TEST_P(OctomapAgreement, LoadedSliceIsOccupiedExactlyWhereALeafMeetsTheBand) {
+  const OctoCase& c = GetParam();
+  OctomapSliceParams band;
+  band.z_min = c.z_min;
+  band.z_max = c.z_max;
+  const OccupancyGrid loaded = load_octomap_slice(shared_map(c.path), band);
+  const OccupancyGrid exact = exact_slice(shared_map(c.path), band.z_min, band.z_max);
+  ASSERT_DOUBLE_EQ(loaded.resolution, exact.resolution);
+  long mismatches = 0, occupied = 0;
+  for (int r = 0; r < loaded.height; ++r) {
+    for (int col = 0; col < loaded.width; ++col) {
+      const double x = loaded.origin.x + (col + 0.5) * loaded.resolution;
+      const double y = loaded.origin.y + (r + 0.5) * loaded.resolution;
+      const int ec = static_cast<int>(std::floor((x - exact.origin.x) / exact.resolution));
+      const int er = static_cast<int>(std::floor((y - exact.origin.y) / exact.resolution));
+      const bool want = exact.inside(ec, er) && exact.at(ec, er) == CellState::Occupied;
+      const bool got = loaded.at(col, r) == CellState::Occupied;
+      occupied += got;
+      mismatches += want != got;
+    }
+  }
+  EXPECT_GT(occupied, 0);
+  EXPECT_EQ(mismatches, 0) << c.path;
+}
+
 TEST_P(OctomapAgreement, SliceCheckerAndFclOcTreeAgreeOnFree) {
   const OctoCase& c = GetParam();
   OctomapSliceParams band;
   band.z_min = c.z_min;
   band.z_max = c.z_max;
-  const OccupancyGrid slice = exact_slice(shared_map(c.path), band.z_min, band.z_max);
+  const OccupancyGrid slice = load_octomap_slice(shared_map(c.path), band);
   CheckerOptions options;
   options.unknown_is_occupied = false;
   const FootprintChecker checker(slice, c.footprint, options);
