@@ -3,6 +3,7 @@
 #   scripts/holoplan.sh demo   install what is missing, build (Release), run the main job on the bundled map
 #   scripts/holoplan.sh test   install what is missing, build, run the whole test suite (also under ASan+UBSan)
 # Environment: HOLOPLAN_JOBS (default: nproc), HOLOPLAN_SKIP_ASAN=1 skips the sanitizer build,
+# HOLOPLAN_SKIP_FUZZ=1 skips the short libFuzzer runs, HOLOPLAN_FUZZ_SECONDS (default 20) sets their length,
 # HOLOPLAN_SKIP_INSTALL=1 skips apt-get.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -14,7 +15,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libompl-dev coinor-libipopt-dev libfcl-dev liboctomap-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
-  libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang
+  libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang libclang-rt-14-dev
 )
 
 install_packages() {
@@ -37,6 +38,20 @@ build() {  # build DIR [cmake args...]
   cmake --build "$dir" -j "$jobs"
 }
 
+run_fuzzers() {  # short libFuzzer runs of the file readers (clang)
+  echo "== libFuzzer: the image, map_server YAML and Moving AI readers, ${HOLOPLAN_FUZZ_SECONDS:-20} s each"
+  cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DHOLOPLAN_BUILD_FUZZERS=ON -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF
+  cmake --build build-fuzz -j "$jobs" --target fuzz_image fuzz_map_server_yaml fuzz_movingai
+  for t in image map_server_yaml movingai; do
+    mkdir -p "build-fuzz/corpus-$t"
+    "build-fuzz/maps/fuzz_$t" "build-fuzz/corpus-$t" "maps/fuzz/corpus/$t" \
+      -max_total_time="${HOLOPLAN_FUZZ_SECONDS:-20}" -max_len=8192 -rss_limit_mb=2048 \
+      -artifact_prefix=build-fuzz/ 2>&1 | grep -E "^Done|ERROR|SUMMARY|deadly"
+    [ "${PIPESTATUS[0]}" = 0 ] || { echo "fuzz_$t found a crash (see build-fuzz/)"; exit 1; }
+  done
+}
+
 case "$mode" in
   demo)
     install_packages
@@ -54,9 +69,14 @@ case "$mode" in
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
         HOLOPLAN_UNDER_SANITIZER=1 ctest --test-dir build-asan --output-on-failure -j "$jobs"
     fi
+    [ "${HOLOPLAN_SKIP_FUZZ:-0}" = 1 ] || run_fuzzers
+    ;;
+  fuzz)
+    install_packages
+    run_fuzzers
     ;;
   *)
-    echo "usage: $0 demo|test" >&2
+    echo "usage: $0 demo|test|fuzz" >&2
     exit 2
     ;;
 esac
