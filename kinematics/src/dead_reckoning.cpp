@@ -1,8 +1,16 @@
 #include "holoplan/kinematics/dead_reckoning.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace holoplan::kinematics {
+namespace {
+// sin(dth)/dth and (1 - cos(dth))/dth of the SE(2) exponential; the series near 0 keeps full precision.
+std::pair<double, double> exponential_coefficients(double dth) {
+  if (std::abs(dth) < 1e-6) return {1.0 - dth * dth / 6.0, 0.5 * dth - dth * dth * dth / 24.0};
+  return {std::sin(dth) / dth, (1.0 - std::cos(dth)) / dth};
+}
+}  // namespace
 
 double heading_change_from_sprockets(const Geometry& g, double delta_psi_f, double delta_psi_r) {
   return -(g.sprocket_gain() / g.wheelbase) * (delta_psi_f - delta_psi_r);
@@ -17,15 +25,8 @@ Pose dead_reckon_trapezoidal(const Pose& start, const BodyTwist& v1, const BodyT
 
 Pose integrate_constant_twist(const Pose& start, const BodyTwist& v, double dt) {
   const double dth = v.omega * dt;
-  // Body-frame displacement of exp(dt [v]); series near dth = 0 keeps full precision.
-  double a, b;  // sin(dth)/dth, (1 - cos(dth))/dth
-  if (std::abs(dth) < 1e-6) {
-    a = 1.0 - dth * dth / 6.0;
-    b = 0.5 * dth - dth * dth * dth / 24.0;
-  } else {
-    a = std::sin(dth) / dth;
-    b = (1.0 - std::cos(dth)) / dth;
-  }
+  // Body-frame displacement of exp(dt [v]).
+  const auto [a, b] = exponential_coefficients(dth);
   const double bx = (a * v.vx - b * v.vy) * dt;
   const double by = (b * v.vx + a * v.vy) * dt;
   const double c = std::cos(start.theta), s = std::sin(start.theta);
@@ -44,14 +45,7 @@ BodyTwist twist_between(const Pose& from, const Pose& to) {
   const double c = std::cos(from.theta), s = std::sin(from.theta);
   const double dx = to.x - from.x, dy = to.y - from.y;
   const double bx = c * dx + s * dy, by = -s * dx + c * dy;  // displacement in the start's body frame
-  double a, b;
-  if (std::abs(dth) < 1e-6) {
-    a = 1.0 - dth * dth / 6.0;
-    b = 0.5 * dth - dth * dth * dth / 24.0;
-  } else {
-    a = std::sin(dth) / dth;
-    b = (1.0 - std::cos(dth)) / dth;
-  }
+  const auto [a, b] = exponential_coefficients(dth);
   // Invert [a -b; b a] (v_x, v_y) = (bx, by).
   const double det = a * a + b * b;
   return {(a * bx + b * by) / det, (-b * bx + a * by) / det, dth};
