@@ -1,7 +1,7 @@
 # holoplan_bench: the runner behind `holoplan bench` (internal: linked into the holoplan tool and its
 # tests, not installed). Headers are included as "runner/<name>.hpp".
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(HOLOPLAN_BENCH_CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+pkg_check_modules(HOLOPLAN_BENCH_CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo fontconfig)
 
 add_library(holoplan_bench STATIC
   record.cpp

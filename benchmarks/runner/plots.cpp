@@ -2,12 +2,15 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #include "runner/summary.hpp"
@@ -30,11 +33,20 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// Cairo's toy text keeps font faces and a fontconfig configuration for the life of the process;
+// releasing them at exit keeps the sanitizer builds' leak checker about our memory only.
+void release_font_caches() {
+  cairo_debug_reset_static_data();
+  FcFini();
+}
+
 /// A PNG or SVG surface for one file, written atomically on save().
 class Canvas {
  public:
   Canvas(const std::string& path, int width, int height) : path_(path), tmp_(path + ".tmp"), png_(ends_with(path, ".png")) {
     if (!png_ && !ends_with(path, ".svg")) throw std::invalid_argument(path + ": plots are .png or .svg");
+    static std::once_flag registered;
+    std::call_once(registered, [] { std::atexit(release_font_caches); });
     surface_ = png_ ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height)
                     : cairo_svg_surface_create(tmp_.c_str(), width, height);
     cr_ = cairo_create(surface_);
