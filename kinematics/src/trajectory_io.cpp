@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -63,11 +64,10 @@ CsvTable read_csv(const std::string& path) {
     std::vector<double> row(cells.size());
     for (size_t i = 0; i < cells.size(); ++i) {
       const std::string name = i < header.size() ? header[i] : std::to_string(i + 1);
-      try {
-        size_t used = 0;
-        row[i] = std::stod(cells[i], &used);
-        if (used != cells[i].size()) throw std::invalid_argument(cells[i]);
-      } catch (const std::exception&) {
+      // strtod, not stod: stod throws on subnormal values (a range error), which are valid numbers.
+      char* end = nullptr;
+      row[i] = std::strtod(cells[i].c_str(), &end);
+      if (cells[i].empty() || end != cells[i].c_str() + cells[i].size()) {
         throw std::runtime_error(path + ": line " + std::to_string(line_no) + ": column '" + name + "': '" +
                                  cells[i] + "' is not a number");
       }

@@ -85,6 +85,16 @@ TEST(TrajectoryIo, PathCsvRoundTripAndErrorsNameTheLine) {
   EXPECT_THROW(read_trajectory_csv(bad), std::runtime_error);
 }
 
+// Regression: a subnormal value (4.9e-324, from a spline's round-off) was rejected as "not a number".
+TEST(TrajectoryIo, SubnormalValuesAreNumbers) {
+  const std::string path = ::testing::TempDir() + "subnormal.csv";
+  std::ofstream(path) << "t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot\n"
+                      << "0,0,0,0,0,0,4.9e-324,0,0,0\n0.01,0,0,0,0,0,0,0,0,0\n";
+  const TimedTrajectory t = read_trajectory_csv(path);
+  EXPECT_GT(t.samples[0].velocity.theta_dot, 0.0);
+  EXPECT_LT(t.samples[0].velocity.theta_dot, 1e-300);
+}
+
 TEST(TrajectoryIo, FailedWriteLeavesNothingBehind) {
   EXPECT_THROW(write_path_csv("/nonexistent/dir/p.csv", {{0, 0, 0}}), std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists("/nonexistent/dir/p.csv"));
