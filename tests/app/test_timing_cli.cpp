@@ -5,44 +5,18 @@
 
 #include "holoplan/kinematics/trajectory_io.hpp"
 
-#include <array>
-#include <cstdio>
+#include "cli_runner.hpp"
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace holoplan::testing {
 namespace {
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Own runner: file names carry the pid, since ctest may run this binary's tests in parallel.
-CliResult holoplan(const std::string& args) {
-  static int counter = 0;
-  const std::string err_path =
-      ::testing::TempDir() + "timing_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(++counter);
-  CliResult run;
-  FILE* pipe = ::popen((std::string(HOLOPLAN_CLI) + " " + args + " 2>" + err_path).c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer{};
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  std::stringstream ss;
-  ss << err.rdbuf();
-  run.err = ss.str();
-  fs::remove(err_path);
-  return run;
-}
+CliRun holoplan(const std::string& args) { return run_cli(args); }
 
 class TimingCli : public ::testing::Test {
  protected:
@@ -68,7 +42,7 @@ class TimingCli : public ::testing::Test {
 
 TEST_F(TimingCli, WritesACsvTrajectoryAndPrintsTheJsonSummary) {
   const std::string out = file("traj.csv");
-  const CliResult r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out + " --json");
+  const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);  // stdout is only the JSON
   for (const char* key : {"duration", "timing_time_s", "solver", "grid_points", "max_limit_ratio",
@@ -92,7 +66,7 @@ TEST_F(TimingCli, WritesACsvTrajectoryAndPrintsTheJsonSummary) {
 
 TEST_F(TimingCli, JsonFormatCarriesTheVehicleAndItsLimits) {
   const std::string out = file("traj.json");
-  const CliResult r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
+  const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
                          " --solver reachability --dt 0.02");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("duration"), std::string::npos);
@@ -107,9 +81,9 @@ TEST_F(TimingCli, JsonFormatCarriesTheVehicleAndItsLimits) {
 
 TEST_F(TimingCli, BaselineIsSlowerThanTheOptimum) {
   const std::string path = path_csv();
-  const CliResult best = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("a.csv") +
+  const CliRun best = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("a.csv") +
                             " --solver reachability --json");
-  const CliResult paper = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("b.csv") +
+  const CliRun paper = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("b.csv") +
                              " --solver baseline --json");
   ASSERT_EQ(best.exit_code, 0) << best.err;
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
@@ -120,7 +94,7 @@ TEST_F(TimingCli, BaselineIsSlowerThanTheOptimum) {
 
 TEST_F(TimingCli, BadInputExitsWithTwoAndWritesNothing) {
   const std::string out = file("traj.csv");
-  CliResult r = holoplan("timing --path " + file("one.csv", "x,y,theta\n0,0,0\n") + " --vehicle " + vehicle() +
+  CliRun r = holoplan("timing --path " + file("one.csv", "x,y,theta\n0,0,0\n") + " --vehicle " + vehicle() +
                    " --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("at least two poses"), std::string::npos) << r.err;
@@ -146,7 +120,7 @@ TEST_F(TimingCli, BadInputExitsWithTwoAndWritesNothing) {
 
 TEST_F(TimingCli, InfeasibleLimitsExitWithFourAndWriteNothing) {
   const std::string out = file("traj.csv");
-  const CliResult r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
+  const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
                          " --start-speed 5 --json");
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_TRUE(r.out.empty()) << r.out;
