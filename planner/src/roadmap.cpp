@@ -157,6 +157,13 @@ void read_planner_data(const ob::PlannerData& pd, std::vector<maps::Pose2>& vert
 
 }  // namespace
 
+void Roadmap::adopt_edges(const std::vector<std::vector<std::pair<std::int32_t, float>>>& adjacency) {
+  adjacency_.assign(adjacency.size(), {});
+  for (std::size_t i = 0; i < adjacency.size(); ++i)
+    for (const auto& [to, c] : adjacency[i]) adjacency_[i].push_back({to, c});
+  finish_graph();
+}
+
 Roadmap Roadmap::build(const PlannerContext& context, const RoadmapOptions& options, const std::string& key) {
   if (const std::string p = options.validate(); !p.empty()) throw std::invalid_argument("roadmap: " + p);
   const auto t0 = std::chrono::steady_clock::now();
@@ -176,10 +183,7 @@ Roadmap Roadmap::build(const PlannerContext& context, const RoadmapOptions& opti
   prm.getPlannerData(pd);
   std::vector<std::vector<std::pair<std::int32_t, float>>> adj;
   read_planner_data(pd, r.vertices_, adj);
-  r.adjacency_.resize(adj.size());
-  for (std::size_t i = 0; i < adj.size(); ++i)
-    for (const auto& [to, c] : adj[i]) r.adjacency_[i].push_back({to, c});
-  r.finish_graph();
+  r.adopt_edges(adj);
   r.info_.key = key;
   r.info_.loaded = false;
   r.info_.build_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -226,10 +230,7 @@ std::optional<Roadmap> Roadmap::load(const PlannerContext& context, const std::s
   Roadmap r;
   std::vector<std::vector<std::pair<std::int32_t, float>>> adj;
   read_planner_data(pd, r.vertices_, adj);
-  r.adjacency_.resize(adj.size());
-  for (std::size_t i = 0; i < adj.size(); ++i)
-    for (const auto& [to, c] : adj[i]) r.adjacency_[i].push_back({to, c});
-  r.finish_graph();
+  r.adopt_edges(adj);
   r.info_.key = key;
   r.info_.loaded = true;
   r.info_.build_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

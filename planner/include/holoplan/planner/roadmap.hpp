@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "holoplan/maps/occupancy_grid.hpp"
@@ -76,6 +77,8 @@ class Roadmap {
     std::int32_t to;
     float cost;
   };
+  /// Takes the edges (to, cost) read from a PlannerData and completes the graph (finish_graph).
+  void adopt_edges(const std::vector<std::vector<std::pair<std::int32_t, float>>>& adjacency);
   void finish_graph();
   RoadmapOptions options_;
   RoadmapInfo info_;
