@@ -27,28 +27,15 @@ struct NlpRow {
 
 class TimingNlp final : public Ipopt::TNLP {
  public:
-  TimingNlp(const std::vector<const TimingGrid*>& grids, const std::vector<std::vector<double>>& warm_b)
-      : grids_(grids), warm_b_(warm_b) {
+  TimingNlp(const std::vector<const TimingGrid*>& grids, const std::vector<std::vector<double>>& warm_b,
+            std::vector<NlpRow> rows)
+      : grids_(grids), warm_b_(warm_b), rows_(std::move(rows)) {
     int offset = 0;
     for (size_t g = 0; g < grids.size(); ++g) {
       offsets_.push_back(offset);
       offset += grids[g]->size() - 2;
     }
     n_ = offset;
-    for (size_t g = 0; g < grids.size(); ++g) {
-      const TimingGrid& grid = *grids[g];
-      for (int i = 0; i + 1 < grid.size(); ++i) {
-        if (var(g, i) < 0 && var(g, i + 1) < 0) continue;
-        for (int end = 0; end < 2; ++end) {
-          const ConstraintRow* rows = grid.rows_at(i + end);
-          for (int r = 0; r < grid.rows_per_point; ++r) {
-            const ConstraintRow& row = rows[r];
-            if (row.ca == 0.0 && row.cb == 0.0 && row.cv == 0.0) continue;
-            rows_.push_back(NlpRow{static_cast<int>(g), i, end == 1, row});
-          }
-        }
-      }
-    }
     solution_.resize(grids.size());
   }
 
@@ -243,6 +230,39 @@ class TimingNlp final : public Ipopt::TNLP {
   std::vector<double> diag_, off_;
 };
 
+// Every row of every interval at both of its ends (the full discretisation).
+std::vector<NlpRow> candidate_rows(const std::vector<const TimingGrid*>& grids) {
+  std::vector<NlpRow> out;
+  for (size_t g = 0; g < grids.size(); ++g) {
+    const TimingGrid& grid = *grids[g];
+    for (int i = 0; i + 1 < grid.size(); ++i) {
+      if (grid.size() <= 2) continue;
+      for (int end = 0; end < 2; ++end) {
+        const ConstraintRow* rows = grid.rows_at(i + end);
+        for (int r = 0; r < grid.rows_per_point; ++r) {
+          const ConstraintRow& row = rows[r];
+          if (row.ca == 0.0 && row.cb == 0.0 && row.cv == 0.0) continue;
+          out.push_back(NlpRow{static_cast<int>(g), i, end == 1, row});
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// |value| / limit of a row on the profile b (b[g][i] = sdot^2, end points included).
+double row_ratio(const std::vector<const TimingGrid*>& grids, const std::vector<std::vector<double>>& b,
+                 const NlpRow& r) {
+  const TimingGrid& grid = *grids[r.grid];
+  const double b0 = b[r.grid][r.i], b1 = b[r.grid][r.i + 1];
+  const double a = (b1 - b0) / (2.0 * (grid.s[r.i + 1] - grid.s[r.i]));
+  const double bb = std::max(r.far_end ? b1 : b0, 0.0);
+  const double v = r.row.ca * a + r.row.cb * bb + r.row.cv * std::sqrt(bb);
+  if (v > 0.0) return r.row.hi > 0.0 ? v / r.row.hi : (v > r.row.hi ? kIpoptInf : 0.0);
+  if (v < 0.0) return r.row.lo < 0.0 ? v / r.row.lo : (v < r.row.lo ? kIpoptInf : 0.0);
+  return 0.0;
+}
+
 const char* status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
@@ -291,7 +311,7 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
   // keep it monotone (the adaptive rule jumps back to a large one and walks away from the warm start),
   // and push the start only slightly into the interior. Measured on the test paths: fewer iterations.
   app->Options()->SetStringValue("mu_strategy", "monotone");
-  app->Options()->SetNumericValue("mu_init", 1e-7);
+  app->Options()->SetNumericValue("mu_init", 1e-9);
   app->Options()->SetNumericValue("bound_push", 1e-6);
   app->Options()->SetNumericValue("bound_frac", 1e-6);
   app->Options()->SetNumericValue("slack_bound_push", 1e-6);
@@ -301,12 +321,39 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
     out.status = status_name(status);
     return out;
   }
-  Ipopt::SmartPtr<TimingNlp> nlp = new TimingNlp(grids, warm_b);
-  status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-  out.status = status_name(status);
-  if (Ipopt::IsValid(app->Statistics())) out.iterations = app->Statistics()->IterationCount();
-  out.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  if (out.ok) out.b = nlp->solution_;
+  // Only rows that the warm start uses to a good part of their limit go to Ipopt: the warm start is the
+  // reachability optimum of the same discretisation, so the solution moves little, and the KKT system
+  // (one slack and one multiplier per row) shrinks from 2 x rows-per-point per interval to about two.
+  // The rows left out are checked on the solution; any that it breaks join and Ipopt solves again.
+  const std::vector<NlpRow> candidates = candidate_rows(grids);
+  std::vector<char> active(candidates.size(), 0);
+  for (size_t k = 0; k < candidates.size(); ++k)
+    active[k] = row_ratio(grids, warm_b, candidates[k]) >= settings.screen_ratio;
+  std::vector<std::vector<double>> start = warm_b;
+  for (int pass = 0; pass < 4; ++pass) {
+    std::vector<NlpRow> rows;
+    for (size_t k = 0; k < candidates.size(); ++k)
+      if (active[k]) rows.push_back(candidates[k]);
+    out.rows = static_cast<int>(rows.size());
+    Ipopt::SmartPtr<TimingNlp> nlp = new TimingNlp(grids, start, std::move(rows));
+    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    out.status = status_name(status);
+    if (Ipopt::IsValid(app->Statistics())) out.iterations += app->Statistics()->IterationCount();
+    out.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+    if (!out.ok) return out;
+    out.b = nlp->solution_;
+    bool added = false;
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      if (active[k]) continue;
+      const double ratio = row_ratio(grids, out.b, candidates[k]);
+      if (ratio > 1.0 + 1e-9) added = true;
+      if (ratio >= settings.screen_ratio) active[k] = 1;
+    }
+    if (!added) break;
+    out.ok = false;
+    out.status = "rows left out were broken";
+    start = out.b;
+  }
   return out;
 }
 

@@ -12,12 +12,15 @@ struct IpoptSettings {
   double max_cpu_time = 2.0;  ///< s
   int max_iterations = 300;
   double tolerance = 1e-7;
+  /// Rows whose |value| / limit at the warm start is below this are left out (and checked afterwards).
+  double screen_ratio = 0.95;
 };
 
 struct IpoptOutcome {
   bool ok = false;
   std::string status;  ///< Ipopt's ApplicationReturnStatus name
-  int iterations = 0;
+  int iterations = 0;  ///< summed over the solves (a re-solve when a left-out row was broken)
+  int rows = 0;        ///< constraint rows in the last solve
   std::vector<std::vector<double>> b;  ///< per grid, sdot^2 at every point (endpoints = boundary values)
 };
 

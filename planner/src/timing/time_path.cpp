@@ -63,6 +63,7 @@ constexpr int kMinPointsPerPiece = 12;
 constexpr int kMinIpoptPoints = 150;
 constexpr int kMaxIpoptPoints = 600;
 constexpr double kIpoptGridGap = 0.003;  // accepted excess of Ipopt's duration over the fine grid's
+constexpr double kIpoptGridAim = 0.8;    // the grid size aims at this fraction of kIpoptGridGap
 constexpr int kDefaultIpoptPoints = 200;  // trapezoid baselines' check grid
 constexpr int kDefaultReachabilityPoints = 1000;
 constexpr double kCheckTolerance = 1e-6;
@@ -212,9 +213,11 @@ TimingResult time_path(const TimingRequest& request) {
       result.solver = "reachability";
       if (!ipopt) break;
 
-      // Ipopt sees a smaller grid placed where the reachability profile bends, warm-started from the
-      // reachability solution on that grid. If its duration is still well above the fine grid's
-      // (the discretisation is first order in the spacing), the grid doubles, up to kMaxIpoptPoints.
+      // Ipopt sees a smaller grid placed where the reachability profile bends. The grid is sized with
+      // reachability alone (a solve on a few hundred points costs well under a millisecond): reachability
+      // on the coarse grid is the optimum of the same discretisation, so its duration is the one Ipopt
+      // will reach. The grid grows until that duration is within kIpoptGridGap of the fine grid's (the
+      // discretisation is first order in the spacing), then Ipopt solves once, warm-started there.
       const Clock::time_point t1 = Clock::now();
       double length = 0.0;
       for (const PathSpline* p : splines) length += p->length();
@@ -223,57 +226,44 @@ TimingResult time_path(const TimingRequest& request) {
       settings.max_iterations = request.ipopt_max_iterations;
       IpoptOutcome o;
       Pieces coarse;
-      int iterations = 0;
-      int points = request.grid_points > 0 ? request.grid_points : kMinIpoptPoints;
-      std::vector<std::vector<double>> refined(splines.size());  // grids refined after an Ipopt solve
-      for (int round = 0, refinements = 0; round < 8; ++round) {
+      bool warm = false;
+      int last_points = 0;
+      double last_gap = 0.0;
+      for (int points = request.grid_points > 0 ? request.grid_points : kMinIpoptPoints;;) {
         coarse = Pieces{};
         for (size_t k = 0; k < splines.size(); ++k) {
           const int n = std::max(kMinPointsPerPiece,
                                  static_cast<int>(std::lround(points * splines[k]->length() / length)));
           const TimingGrid& fine = pieces.grids[k];
-          const std::vector<double> s = refined[k].empty() ? profile_grid(fine, pieces.b[k], n) : refined[k];
-          coarse.grids.push_back(
-              make_timing_grid(*splines[k], s, constraints, std::sqrt(fine.b_start), std::sqrt(fine.b_end)));
+          coarse.grids.push_back(make_timing_grid(*splines[k], profile_grid(fine, pieces.b[k], n), constraints,
+                                                  std::sqrt(fine.b_start), std::sqrt(fine.b_end)));
         }
         coarse.b.resize(splines.size());
-        if (!solve_reachability(coarse, splines, constraints, why)) {
-          o = IpoptOutcome{};
-          o.status = "no warm start: " + why;
-          break;
-        }
+        warm = solve_reachability(coarse, splines, constraints, why);
+        if (!warm) break;
+        double duration = 0.0;
+        for (size_t k = 0; k < splines.size(); ++k) duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
+        const double gap = std::max(duration / result.reachability_duration - 1.0, 1e-9);
+        if (request.grid_points > 0 || points >= kMaxIpoptPoints || gap <= kIpoptGridGap) break;
+        // The gap falls like points^-p (p = 1 for a first-order discretisation, measured 1 to 2 on planner
+        // paths): aim a little below the accepted gap, with p fitted to the last two grids once there are two.
+        double power = 1.5;
+        if (last_points > 0 && last_gap > gap)
+          power = std::clamp(std::log(last_gap / gap) / std::log(static_cast<double>(points) / last_points), 1.0, 2.0);
+        const double want = points * std::pow(gap / (kIpoptGridAim * kIpoptGridGap), 1.0 / power);
+        last_points = points;
+        last_gap = gap;
+        points = std::clamp(static_cast<int>(std::ceil(want)), points + points / 4, kMaxIpoptPoints);
+      }
+      int iterations = 0;
+      if (warm) {
         std::vector<const TimingGrid*> grids;
         for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
         o = solve_with_ipopt(grids, coarse.b, settings);
-        iterations += o.iterations;
-        if (!o.ok) break;
-        coarse.b = o.b;
-        // Iterations, not seconds, bound the refinement so that results do not depend on the machine's load.
-        const bool out_of_time = iterations >= request.ipopt_max_iterations;
-        // Limits broken between grid points: refine there and solve again (twice at most).
-        bool added = false;
-        for (size_t k = 0; k < splines.size(); ++k) {
-          refined[k].clear();
-          if (refinements < 2 && !out_of_time &&
-              refine_grid(*splines[k], coarse.grids[k], coarse.b[k], constraints, kRefineTolerance, refined[k]) > 0)
-            added = true;
-        }
-        if (added) {
-          ++refinements;
-          for (size_t k = 0; k < splines.size(); ++k)
-            if (refined[k].empty()) refined[k] = coarse.grids[k].s;
-          continue;
-        }
-        double duration = 0.0;
-        for (size_t k = 0; k < splines.size(); ++k) duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
-        if (request.grid_points > 0 || points >= kMaxIpoptPoints || out_of_time ||
-            duration <= result.reachability_duration * (1.0 + kIpoptGridGap))
-          break;
-        // The gap shrinks about like 1 / points (first-order discretisation): aim at the accepted gap.
-        const double gap = duration / result.reachability_duration - 1.0;
-        points = std::clamp(static_cast<int>(points * gap / (0.7 * kIpoptGridGap)), 2 * points, kMaxIpoptPoints);
-        refinements = 0;
-        for (std::vector<double>& r : refined) r.clear();
+        iterations = o.iterations;
+        if (o.ok) coarse.b = o.b;
+      } else {
+        o.status = "no warm start: " + why;
       }
       result.ipopt_time_s = seconds_since(t1);
       result.ipopt_iterations = iterations;

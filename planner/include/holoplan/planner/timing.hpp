@@ -19,9 +19,11 @@
 ///
 /// Solvers. Reachability runs on ~1000 points (adaptive in curvature, plus every spline knot), refined
 /// where a limit breaks between grid points. Ipopt runs on a smaller grid chosen among those points
-/// where the reachability profile bends (from 150 points, grown towards the accepted gap of 0.3% to
-/// the fine grid's duration, at most 600), warm-started from reachability on that grid; the
-/// discretisation (rows at both ends of each constant-acceleration interval) is conservative and
+/// where the reachability profile bends, sized by reachability alone (from 150 points, grown by a
+/// fitted power law until the coarse optimum is within 0.3% of the fine grid's duration, at most 600)
+/// and then solved once, warm-started from reachability on that grid, with only the rows that the warm
+/// start uses to >= 95% of their limit (the others are checked on the solution and added if broken).
+/// The discretisation (rows at both ends of each constant-acceleration interval) is conservative and
 /// first order in the spacing, so Ipopt's duration is slightly above the fine reachability's. With the
 /// motor model Ipopt handles the back-EMF term exactly, reachability by tangent/chord bounds
 /// re-linearised until converged. Times in the result are wall clock.
