@@ -21,6 +21,8 @@ void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
   cmd.add_option("--start-speed", o.start_speed, "Path speed at the first pose, m/s (default 0: from rest)");
   cmd.add_option("--end-speed", o.end_speed, "Path speed at the last pose, m/s (default 0: to rest)");
   cmd.add_flag("--no-motor-model", o.no_motor_model, "Ignore the vehicle file's motor and inertia data");
+  cmd.add_flag("--no-jerk-limits", o.no_jerk_limits,
+               "Do not enforce the vehicle file's rod_jerk / sprocket_jerk (they are then only reported)");
 }
 
 nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& vehicle, const TimingCliOptions& o) {
@@ -31,6 +33,7 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   req.start_speed = o.start_speed;
   req.end_speed = o.end_speed;
   req.use_motor_model = !o.no_motor_model;
+  req.enforce_jerk = !o.no_jerk_limits;
   try {
     req.solver = planner::solver_from_string(o.solver);
   } catch (const std::exception& e) {
@@ -77,7 +80,13 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
                           {"slip", r.limits.slip},
                           {"current", r.limits.current},
                           {"voltage", r.limits.voltage},
-                          {"jerk_not_enforced", r.limits.jerk}}},
+                          {"jerk", r.limits.jerk}}},
+                        // Whether limit_ratios.jerk counts in max_limit_ratio (the vehicle has jerk limits
+                        // and --no-jerk-limits was not given); otherwise it is only reported.
+                        {"jerk_enforced", r.limits.jerk_enforced},
+                        {"jerk_window_s", r.jerk_window},
+                        {"jerk_slowdowns", r.jerk_slowdowns},
+                        {"optimum_duration", r.optimum_duration},
                         {"time_scale", r.time_scale},
                         {"rest_stops", r.rest_stops},
                         {"path_length", r.path_length},

@@ -21,9 +21,11 @@ struct TimingCliOptions {
   double start_speed = 0.0;   ///< path metres/s
   double end_speed = 0.0;
   bool no_motor_model = false;
+  bool no_jerk_limits = false;  ///< do not enforce the vehicle file's rod_jerk / sprocket_jerk
 };
 
-/// Registers --out, --dt, --format, --solver, --start-speed, --end-speed, --no-motor-model on `cmd`.
+/// Registers --out, --dt, --format, --solver, --start-speed, --end-speed, --no-motor-model,
+/// --no-jerk-limits on `cmd`.
 /// `out_required` makes --out required (timing) or optional (plan).
 void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required);
 

@@ -1,5 +1,6 @@
-// `holoplan timing`: CSV and JSON trajectories, the --json summary, and the exit codes (2 bad input,
-// 4 timing failed) with no file left behind on failure.
+// `holoplan timing`: CSV and JSON trajectories, the --json summary (jerk enforced for factory-agv,
+// which has jerk limits, or not with --no-jerk-limits), and the exit codes (2 bad input, 4 timing
+// failed) with no file left behind on failure.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <unistd.h>
 
@@ -48,9 +50,16 @@ TEST_F(TimingCli, WritesACsvTrajectoryAndPrintsTheJsonSummary) {
   for (const char* key : {"duration", "timing_time_s", "solver", "grid_points", "max_limit_ratio",
                           "reachability_time_s", "ipopt_time_s", "ipopt_iterations"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j["solver"], "ipopt");
+  EXPECT_EQ(j["solver"].get<std::string>().rfind("ipopt", 0), 0u) << j["solver"];
   EXPECT_LE(j["max_limit_ratio"].get<double>(), 1.0 + 1e-6);
   EXPECT_GT(j["ipopt_iterations"].get<int>(), 0);
+  // factory-agv has rod_jerk and sprocket_jerk: enforced, and part of max_limit_ratio.
+  EXPECT_TRUE(j["jerk_enforced"].get<bool>());
+  EXPECT_LE(j["limit_ratios"]["jerk"].get<double>(), 1.0 + 1e-6);
+  EXPECT_LE(j["limit_ratios"]["jerk"].get<double>(), j["max_limit_ratio"].get<double>());
+  EXPECT_GT(j["jerk_window_s"].get<double>(), 0.0);
+  EXPECT_GT(j["duration"].get<double>(), j["optimum_duration"].get<double>());
+  EXPECT_FALSE(j.contains("jerk_not_enforced"));
 
   std::ifstream in(out);
   std::string header;
@@ -79,17 +88,45 @@ TEST_F(TimingCli, JsonFormatCarriesTheVehicleAndItsLimits) {
   EXPECT_NEAR(j["samples"][1][0].get<double>(), 0.02, 1e-9);
 }
 
+// Against the jerk-free optimum (with jerk limits the smoothing is a heuristic, not an optimum).
 TEST_F(TimingCli, BaselineIsSlowerThanTheOptimum) {
   const std::string path = path_csv();
   const CliRun best = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("a.csv") +
-                            " --solver reachability --json");
+                            " --solver reachability --no-jerk-limits --json");
   const CliRun paper = holoplan("timing --path " + path + " --vehicle " + vehicle() + " --out " + file("b.csv") +
-                             " --solver baseline --json");
+                             " --solver baseline --no-jerk-limits --json");
   ASSERT_EQ(best.exit_code, 0) << best.err;
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
   const nlohmann::json a = nlohmann::json::parse(best.out), b = nlohmann::json::parse(paper.out);
   EXPECT_EQ(b["solver"], "baseline");
   EXPECT_GT(b["duration"].get<double>(), a["duration"].get<double>());
+}
+
+TEST_F(TimingCli, NoJerkLimitsReportsTheJerkWithoutEnforcingIt) {
+  const std::string out = file("traj.csv");
+  const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
+                            " --no-jerk-limits --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["jerk_enforced"].get<bool>());
+  EXPECT_EQ(j["jerk_window_s"].get<double>(), 0.0);
+  EXPECT_GT(j["limit_ratios"]["jerk"].get<double>(), 1.0);  // the jerk-free optimum breaks them
+  EXPECT_LE(j["max_limit_ratio"].get<double>(), 1.0 + 1e-6);
+}
+
+TEST_F(TimingCli, JerkLimitsThatCannotBeMetExitWithFourAndWriteNothing) {
+  std::ifstream in(vehicle());
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "sprocket_jerk: 18.0";
+  ASSERT_NE(yaml.find(key), std::string::npos);
+  yaml.replace(yaml.find(key), key.size(), "sprocket_jerk: 0.01");
+  const std::string out = file("traj.csv");
+  const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + file("slow-jerk.yaml", yaml) +
+                            " --out " + out + " --json");
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("sprocket_jerk"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(TimingCli, BadInputExitsWithTwoAndWritesNothing) {

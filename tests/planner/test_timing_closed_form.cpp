@@ -1,5 +1,6 @@
 // Golden tests against closed-form time-optimal motions: bang-coast-bang along body x (rods), along
-// body y (sprockets), a spin in place (slip or sprocket limited) and a current-limited start.
+// body y (sprockets), a spin in place (slip or sprocket limited), a current-limited start, and the
+// jerk-limited S-curve along body x. The jerk-free cases run with enforce_jerk off.
 #include "holoplan/kinematics/feasible_twist.hpp"
 #include "holoplan/planner/timing.hpp"
 
@@ -19,13 +20,48 @@ double bang_coast_bang(double d, double v, double a) {
   return d >= v * v / a ? d / v + v / a : 2.0 * std::sqrt(d / a);
 }
 
-TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver s, bool motor = false) {
+TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver s, bool motor = false, bool jerk = false) {
   TimingRequest req;
   req.path = path;
   req.vehicle = v;
   req.solver = s;
   req.use_motor_model = motor;
+  req.enforce_jerk = jerk;
   return time_path(req);
+}
+
+// Time-optimal rest-to-rest motion over distance d under speed v, acceleration a and jerk j limits
+// (v j >= a^2). The speed rises in an S: jerk j for a/j, acceleration a, jerk -j for a/j.
+//  - v reached: each S takes v/a + a/j and covers v (v/a + a/j) / 2; cruise for the rest:
+//    T = d / v + v / a + a / j  when d >= v (v/a + a/j).
+//  - a reached, v not: with x = (time at a) + a/j, the S reaches a x and covers a x (x + a/j) / 2, so
+//    a x (x + a/j) = d and T = 2 (x + a/j) = a/j + sqrt((a/j)^2 + 4 d / a)  when d >= 2 a^3 / j^2.
+//  - neither: T = 4 (d / (2 j))^(1/3).
+double s_curve_time(double d, double v, double a, double j) {
+  if (d >= v * (v / a + a / j)) return d / v + v / a + a / j;
+  if (d >= 2.0 * a * a * a / (j * j)) return a / j + std::sqrt((a / j) * (a / j) + 4.0 * d / a);
+  return 4.0 * std::cbrt(d / (2.0 * j));
+}
+
+// Largest |second divided difference of an actuator rate| / its jerk limit over the samples: the jerk a
+// reader of the trajectory file sees.
+double sample_jerk_ratio(const kin::TimedTrajectory& t, const kin::Vehicle& v) {
+  double worst = 0.0;
+  for (size_t k = 1; k + 1 < t.samples.size(); ++k) {
+    const auto& a = t.samples[k - 1];
+    const auto& b = t.samples[k];
+    const auto& c = t.samples[k + 1];
+    const double h0 = b.t - a.t, h1 = c.t - b.t;
+    const double ua[3] = {a.actuators.phi_dot, a.actuators.psi_f_dot, a.actuators.psi_r_dot};
+    const double ub[3] = {b.actuators.phi_dot, b.actuators.psi_f_dot, b.actuators.psi_r_dot};
+    const double uc[3] = {c.actuators.phi_dot, c.actuators.psi_f_dot, c.actuators.psi_r_dot};
+    const double limit[3] = {*v.limits.rod_jerk, *v.limits.sprocket_jerk, *v.limits.sprocket_jerk};
+    for (int i = 0; i < 3; ++i) {
+      const double jerk = 2.0 * ((uc[i] - ub[i]) / h1 - (ub[i] - ua[i]) / h0) / (h0 + h1);
+      worst = std::max(worst, std::abs(jerk) / limit[i]);
+    }
+  }
+  return worst;
 }
 
 class ClosedForm : public ::testing::TestWithParam<Solver> {};
@@ -108,6 +144,37 @@ TEST_P(ClosedForm, SupplyVoltageCapsTheCruiseSpeed) {
   EXPECT_NEAR(top / cruise, 1.0, 2e-3);
   EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
   EXPECT_NEAR(r.limits.voltage, 1.0, 2e-3);
+}
+
+TEST_P(ClosedForm, JerkLimitedSCurveAlongBodyX) {
+  // factory-agv along body x: rods only, 1.2 m/s, 0.5 m/s^2, 2.5 m/s^3 (rod_accel / rod_jerk = 0.2 s is
+  // also the larger of the two accel / jerk ratios). The speed is reached: the smoothing window of
+  // accel / jerk gives exactly the time-optimal S-curve.
+  const kin::Vehicle v = factory_agv();
+  const double r = v.geometry.rod_radius;
+  const double speed = r * v.limits.rod_speed, accel = r * v.limits.rod_accel, jerk = r * *v.limits.rod_jerk;
+  for (double d : {4.0, 6.0}) {
+    SCOPED_TRACE("d = " + std::to_string(d));
+    const TimingResult t = run(straight(d), v, GetParam(), false, true);
+    ASSERT_TRUE(t.ok()) << t.message;
+    EXPECT_TRUE(t.limits.jerk_enforced);
+    EXPECT_NEAR(t.duration / s_curve_time(d, speed, accel, jerk), 1.0, 1e-3) << t.message;
+    EXPECT_NEAR(t.optimum_duration / bang_coast_bang(d, speed, accel), 1.0, 1e-3);
+    EXPECT_LE(t.max_limit_ratio, 1.0 + 1e-6);
+    EXPECT_LE(sample_jerk_ratio(t.trajectory, v), 1.0 + 1e-6);
+    EXPECT_GT(sample_jerk_ratio(t.trajectory, v), 0.95);  // the jerk limit binds
+  }
+  // Short moves switch from accelerating to braking: slower than the S-curve optimum, never faster,
+  // and still within every limit.
+  for (double d : {0.02, 1.0}) {
+    SCOPED_TRACE("d = " + std::to_string(d));
+    const TimingResult t = run(straight(d), v, GetParam(), false, true);
+    ASSERT_TRUE(t.ok()) << t.message;
+    EXPECT_GE(t.duration, s_curve_time(d, speed, accel, jerk) * (1.0 - 1e-3));
+    EXPECT_LE(t.duration, 1.5 * s_curve_time(d, speed, accel, jerk));
+    EXPECT_LE(t.max_limit_ratio, 1.0 + 1e-6);
+    EXPECT_LE(sample_jerk_ratio(t.trajectory, v), 1.0 + 1e-6);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, ClosedForm, ::testing::Values(Solver::Reachability, Solver::Ipopt),

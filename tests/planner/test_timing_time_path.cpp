@@ -1,5 +1,6 @@
 // time_path end to end: Ipopt against reachability on straight, curved, spinning and planner-like
-// paths, every limit on the resampled output, boundary speeds, baselines, bad requests.
+// paths, every limit on the resampled output (jerk too when enforced), boundary speeds, baselines,
+// bad requests. The jerk-free tests run with enforce_jerk off (factory-agv has jerk limits).
 #include "holoplan/planner/timing.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -17,13 +18,18 @@ namespace {
 namespace kin = holoplan::kinematics;
 using namespace holoplan::planner::testing;
 
-TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver solver, bool motor = true) {
+TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver solver, bool motor = true, bool jerk = false) {
   TimingRequest req;
   req.path = path;
   req.vehicle = v;
   req.solver = solver;
   req.use_motor_model = motor;
+  req.enforce_jerk = jerk;
   return time_path(req);
+}
+
+kin::Path planner_path(const std::string& name) {
+  return kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/" + name);
 }
 
 struct Case {
@@ -41,6 +47,27 @@ std::vector<Case> cases() {
           {"spin", spin(3.0)},
           {"spin_and_slide", {{0, 0, 0}, {0.2, 0.1, 0.4}, {0.5, 0.3, 1.0}, {0.9, 0.4, 1.6}}},
           {"planner_like", planner_like(rng)}};
+}
+
+// Largest |second divided difference of an actuator rate| / its jerk limit: the jerk a reader of the
+// trajectory file sees.
+double sample_jerk_ratio(const kin::TimedTrajectory& t, const kin::Vehicle& v) {
+  double worst = 0.0;
+  for (size_t k = 1; k + 1 < t.samples.size(); ++k) {
+    const auto& a = t.samples[k - 1];
+    const auto& b = t.samples[k];
+    const auto& c = t.samples[k + 1];
+    const double h0 = b.t - a.t, h1 = c.t - b.t;
+    const double ua[3] = {a.actuators.phi_dot, a.actuators.psi_f_dot, a.actuators.psi_r_dot};
+    const double ub[3] = {b.actuators.phi_dot, b.actuators.psi_f_dot, b.actuators.psi_r_dot};
+    const double uc[3] = {c.actuators.phi_dot, c.actuators.psi_f_dot, c.actuators.psi_r_dot};
+    const double limit[3] = {*v.limits.rod_jerk, *v.limits.sprocket_jerk, *v.limits.sprocket_jerk};
+    for (int i = 0; i < 3; ++i) {
+      const double jerk = 2.0 * ((uc[i] - ub[i]) / h1 - (ub[i] - ua[i]) / h0) / (h0 + h1);
+      worst = std::max(worst, std::abs(jerk) / limit[i]);
+    }
+  }
+  return worst;
 }
 
 // Independent of the solvers' own rows: recompute every limit from the samples with kinematics only.
@@ -240,12 +267,80 @@ TEST(TimePath, IpoptFailureFallsBackToReachabilityAndSaysSo) {
   req.path = arc(1.0, 1.5, 60);
   req.vehicle = factory_agv();
   req.ipopt_max_iterations = 1;  // Ipopt cannot converge in one iteration
+  req.enforce_jerk = false;
   const TimingResult r = time_path(req);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.solver, "reachability (ipopt failed: Maximum_Iterations_Exceeded)");
   EXPECT_NE(r.message.find("Maximum_Iterations_Exceeded"), std::string::npos);
   EXPECT_NEAR(r.duration, r.reachability_duration, 1e-3 * r.duration);
   EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+}
+
+TEST(TimePath, JerkLimitedTrajectoriesKeepEveryLimitIncludingJerk) {
+  const kin::Vehicle v = factory_agv();
+  std::vector<Case> paths;
+  for (const Case& c : cases())
+    if (std::string(c.name) != "straight" && std::string(c.name) != "diagonal") paths.push_back(c);
+  // A planner path (holoplan plan, data/factory rack_1 -> cnc_1 with factory-agv): a rest stop and
+  // curvature that changes at every other pose.
+  paths.push_back({"planner rack_1 -> cnc_1", planner_path("planner_rack_1_cnc_1.csv")});
+  for (const Case& c : paths) {
+    for (Solver solver : {Solver::Ipopt, Solver::Reachability}) {
+      SCOPED_TRACE(std::string(c.name) + " with " + to_string(solver));
+      const TimingResult r = run(c.path, v, solver, true, true);
+      ASSERT_TRUE(r.ok()) << r.message;
+      EXPECT_TRUE(r.limits.jerk_enforced);
+      EXPECT_GT(r.jerk_window, 0.0);
+      EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+      EXPECT_LE(r.limits.jerk, 1.0 + 1e-6);
+      EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
+      expect_samples_within_limits(r.trajectory, v);
+      EXPECT_GE(r.duration, r.optimum_duration);
+      EXPECT_NE(r.message.find("longer than the jerk-free optimum"), std::string::npos) << r.message;
+      // The jerk-free profile of the same request breaks the jerk limits many times over.
+      const TimingResult free = run(c.path, v, solver, true, false);
+      ASSERT_TRUE(free.ok()) << free.message;
+      EXPECT_FALSE(free.limits.jerk_enforced);
+      EXPECT_GT(sample_jerk_ratio(free.trajectory, v), 2.0);
+      EXPECT_NEAR(free.duration, r.optimum_duration * free.time_scale, 1e-6 * free.duration);
+    }
+  }
+}
+
+TEST(TimePath, WithoutJerkLimitsNothingChanges) {
+  kin::Vehicle v = factory_agv();
+  v.limits.rod_jerk.reset();
+  v.limits.sprocket_jerk.reset();
+  const kin::Path path = s_curve(3.0, 1.0, 100);
+  const TimingResult with_flag = run(path, v, Solver::Reachability, true, true);
+  const TimingResult without_flag = run(path, v, Solver::Reachability, true, false);
+  ASSERT_TRUE(with_flag.ok() && without_flag.ok());
+  EXPECT_FALSE(with_flag.limits.jerk_enforced);
+  EXPECT_EQ(with_flag.jerk_window, 0.0);
+  EXPECT_EQ(with_flag.limits.jerk, 0.0);
+  EXPECT_EQ(with_flag.duration, without_flag.duration);
+  ASSERT_EQ(with_flag.trajectory.samples.size(), without_flag.trajectory.samples.size());
+  for (size_t k = 0; k < with_flag.trajectory.samples.size(); ++k)
+    ASSERT_EQ(with_flag.trajectory.samples[k].pose.x, without_flag.trajectory.samples[k].pose.x);
+}
+
+TEST(TimePath, JerkLimitsThatCannotBeMetFailAndReturnNothing) {
+  kin::Vehicle v = factory_agv();
+  v.limits.sprocket_jerk = 0.01;  // rad/s^3: 350 s to reach the sprocket acceleration limit
+  const TimingResult r = run(s_curve(3.0, 1.0, 100), v, Solver::Ipopt, true, true);
+  EXPECT_EQ(r.status, TimingStatus::LimitCheckFailed);
+  EXPECT_TRUE(r.trajectory.samples.empty());
+  EXPECT_NE(r.message.find("sprocket_jerk"), std::string::npos) << r.message;
+  // Boundary speeds are not supported with jerk limits: a clear message, not a wrong trajectory.
+  TimingRequest req;
+  req.path = straight(2.0);
+  req.vehicle = factory_agv();
+  req.start_speed = 0.2;
+  const TimingResult moving = time_path(req);
+  EXPECT_EQ(moving.status, TimingStatus::InvalidRequest);
+  EXPECT_NE(moving.message.find("rest-to-rest"), std::string::npos) << moving.message;
+  req.enforce_jerk = false;
+  EXPECT_TRUE(time_path(req).ok());
 }
 
 TEST(TimePath, BadRequestsSayWhatIsWrong) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -51,6 +52,7 @@ std::string TimingRequest::validate() const {
   if (!(corner_angle > 0.0 && corner_angle <= 3.14159265358979323846)) return "corner_angle must be in (0, pi]";
   if (!(ipopt_max_time > 0.0)) return "ipopt_max_time must be positive";
   if (ipopt_max_iterations < 1) return "ipopt_max_iterations must be >= 1";
+  if (!(max_slow_down >= 1.0)) return "max_slow_down must be >= 1";
   return validate_path(path, 1e-9, vehicle.geometry.slip_ratio());
 }
 
@@ -72,6 +74,9 @@ constexpr int kRefinePasses = 4;
 constexpr int kLinearisationPasses = 8;
 constexpr int kMaxGridGrowth = 3;
 constexpr double kRefineTolerance = 1e-4;
+constexpr int kMaxJerkRounds = 40;
+constexpr double kJerkSlowDownMargin = 1.02;  // local slow-downs aim a little below the limit
+constexpr double kFlatTolerance = 1e-3;       // a profile this close to constant counts as cruising
 
 bool has_sqrt_rows(const TimingGrid& g) {
   for (const ConstraintRow& r : g.rows)
@@ -195,6 +200,9 @@ TimingResult time_path(const TimingRequest& request) {
     return result;
   };
 
+  // The fine reachability grids and profiles, which the jerk stage re-solves (not for the baselines).
+  Pieces fine;
+  bool resolvable = false;
   switch (request.solver) {
     case Solver::Reachability:
     case Solver::Ipopt: {
@@ -211,7 +219,11 @@ TimingResult time_path(const TimingRequest& request) {
       set_profiles(pieces);
       result.reachability_duration = profile_duration(profiles);
       result.solver = "reachability";
-      if (!ipopt) break;
+      if (!ipopt) {
+        fine = std::move(pieces);
+        resolvable = true;
+        break;
+      }
 
       // Ipopt sees a smaller grid placed where the reachability profile bends. The grid is sized with
       // reachability alone (a solve on a few hundred points costs well under a millisecond): reachability
@@ -279,6 +291,8 @@ TimingResult time_path(const TimingRequest& request) {
         result.solver = "reachability (ipopt failed: " + o.status + ")";
         result.message = "Ipopt failed (" + o.status + "); used the reachability solution";
       }
+      fine = std::move(pieces);
+      resolvable = true;
       break;
     }
     case Solver::Baseline:
@@ -297,34 +311,141 @@ TimingResult time_path(const TimingRequest& request) {
     }
   }
 
+  result.optimum_duration = profile_duration(profiles);
+  const bool jerk = request.enforce_jerk && has_jerk_limits(vehicle);
+  if (jerk && (request.start_speed > 0.0 || request.end_speed > 0.0))
+    return fail(TimingStatus::InvalidRequest,
+                "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only: start_speed and end_speed must be "
+                "0 (or do not enforce the jerk limits)");
+  // W = accel / jerk turns a start or stop into the time-optimal S-curve, but a switch from full
+  // acceleration to full braking (or back) needs twice that: the window doubles unless the solver's own
+  // profile passes with the short one.
+  double window = jerk ? jerk_window(vehicle) : 0.0;
+  if (jerk && smoothed_duration(profiles, window) > request.max_slow_down * result.optimum_duration) {
+    std::ostringstream m;
+    m << "limit check failed: the jerk limits need a smoothing window of " << window
+      << " s per rest-to-rest piece, more than " << request.max_slow_down << " times the optimum's duration of "
+      << result.optimum_duration << " s (rod_jerk/sprocket_jerk too small for rod_accel/sprocket_accel)";
+    return fail(TimingStatus::LimitCheckFailed, m.str());
+  }
+
+  // Jerk: the profile smoothed over `window` (profile.hpp); if that breaks a limit, the window doubles and
+  // local slow-downs follow where the smoothed trajectory still breaks one: new speed caps on the fine
+  // grid points that the failing samples average over, and reachability solves the piece again there.
+  std::vector<Eigen::Vector3d> acceleration;
+  if (jerk && resolvable) {
+    ReachabilitySolver solver;
+    Pieces& solved = fine;
+    for (int round = 0; round < kMaxJerkRounds; ++round) {
+      std::vector<SampleOrigin> origins;
+      std::vector<double> slow;
+      result.trajectory = resample(profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
+      result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, true, &slow);
+      if (result.limits.max_ratio <= 1.0 + kCheckTolerance) break;
+      if (round == 0) {
+        window *= 2.0;
+        // Ipopt's grid is too coarse to place slow-downs: they go on the fine grid, by reachability.
+        if (request.solver == Solver::Ipopt) {
+          for (size_t k = 0; k < splines.size(); ++k)
+            profiles[k] = PieceProfile{splines[k], solved.grids[k].s, solved.b[k]};
+          result.solver += " + reachability slow-downs for jerk";
+        }
+        continue;
+      }
+      // New speed caps (sdot^2) per grid point. Where the profile under a failing sample's window has a
+      // peak or a dip (which the window averages over, or a switch between accelerating and braking), the
+      // cap flattens it: the vehicle cruises for about W there. Elsewhere (e.g. jerk from the path's own
+      // curvature changes at speed) the cap lowers the speed by the sample's factor.
+      std::vector<std::vector<double>> cap(solved.grids.size());
+      for (size_t k = 0; k < solved.grids.size(); ++k)
+        cap[k].assign(solved.grids[k].size(), std::numeric_limits<double>::infinity());
+      for (size_t j = 0; j < slow.size(); ++j) {
+        if (slow[j] <= 1.0 + kCheckTolerance) continue;
+        const SampleOrigin& o = origins[j];
+        const std::vector<double>& s = solved.grids[o.piece].s;
+        const std::vector<double>& b = solved.b[o.piece];
+        // Grid points in [s_lo, s_hi] and one either side.
+        int lo = static_cast<int>(std::upper_bound(s.begin(), s.end(), o.s_lo) - s.begin()) - 2;
+        int hi = static_cast<int>(std::lower_bound(s.begin(), s.end(), o.s_hi) - s.begin()) + 1;
+        lo = std::max(lo, 0);
+        hi = std::min(hi, static_cast<int>(s.size()) - 1);
+        // A peak (interior maximum above both ends) or a dip (interior minimum below both ends) is flattened
+        // to the lower end or to the dip; anything else is slowed down by the sample's factor.
+        const double edge_lo = std::min(b[lo], b[hi]), edge_hi = std::max(b[lo], b[hi]);
+        double inner_max = 0.0, inner_min = std::numeric_limits<double>::infinity();
+        for (int i = lo + 1; i < hi; ++i) {
+          inner_max = std::max(inner_max, b[i]);
+          inner_min = std::min(inner_min, b[i]);
+        }
+        const bool peak = inner_max > edge_hi * (1.0 + kFlatTolerance) && edge_lo > 0.0;
+        const bool dip = inner_min < edge_lo * (1.0 - kFlatTolerance) && inner_min > 0.0;
+        const double factor = 1.0 / (slow[j] * slow[j] * kJerkSlowDownMargin);
+        for (int i = lo; i <= hi; ++i) {
+          const double level = peak ? edge_lo : dip ? inner_min : b[i] * factor;
+          cap[o.piece][i] = std::min(cap[o.piece][i], level);
+        }
+      }
+      bool changed = false, failed = false;
+      for (size_t k = 0; k < solved.grids.size() && !failed; ++k) {
+        TimingGrid& g = solved.grids[k];
+        bool piece_changed = false;
+        for (int i = 0; i < g.size(); ++i) {
+          if (!(cap[k][i] < g.max_b[i])) continue;
+          g.max_b[i] = cap[k][i];
+          piece_changed = true;
+        }
+        if (!piece_changed) continue;
+        std::string why;
+        failed = !solve_piece(solver, solved, k, why);  // the uniform slow-down below takes over then
+        if (failed) break;
+        profiles[k] = PieceProfile{splines[k], solved.grids[k].s, solved.b[k]};
+        changed = true;
+      }
+      if (!changed || failed) break;
+      ++result.jerk_slowdowns;
+    }
+  }
+
   // Resample and check; slow down uniformly while a limit is exceeded between grid points.
   double scale = 1.0;
   for (int attempt = 0;; ++attempt) {
-    std::vector<Eigen::Vector3d> acceleration;
     try {
-      result.trajectory = resample(profiles, vehicle.geometry, request.dt, scale, &acceleration);
+      result.trajectory = resample(profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
     } catch (const std::exception& e) {
       return fail(TimingStatus::Infeasible, std::string("infeasible: ") + e.what());
     }
-    result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model);
+    result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, jerk);
     if (result.limits.max_ratio <= 1.0 + kCheckTolerance) break;
-    if (attempt == kMaxSlowDowns) {
+    const bool too_slow = result.trajectory.duration() > request.max_slow_down * result.optimum_duration;
+    if (attempt == kMaxSlowDowns || too_slow) {
       result.trajectory.samples.clear();
       std::ostringstream m;
       m << "limit check failed: " << result.limits.worst_limit << " at " << result.limits.max_ratio
         << " times its limit at t = " << result.limits.worst_time << " s";
+      if (too_slow) m << " with the motion already " << request.max_slow_down << " times slower than the optimum";
       return fail(TimingStatus::LimitCheckFailed, m.str());
     }
     const LimitReport& l = result.limits;
-    const double factor = std::max({l.speed, l.slip, l.voltage, std::sqrt(l.acceleration), std::sqrt(l.current), 1.0});
+    const double factor = std::max({l.speed, l.slip, l.voltage, std::sqrt(l.acceleration), std::sqrt(l.current),
+                                    jerk ? std::cbrt(l.jerk) : 1.0, 1.0});
     scale *= factor * (1.0 + 1e-7);
   }
   result.time_scale = scale;
+  result.jerk_window = window;
   if (scale > 1.0 + 1e-12) {
     std::ostringstream m;
     if (!result.message.empty()) m << result.message << "; ";
     m << "slowed down uniformly by " << (scale - 1.0) * 100.0 << "% to meet the limits between grid points";
     if (request.start_speed > 0.0 || request.end_speed > 0.0) m << " (boundary speeds scaled alike)";
+    result.message = m.str();
+  }
+  if (jerk) {
+    std::ostringstream m;
+    if (!result.message.empty()) m << result.message << "; ";
+    m << "jerk-limited: smoothed over " << window << " s";
+    if (result.jerk_slowdowns > 0) m << ", " << result.jerk_slowdowns << " rounds of local slow-down";
+    m << ", " << (result.trajectory.duration() / result.optimum_duration - 1.0) * 100.0
+      << "% longer than the jerk-free optimum";
     result.message = m.str();
   }
   result.max_limit_ratio = result.limits.max_ratio;

@@ -13,9 +13,14 @@
 /// Every returned trajectory has passed the final check of all enforced limits on its samples
 /// (ratio <= 1 + 1e-6); if the grid solution overshoots a limit between grid points, the whole
 /// trajectory is slowed uniformly by the factor `time_scale` (>= 1) until it passes.
-/// Jerk limits (rod_jerk, sprocket_jerk) are not enforced: the profile has piecewise-constant path
-/// acceleration, so actuator accelerations step at grid points; the finite-difference jerk at dt is
-/// reported in `limits.jerk` (uniform slow-down cannot fix steps, so it is not attempted).
+/// Jerk limits (rod_jerk, sprocket_jerk), when the vehicle file gives them and `enforce_jerk`: the
+/// solver's profile (piecewise-constant path acceleration) is smoothed by a moving average over
+/// W = accel / jerk seconds per rest-to-rest piece (timing/profile.hpp), which on a straight line is the
+/// time-optimal S-curve; if that breaks a limit, W doubles (a switch from full acceleration to full
+/// braking needs 2 accel / jerk) and local slow-downs by reachability on the fine grid follow where
+/// the smoothed trajectory still breaks one (e.g. jerk from curvature changes of the path at speed).
+/// The final check then includes the jerk (finite differences at dt) under the same 1e-6 rule.
+/// `optimum_duration` keeps the jerk-free optimum's duration for comparison.
 ///
 /// Solvers. Reachability runs on ~1000 points (adaptive in curvature, plus every spline knot), refined
 /// where a limit breaks between grid points. Ipopt runs on a smaller grid chosen among those points
@@ -65,7 +70,12 @@ struct TimingRequest {
   double corner_angle = 0.7853981633974483;  ///< rad: a sharper turn at a pose is a rest stop
   bool use_motor_model = true;      ///< use vehicle.motor and vehicle.inertia when present
   double ipopt_max_time = 5.0;      ///< s, Ipopt's max_cpu_time per solve (a safety net)
-  int ipopt_max_iterations = 200;   ///< Ipopt's max_iter per solve, and the budget for grid refinement
+  int ipopt_max_iterations = 200;   ///< Ipopt's max_iter per solve
+  /// Enforce rod_jerk / sprocket_jerk when the vehicle file gives them (rest-to-rest motions only).
+  bool enforce_jerk = true;
+  /// The final check may slow the motion down to this many times the optimum's duration; beyond that the
+  /// timing fails (LimitCheckFailed), e.g. when jerk limits are too small for the acceleration limits.
+  double max_slow_down = 4.0;
 
   /// Empty when usable, else what is wrong (naming the path row or field).
   std::string validate() const;
@@ -86,6 +96,9 @@ struct TimingResult {
   std::string limiting;                ///< vehicle-file key of that limit
   timing::LimitReport limits;          ///< per family
   double time_scale = 1.0;             ///< uniform slow-down applied by the final check (1: none)
+  double optimum_duration = 0.0;       ///< s, the solver's profile before any smoothing or slow-down
+  double jerk_window = 0.0;            ///< s, the moving-average window (0: jerk not enforced)
+  int jerk_slowdowns = 0;              ///< rounds of local slow-down for the jerk-limited trajectory
   int rest_stops = 0;                  ///< sharp corners where the vehicle stops
   double path_length = 0.0;            ///< path metres
   double max_deviation = 0.0;          ///< m, spline vs polyline (x-y)

@@ -3,6 +3,13 @@
 /// From a solved speed profile to a timed trajectory: exact integration of s(t) per grid interval
 /// (constant sddot there), resampling at a uniform dt, and the final check of every limit on the
 /// resampled samples.
+///
+/// Jerk. The grid profile's path acceleration steps at grid points (unbounded jerk). For a vehicle
+/// with jerk limits each piece's s(t) is replaced by its moving average over a window of W seconds,
+///   s_W(t) = (1/W) integral_{t-W}^{t} s(tau) dtau   (s = 0 before the piece starts, L after it ends),
+/// so sdot_W and sddot_W are window averages of sdot and sddot, sddot is continuous and the path jerk
+/// is (sddot(t) - sddot(t - W)) / W. Each rest-to-rest piece gets W seconds longer. On a straight line
+/// with W = accel / jerk this is exactly the time-optimal S-curve (trapezoid convolved with a box).
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -24,12 +31,26 @@ struct PieceProfile {
 /// Total duration of the pieces (they meet at rest or at equal speeds), seconds.
 double profile_duration(const std::vector<PieceProfile>& pieces);
 
+/// Where a sample comes from: its piece and the range of the unfiltered profile's s that it averages
+/// (s_lo = s_hi = s without the jerk window).
+struct SampleOrigin {
+  int piece = 0;
+  double s_lo = 0.0;
+  double s_hi = 0.0;
+};
+
 /// Samples at t = 0, dt, 2 dt, ... and a last sample at the end (the last step may be shorter than dt).
-/// `time_scale` k >= 1 slows the profile uniformly (t -> k t): speeds / k, accelerations / k^2.
-/// `world_acceleration` (optional) receives (x_ddot, y_ddot, theta_ddot) per sample.
+/// `time_scale` k >= 1 slows the profile uniformly (t -> k t): speeds / k, accelerations / k^2,
+/// jerks / k^3. `world_acceleration` (optional) receives (x_ddot, y_ddot, theta_ddot) per sample.
+/// `jerk_window` W > 0 (s) smooths every piece as in the file comment; it needs pieces that start and end
+/// at rest (throws std::invalid_argument otherwise). `origins` (optional) receives one entry per sample.
 kinematics::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kinematics::Geometry& geometry,
                                      double dt, double time_scale = 1.0,
-                                     std::vector<Eigen::Vector3d>* world_acceleration = nullptr);
+                                     std::vector<Eigen::Vector3d>* world_acceleration = nullptr,
+                                     double jerk_window = 0.0, std::vector<SampleOrigin>* origins = nullptr);
+
+/// Duration of the profile resampled with `jerk_window` W at time scale 1: profile_duration + W per piece.
+double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window);
 
 /// Largest ratio |value| / limit on a resampled trajectory, per family and overall.
 struct LimitReport {
@@ -38,16 +59,29 @@ struct LimitReport {
   double slip = 0.0;          ///< slip speed
   double current = 0.0;       ///< motor current (0 without a motor model)
   double voltage = 0.0;       ///< motor terminal voltage (0 without a motor model)
-  double jerk = 0.0;          ///< finite differences of actuator accelerations (reported, not enforced)
-  double max_ratio = 0.0;     ///< max of the enforced families (all but jerk)
+  double jerk = 0.0;          ///< finite differences of actuator accelerations (0 without jerk limits)
+  bool jerk_enforced = false; ///< jerk counts in max_ratio (the vehicle has jerk limits and they were asked for)
+  double max_ratio = 0.0;     ///< max of the enforced families
   std::string worst_limit;    ///< vehicle-file key of the largest ratio
   double worst_time = 0.0;    ///< s
 };
 
 /// Checks every limit on the samples. `world_acceleration` as from resample(). The motor families are
-/// checked when the vehicle has motor and inertia data and `use_motor_model`.
+/// checked when the vehicle has motor and inertia data and `use_motor_model`; the jerk limits count
+/// when the vehicle has them and `enforce_jerk` (jerk = finite difference of the actuator accelerations
+/// between neighbouring samples). `slow_down` (optional) receives per sample the factor by which the
+/// speed there would have to drop for the sample to pass under a uniform slow-down (speed-type ratio,
+/// sqrt of acceleration-type, cube root of jerk; 1 when within the limits; jerk goes to the earlier sample).
 LimitReport check_limits(const kinematics::TimedTrajectory& trajectory,
                          const std::vector<Eigen::Vector3d>& world_acceleration, const kinematics::Vehicle& vehicle,
-                         bool use_motor_model = true);
+                         bool use_motor_model = true, bool enforce_jerk = false,
+                         std::vector<double>* slow_down = nullptr);
+
+/// True when the vehicle file gives rod_jerk or sprocket_jerk.
+bool has_jerk_limits(const kinematics::Vehicle& vehicle);
+/// The jerk window W that turns a step of the path acceleration from 0 to an actuator's full
+/// acceleration limit into that actuator's jerk limit: max over the jerk-limited actuators of
+/// accel_limit / jerk_limit (s); 0 without jerk limits.
+double jerk_window(const kinematics::Vehicle& vehicle);
 
 }  // namespace holoplan::planner::timing
