@@ -1,7 +1,10 @@
 // Timing benchmarks: the reachability solver alone (grid built once) at N = 100, 1000, 2000 on a
 // 3-DOF spline path with speed and acceleration limits (TOPP-RA's own C++ seidel solver, measured on
-// this machine: 0.08 / 0.73 / 1.47 ms); time_path end to end with Ipopt and with reachability; and the
-// paper's straight-line trapezoid against the optimum (counters: duration_s, baseline_s, gain).
+// this machine: 0.08 / 0.73 / 1.47 ms); time_path end to end with Ipopt and with reachability; the
+// paper's straight-line trapezoid against the optimum (counters: duration_s, baseline_s, gain); and the
+// issue-5 goal on real station-to-station paths (BM_StationPath: Ipopt <= 40 ms end to end, within
+// 0.5% of reachability; with jerk limits, how much longer the jerk-limited trajectory is).
+#include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/planner/timing.hpp"
 #include "holoplan/planner/timing/grid.hpp"
 #include "holoplan/planner/timing/reachability.hpp"
@@ -93,6 +96,43 @@ void BM_TimePathArc(benchmark::State& state) {
                       state.range(1) != 0);
 }
 BENCHMARK(BM_TimePathArc)->ArgNames({"ipopt", "motor"})->Args({0, 0})->Args({1, 0})->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// Station-to-station paths planned by `holoplan plan --map data/factory/factory.yaml --vehicle
+// vehicles/factory-agv.yaml --stations data/factory/stations.yaml --from A --to B --path-out ...`
+// (tests/planner/data/README.md says when).
+const char* const kStationPaths[] = {"planner_dock_1_dock_3.csv", "planner_rack_1_cnc_1.csv",
+                                     "planner_dock_1_mill_1.csv", "planner_press_1_weld_2.csv",
+                                     "planner_dock_1_dock_2.csv"};
+
+void BM_StationPath(benchmark::State& state) {
+  const std::string name = kStationPaths[state.range(0)];
+  pl::TimingRequest req;
+  req.path = kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/" + name);
+  req.vehicle = factory_agv();
+  req.enforce_jerk = state.range(1) != 0;
+  pl::TimingResult r;
+  for (auto _ : state) {
+    r = pl::time_path(req);
+    benchmark::DoNotOptimize(r.trajectory.samples.data());
+  }
+  req.solver = pl::Solver::Reachability;
+  req.enforce_jerk = false;
+  const pl::TimingResult reference = pl::time_path(req);
+  state.SetLabel(name + (r.ok() ? "" : " FAILED: " + r.message));
+  state.counters["duration_s"] = r.duration;
+  state.counters["optimum_s"] = r.optimum_duration;
+  state.counters["reachability_s"] = reference.duration;  // fine grid, jerk-free
+  state.counters["gap_pct"] = (r.optimum_duration * r.time_scale / reference.duration - 1.0) * 100.0;
+  state.counters["jerk_extra_pct"] = (r.duration / (r.optimum_duration * r.time_scale) - 1.0) * 100.0;
+  state.counters["grid_points"] = r.grid_points;
+  state.counters["ipopt_iterations"] = r.ipopt_iterations;
+  state.counters["ipopt_ms"] = r.ipopt_time_s * 1e3;  // grid sizing + Ipopt
+  state.counters["reachability_ms"] = r.reachability_time_s * 1e3;
+  state.counters["total_ms"] = r.total_time_s * 1e3;  // wall clock of the last iteration
+  if (!r.ok()) state.SkipWithError(r.message.c_str());
+}
+BENCHMARK(BM_StationPath)->ArgNames({"path", "jerk"})->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
