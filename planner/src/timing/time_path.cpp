@@ -84,6 +84,37 @@ bool has_sqrt_rows(const TimingGrid& g) {
   return false;
 }
 
+// make_timing_grid on `s`, copying the data of points that `source` has already evaluated (the coarse
+// grids are subsets of the fine one, refined grids supersets of the last one): the spline and constraint
+// evaluations are most of a grid's cost.
+TimingGrid grid_from(const PathSpline& path, const std::vector<double>& s, const TimingGrid& source,
+                     const std::vector<std::unique_ptr<PathConstraint>>& constraints) {
+  TimingGrid g;
+  g.s = s;
+  const size_t n = s.size();
+  g.points.resize(n);
+  g.max_b.resize(n);
+  g.max_b_limit.resize(n);
+  g.rows_per_point = source.rows_per_point;
+  g.rows.resize(n * g.rows_per_point);
+  size_t j = 0;
+  for (size_t i = 0; i < n; ++i) {
+    while (j < source.s.size() && source.s[j] < s[i]) ++j;
+    ConstraintRow* rows = g.rows.data() + i * g.rows_per_point;
+    if (j < source.s.size() && source.s[j] == s[i]) {
+      g.points[i] = source.points[j];
+      g.max_b[i] = source.max_b[j];
+      g.max_b_limit[i] = source.max_b_limit[j];
+      std::copy(source.rows_at(static_cast<int>(j)), source.rows_at(static_cast<int>(j)) + g.rows_per_point, rows);
+    } else {
+      evaluate_point(path, s[i], constraints, g.points[i], g.max_b[i], g.max_b_limit[i], rows);
+    }
+  }
+  g.b_start = source.b_start;
+  g.b_end = source.b_end;
+  return g;
+}
+
 struct Pieces {
   std::vector<TimingGrid> grids;
   std::vector<std::vector<double>> b;
@@ -119,7 +150,7 @@ bool solve_piece(ReachabilitySolver& solver, Pieces& pieces, size_t k, std::stri
       if (!solver.solve(g, b, &reference).ok) break;
       pieces.b[k] = std::move(b);
       const double next = profile_duration(g.s, pieces.b[k]);
-      const bool converged = std::abs(next - duration) <= 1e-9 * duration;
+      const bool converged = std::abs(next - duration) <= 1e-7 * duration;
       duration = next;
       if (converged) break;
     }
@@ -133,9 +164,8 @@ bool solve_piece(ReachabilitySolver& solver, Pieces& pieces, size_t k, std::stri
 
 // Reachability on every piece. Where the solution breaks a limit between grid points, the grid gets
 // the midpoint of that interval and is solved again (a few passes at most).
-bool solve_reachability(Pieces& pieces, const std::vector<const PathSpline*>& splines,
+bool solve_reachability(ReachabilitySolver& solver, Pieces& pieces, const std::vector<const PathSpline*>& splines,
                         const std::vector<std::unique_ptr<PathConstraint>>& constraints, std::string& message) {
-  ReachabilitySolver solver;
   for (size_t k = 0; k < pieces.grids.size(); ++k) {
     const int initial = pieces.grids[k].size();
     for (int pass = 0;; ++pass) {
@@ -144,7 +174,7 @@ bool solve_reachability(Pieces& pieces, const std::vector<const PathSpline*>& sp
       std::vector<double> s;
       if (pass == kRefinePasses || g.size() >= kMaxGridGrowth * initial) break;
       if (refine_grid(*splines[k], g, pieces.b[k], constraints, kRefineTolerance, s) == 0) break;
-      pieces.grids[k] = make_timing_grid(*splines[k], s, constraints, std::sqrt(g.b_start), std::sqrt(g.b_end));
+      pieces.grids[k] = grid_from(*splines[k], s, g, constraints);
     }
   }
   return true;
@@ -200,6 +230,8 @@ TimingResult time_path(const TimingRequest& request) {
     return result;
   };
 
+  // One solver for every reachability solve: its buffers (MBs on fine grids) are allocated once.
+  ReachabilitySolver reachability;
   // The fine reachability grids and profiles, which the jerk stage re-solves (not for the baselines).
   Pieces fine;
   bool resolvable = false;
@@ -211,7 +243,7 @@ TimingResult time_path(const TimingRequest& request) {
       const Clock::time_point t0 = Clock::now();
       Pieces pieces = make_grids(splines, fine_points, constraints, request.start_speed, request.end_speed);
       std::string why;
-      if (!solve_reachability(pieces, splines, constraints, why))
+      if (!solve_reachability(reachability, pieces, splines, constraints, why))
         return fail(TimingStatus::Infeasible, "infeasible: " + why);
       result.reachability_time_s = seconds_since(t0);
       result.grid_points = 0;
@@ -247,11 +279,10 @@ TimingResult time_path(const TimingRequest& request) {
           const int n = std::max(kMinPointsPerPiece,
                                  static_cast<int>(std::lround(points * splines[k]->length() / length)));
           const TimingGrid& fine = pieces.grids[k];
-          coarse.grids.push_back(make_timing_grid(*splines[k], profile_grid(fine, pieces.b[k], n), constraints,
-                                                  std::sqrt(fine.b_start), std::sqrt(fine.b_end)));
+          coarse.grids.push_back(grid_from(*splines[k], profile_grid(fine, pieces.b[k], n), fine, constraints));
         }
         coarse.b.resize(splines.size());
-        warm = solve_reachability(coarse, splines, constraints, why);
+        warm = solve_reachability(reachability, coarse, splines, constraints, why);
         if (!warm) break;
         double duration = 0.0;
         for (size_t k = 0; k < splines.size(); ++k) duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
@@ -334,7 +365,7 @@ TimingResult time_path(const TimingRequest& request) {
   // grid points that the failing samples average over, and reachability solves the piece again there.
   std::vector<Eigen::Vector3d> acceleration;
   if (jerk && resolvable) {
-    ReachabilitySolver solver;
+    ReachabilitySolver& solver = reachability;
     Pieces& solved = fine;
     for (int round = 0; round < kMaxJerkRounds; ++round) {
       std::vector<SampleOrigin> origins;
