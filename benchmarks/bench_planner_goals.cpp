@@ -185,6 +185,7 @@ void ros(const Options& o) {
     lo.resolution = res;
     const hm::LoadedMap m = hm::load_map(dir + map, lo);
     hp::PlannerContext ctx(m.grid, hp::vehicle_footprint(v));
+    const hp::DiscLowerBound bound(ctx);
     std::mt19937_64 rng(7);
     std::vector<Sample> mine, base;
     int tries = 0;
@@ -198,7 +199,7 @@ void ros(const Options& o) {
       };
       const hm::Pose2 s = pick(), e = pick();
       if (!ctx.checker().is_free(s) || !ctx.checker().is_free(e)) continue;
-      const hp::LowerBound lb = hp::disc_lower_bound(ctx, s, e);
+      const hp::LowerBound lb = bound.query(s, e);
       if (!lb.connected || lb.length < 5.0) continue;
       mine.push_back(run_one(ctx, "holoplan", s, e, v.geometry.slip_ratio(), o.time_limit, lb.length));
       if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, e, v.geometry.slip_ratio(), o.time_limit, lb.length));

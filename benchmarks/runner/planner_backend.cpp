@@ -36,13 +36,15 @@ PlannerBackend::~PlannerBackend() = default;
 
 double PlannerBackend::prepare(const BenchMap& map) {
   context_ = std::make_unique<planner::PlannerContext>(map.grid, planner::vehicle_footprint(vehicle_));
+  bound_.reset();
   return context_->build_time_s();
 }
 
 const maps::FootprintChecker& PlannerBackend::checker() const { return context_->checker(); }
 
 double PlannerBackend::lower_bound(const BenchQuery& query) {
-  const planner::LowerBound bound = planner::disc_lower_bound(*context_, query.start, query.goal);
+  if (!bound_) bound_ = std::make_unique<planner::DiscLowerBound>(*context_);
+  const planner::LowerBound bound = bound_->query(query.start, query.goal);
   return bound.connected ? bound.length : INFINITY;
 }
 
@@ -95,6 +97,9 @@ bool PlannerBackend::run(const RunRequest& request, RunRecord& record) {
   return true;
 }
 
-void PlannerBackend::release() { context_.reset(); }
+void PlannerBackend::release() {
+  bound_.reset();
+  context_.reset();
+}
 
 }  // namespace holoplan::bench

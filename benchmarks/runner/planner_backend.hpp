@@ -11,6 +11,7 @@
 
 namespace holoplan::planner {
 class PlannerContext;
+class DiscLowerBound;
 }
 
 namespace holoplan::bench {
@@ -30,6 +31,7 @@ class PlannerBackend : public Backend {
   kinematics::Vehicle vehicle_;
   TimingMode timing_;
   std::unique_ptr<planner::PlannerContext> context_;
+  std::unique_ptr<planner::DiscLowerBound> bound_;  // built on the first lower_bound() of a map
 };
 
 }  // namespace holoplan::bench

@@ -1,98 +1,252 @@
-// The inscribed-disc lower bound (see lower_bound.hpp and docs/planner.md).
+// The inscribed-disc lower bound (see lower_bound.hpp; the proof is in docs/planner.md).
 #include "holoplan/planner/lower_bound.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <vector>
+#include <utility>
 
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/planner/plan.hpp"
 
 namespace holoplan::planner {
+namespace {
 
-LowerBound disc_lower_bound(const PlannerContext& context, const maps::Pose2& start, const maps::Pose2& goal) {
-  LowerBound out;
-  const maps::DistanceField& field = context.checker().distance_field();
-  const int w = field.width(), h = field.height();
-  const double res = field.resolution();
-  const double r = context.footprint().inscribed_radius();
-  const std::size_t n = static_cast<std::size_t>(w) * h;
-  std::vector<std::uint8_t> may_meet(n, 0), usable(n, 0);
-  for (int j = 0; j < h; ++j) {
-    for (int i = 0; i < w; ++i) {
-      const double m = std::max({field.corner_distance(i, j), field.corner_distance(i + 1, j),
-                                 field.corner_distance(i, j + 1), field.corner_distance(i + 1, j + 1)});
-      may_meet[static_cast<std::size_t>(j) * w + i] = m + 0.5 * std::sqrt(2.0) * res >= r;
+// Moves in the first octant, by angle: consecutive ones are Farey neighbours (determinant 1), so every
+// integer vector between two of them is a non-negative integer combination of the two.
+constexpr std::array<std::array<int, 2>, 12> kOctant = {
+    {{1, 0}, {6, 1}, {5, 1}, {4, 1}, {3, 1}, {5, 2}, {2, 1}, {5, 3}, {3, 2}, {4, 3}, {5, 4}, {1, 1}}};
+
+struct Move {
+  int di = 0, dj = 0;  // corner offset
+  float length = 0.0f;  // cells
+  std::vector<std::array<int, 2>> cells;  // cells the open segment touches, relative to the start corner
+};
+
+// Cells crossed by the open segment from corner (0,0) to corner (di,dj): the segment's pieces between
+// consecutive grid-line crossings each lie in one cell, or on a grid line between two (axis moves).
+std::vector<std::array<int, 2>> crossed_cells(int di, int dj) {
+  std::vector<double> ts = {0.0, 1.0};
+  for (int k = 1; k < std::abs(di); ++k) ts.push_back(static_cast<double>(k) / std::abs(di));
+  for (int k = 1; k < std::abs(dj); ++k) ts.push_back(static_cast<double>(k) / std::abs(dj));
+  std::sort(ts.begin(), ts.end());
+  std::vector<std::array<int, 2>> out;
+  for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
+    const double t = 0.5 * (ts[k] + ts[k + 1]);
+    const double x = t * di, y = t * dj;
+    const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
+    if (dj == 0) {
+      out.push_back({i, 0});
+      out.push_back({i, -1});
+    } else if (di == 0) {
+      out.push_back({0, j});
+      out.push_back({-1, j});
+    } else {
+      out.push_back({i, j});
     }
   }
-  for (int j = 0; j < h; ++j) {
-    for (int i = 0; i < w; ++i) {
-      bool any = false;
-      for (int dj = -1; dj <= 1 && !any; ++dj)
-        for (int di = -1; di <= 1 && !any; ++di) {
-          const int a = i + di, b = j + dj;
-          any = a >= 0 && b >= 0 && a < w && b < h && may_meet[static_cast<std::size_t>(b) * w + a];
+  return out;
+}
+
+const std::vector<Move>& lattice_moves() {
+  static const std::vector<Move> moves = [] {
+    std::vector<Move> out;
+    auto add = [&](int di, int dj) {
+      for (const Move& m : out)
+        if (m.di == di && m.dj == dj) return;
+      Move m;
+      m.di = di;
+      m.dj = dj;
+      m.length = static_cast<float>(std::hypot(di, dj));
+      m.cells = crossed_cells(di, dj);
+      out.push_back(std::move(m));
+    };
+    for (const auto& [a, b] : kOctant)
+      for (int sa : {1, -1})
+        for (int sb : {1, -1}) {
+          add(sa * a, sb * b);
+          add(sb * b, sa * a);
         }
-      usable[static_cast<std::size_t>(j) * w + i] = any;
+    return out;
+  }();
+  return moves;
+}
+
+// For every grid corner, a blocked corner near it (index into the corner array), by propagating sites
+// over the 8-neighbourhood in two raster passes. Any blocked point gives a valid bound; nearer ones
+// give tighter bounds, so the usual small errors of this propagation only cost tightness.
+std::vector<std::int32_t> blocked_sites(const maps::DistanceField& field) {
+  const int cw = field.width() + 1, ch = field.height() + 1;
+  const std::vector<float>& d = field.corner_cells();
+  std::vector<std::int32_t> site(static_cast<std::size_t>(cw) * ch, -1);
+  std::vector<double> best(site.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < site.size(); ++k)
+    if (d[k] <= 0.0f) site[k] = static_cast<std::int32_t>(k), best[k] = 0.0;
+  auto relax = [&](int i, int j, int ni, int nj) {
+    if (ni < 0 || nj < 0 || ni >= cw || nj >= ch) return;
+    const std::int32_t s = site[static_cast<std::size_t>(nj) * cw + ni];
+    if (s < 0) return;
+    const double dx = s % cw - i, dy = s / cw - j;
+    const double d2 = dx * dx + dy * dy;
+    const std::size_t k = static_cast<std::size_t>(j) * cw + i;
+    if (d2 < best[k]) best[k] = d2, site[k] = s;
+  };
+  for (int j = 0; j < ch; ++j) {
+    for (int i = 0; i < cw; ++i) {
+      relax(i, j, i - 1, j);
+      relax(i, j, i - 1, j - 1);
+      relax(i, j, i, j - 1);
+      relax(i, j, i + 1, j - 1);
+    }
+    for (int i = cw - 1; i >= 0; --i) relax(i, j, i + 1, j);
+  }
+  for (int j = ch - 1; j >= 0; --j) {
+    for (int i = cw - 1; i >= 0; --i) {
+      relax(i, j, i + 1, j);
+      relax(i, j, i + 1, j + 1);
+      relax(i, j, i, j + 1);
+      relax(i, j, i - 1, j + 1);
+    }
+    for (int i = 0; i < cw; ++i) relax(i, j, i - 1, j);
+  }
+  return site;
+}
+
+}  // namespace
+
+double DiscLowerBound::lattice_excess() {
+  double widest = 0.0;
+  for (std::size_t k = 0; k + 1 < kOctant.size(); ++k)
+    widest = std::max(widest, std::atan2(kOctant[k + 1][1], kOctant[k + 1][0]) - std::atan2(kOctant[k][1], kOctant[k][0]));
+  return 1.0 / std::cos(0.5 * widest);
+}
+
+DiscLowerBound::DiscLowerBound(const PlannerContext& context, int subdivision) : field_(&context.checker().distance_field()) {
+  const maps::DistanceField& field = *field_;
+  const int w = field.width(), h = field.height(), cw = w + 1;
+  k_ = subdivision > 0 ? subdivision : std::clamp(static_cast<int>(field.resolution() / 0.02), 1, 5);
+  sub_w_ = w * k_;
+  sub_h_ = h * k_;
+  const int scw = sub_w_ + 1;
+  // In map-cell units, with a hair of slack so rounding never drops a cell that meets F.
+  const double r = context.footprint().inscribed_radius() / field.resolution() - 1e-6;
+  const std::vector<std::int32_t> site = blocked_sites(field);
+  // A blocked point near each sub-corner: the nearest of the sites of the map corners around it.
+  std::vector<std::array<double, 2>> sub_site(static_cast<std::size_t>(scw) * (sub_h_ + 1), {NAN, NAN});
+  for (int J = 0; J <= sub_h_; ++J) {
+    for (int I = 0; I <= sub_w_; ++I) {
+      const double x = static_cast<double>(I) / k_, y = static_cast<double>(J) / k_;
+      double best = std::numeric_limits<double>::infinity();
+      std::array<double, 2> out = {NAN, NAN};
+      for (int dj = 0; dj <= 1; ++dj)
+        for (int di = 0; di <= 1; ++di) {
+          const int ci = std::min(w, I / k_ + di), cj = std::min(h, J / k_ + dj);
+          const std::int32_t q = site[static_cast<std::size_t>(cj) * cw + ci];
+          if (q < 0) continue;
+          const double sx = q % cw, sy = q / cw, d = std::hypot(sx - x, sy - y);
+          if (d < best) best = d, out = {sx, sy};
+        }
+      sub_site[static_cast<std::size_t>(J) * scw + I] = out;
     }
   }
-  double sgx, sgy, ggx, ggy;
-  field.to_grid_cells(start.x, start.y, sgx, sgy);
-  field.to_grid_cells(goal.x, goal.y, ggx, ggy);
-  const int si = std::clamp(static_cast<int>(sgx), 0, w - 1), sj = std::clamp(static_cast<int>(sgy), 0, h - 1);
-  const int gi = std::clamp(static_cast<int>(ggx), 0, w - 1), gj = std::clamp(static_cast<int>(ggy), 0, h - 1);
-  const double euclid = std::hypot(goal.x - start.x, goal.y - start.y);
-  const std::size_t s = static_cast<std::size_t>(sj) * w + si, g = static_cast<std::size_t>(gj) * w + gi;
-  if (!usable[s] || !usable[g]) return out;
-  static const int moves[16][2] = {{1, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 1}, {-1, 2}, {-1, 1}, {-2, 1},
-                                   {-1, 0}, {-2, -1}, {-1, -1}, {-1, -2}, {0, -1}, {1, -2}, {1, -1}, {2, -1}};
-  std::vector<float> dist(n, std::numeric_limits<float>::infinity());
-  std::vector<std::int8_t> via(n, -1);
+  std::vector<std::uint8_t> meets(static_cast<std::size_t>(sub_w_) * sub_h_, 0);
+  for (int J = 0; J < sub_h_; ++J) {
+    for (int I = 0; I < sub_w_; ++I) {
+      const std::size_t c[4] = {static_cast<std::size_t>(J) * scw + I, static_cast<std::size_t>(J) * scw + I + 1,
+                                static_cast<std::size_t>(J + 1) * scw + I, static_cast<std::size_t>(J + 1) * scw + I + 1};
+      double bound = std::numeric_limits<double>::infinity();
+      for (const std::size_t q : c) {
+        const auto [sx, sy] = sub_site[q];
+        if (std::isnan(sx)) continue;
+        double far = 0.0;  // the distance to one blocked point is convex: it peaks at a corner
+        for (const std::size_t e : c)
+          far = std::max(far, std::hypot(static_cast<double>(e % scw) / k_ - sx, static_cast<double>(e / scw) / k_ - sy));
+        bound = std::min(bound, far);
+      }
+      meets[static_cast<std::size_t>(J) * sub_w_ + I] = bound >= r;
+    }
+  }
+  // Dilate by two sub-cells (Chebyshev), separably.
+  std::vector<std::uint8_t> rows(meets.size(), 0);
+  for (int J = 0; J < sub_h_; ++J)
+    for (int I = 0; I < sub_w_; ++I) {
+      bool any = false;
+      for (int a = std::max(0, I - 2); a <= std::min(sub_w_ - 1, I + 2) && !any; ++a) any = meets[static_cast<std::size_t>(J) * sub_w_ + a];
+      rows[static_cast<std::size_t>(J) * sub_w_ + I] = any;
+    }
+  near_usable_.assign(meets.size(), 0);
+  for (int J = 0; J < sub_h_; ++J)
+    for (int I = 0; I < sub_w_; ++I) {
+      bool any = false;
+      for (int b = std::max(0, J - 2); b <= std::min(sub_h_ - 1, J + 2) && !any; ++b) any = rows[static_cast<std::size_t>(b) * sub_w_ + I];
+      near_usable_[static_cast<std::size_t>(J) * sub_w_ + I] = any;
+    }
+}
+
+LowerBound DiscLowerBound::query(const maps::Pose2& start, const maps::Pose2& goal) const {
+  LowerBound out;
+  const maps::DistanceField& field = *field_;
+  const int w = sub_w_, h = sub_h_, cw = w + 1, ch = h + 1;
+  const double unit = field.resolution() / k_;  // metres per sub-cell
+  auto nearest_corner = [&](const maps::Pose2& p, double& offset) {
+    double gx, gy;
+    field.to_grid_cells(p.x, p.y, gx, gy);
+    gx *= k_, gy *= k_;
+    const int i = std::clamp(static_cast<int>(std::lround(gx)), 0, w), j = std::clamp(static_cast<int>(std::lround(gy)), 0, h);
+    offset = std::hypot(gx - i, gy - j) * unit;
+    return static_cast<std::size_t>(j) * cw + i;
+  };
+  double start_offset = 0.0, goal_offset = 0.0;
+  const std::size_t s = nearest_corner(start, start_offset), g = nearest_corner(goal, goal_offset);
+  const int gi = static_cast<int>(g % cw), gj = static_cast<int>(g / cw);
+  auto usable = [&](int i, int j) {
+    return i >= 0 && j >= 0 && i < w && j < h && near_usable_[static_cast<std::size_t>(j) * w + i];
+  };
+  auto heuristic = [&](std::size_t k) {
+    return static_cast<float>(std::hypot(static_cast<double>(k % cw) - gi, static_cast<double>(k / cw) - gj));
+  };
+  const std::vector<Move>& moves = lattice_moves();
+  std::vector<float> dist(static_cast<std::size_t>(cw) * ch, std::numeric_limits<float>::infinity());
   using Entry = std::pair<float, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  auto heuristic = [&](std::size_t k) {
-    return static_cast<float>(std::hypot(static_cast<double>(k % w) - gi, static_cast<double>(k / w) - gj));
-  };
   dist[s] = 0.0f;
   open.push({heuristic(s), static_cast<std::uint32_t>(s)});
   while (!open.empty()) {
     const auto [f, k] = open.top();
     open.pop();
-    if (f - heuristic(k) > dist[k] + 1e-4f) continue;
+    if (f - heuristic(k) > dist[k] + 1e-4f) continue;  // stale entry
     ++out.expansions;
     if (k == g) break;
-    const int i = k % w, j = k / w;
-    for (int m = 0; m < 16; ++m) {
-      const int a = i + moves[m][0], b = j + moves[m][1];
-      if (a < 0 || b < 0 || a >= w || b >= h) continue;
-      const std::size_t q = static_cast<std::size_t>(b) * w + a;
-      if (!usable[q]) continue;
-      const float d = dist[k] + static_cast<float>(std::hypot(moves[m][0], moves[m][1]));
-      if (d < dist[q]) {
-        dist[q] = d;
-        via[q] = static_cast<std::int8_t>(m);
-        open.push({d + heuristic(q), static_cast<std::uint32_t>(q)});
-      }
+    const int i = static_cast<int>(k % cw), j = static_cast<int>(k / cw);
+    for (const Move& m : moves) {
+      const int a = i + m.di, b = j + m.dj;
+      if (a < 0 || b < 0 || a >= cw || b >= ch) continue;
+      const std::size_t q = static_cast<std::size_t>(b) * cw + a;
+      const float d = dist[k] + m.length;
+      if (d >= dist[q]) continue;
+      bool free = true;
+      for (const auto& [ci, cj] : m.cells)
+        if (!usable(i + ci, j + cj)) {
+          free = false;
+          break;
+        }
+      if (!free) continue;
+      dist[q] = d;
+      open.push({d + heuristic(q), static_cast<std::uint32_t>(q)});
     }
   }
   if (!std::isfinite(dist[g])) return out;
-  // Turns of the relaxed path (each allows one more cell of slack, see the header).
-  int turns = 0;
-  int last = -1;
-  for (std::size_t k = g; k != s;) {
-    const int m = via[k];
-    if (last >= 0 && m != last) ++turns;
-    last = m;
-    const int i = static_cast<int>(k % w) - moves[m][0], j = static_cast<int>(k / w) - moves[m][1];
-    k = static_cast<std::size_t>(j) * w + i;
-  }
-  constexpr double kExcess = 1.0275;  // 1 / cos(atan(1/2) / 2): worst lattice/Euclid ratio
   out.connected = true;
-  out.relaxed_length = dist[g] * res;
-  out.length = std::max(euclid, (out.relaxed_length - 2.0 * (turns + 1) * res) / kExcess);
+  out.lattice_length = dist[g] * unit;
+  const double euclid = std::hypot(goal.x - start.x, goal.y - start.y);
+  out.length = std::max(euclid, out.lattice_length / lattice_excess() - start_offset - goal_offset);
   return out;
+}
+
+LowerBound disc_lower_bound(const PlannerContext& context, const maps::Pose2& start, const maps::Pose2& goal) {
+  return DiscLowerBound(context).query(start, goal);
 }
 
 }  // namespace holoplan::planner
