@@ -426,9 +426,10 @@ TimingResult time_path(const TimingRequest& request) {
           piece_changed = true;
         }
         if (!piece_changed) continue;
-        std::string why;
-        failed = !solve_piece(solver, solved, k, why);  // the uniform slow-down below takes over then
-        if (failed) break;
+        // The sqrt(b) rows linearised at the last solution: one solve, conservative like every solve.
+        const std::vector<double> reference = solved.b[k];
+        failed = !solver.solve(g, solved.b[k], has_sqrt_rows(g) ? &reference : nullptr).ok;
+        if (failed) break;  // the uniform slow-down below takes over
         profiles[k] = PieceProfile{splines[k], solved.grids[k].s, solved.b[k]};
         changed = true;
       }
