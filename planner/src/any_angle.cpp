@@ -15,7 +15,29 @@ constexpr int kDirCol[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 constexpr int kDirRow[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 constexpr int kLinkRadius = 2;  // coarse cells around start/goal tried as first/last nodes
 
-double layer_heading(int layer) { return layer * kLayerStep; }
+// The dominant wall direction of a map, modulo the layer step (radians in (-step/2, step/2]): the
+// distance field's gradient angles near obstacles, averaged with period pi/2 (walls meet at right
+// angles). 0 when there is no clear direction. SLAM maps are often rotated against their grid (the
+// willow garage map by ~20 degrees): layers at grid angles would then cross every corridor
+// at a slant, and a vehicle at those headings needs wider corridors.
+double dominant_wall_direction(const maps::OccupancyGrid& grid, const maps::DistanceField& field) {
+  double c4 = 0.0, s4 = 0.0, weight = 0.0;
+  for (int j = 0; j < grid.height; ++j) {
+    for (int i = 0; i < grid.width; ++i) {
+      const float d = field.cell_clearance_cells()[static_cast<std::size_t>(j) * grid.width + i];
+      if (d < 1.0f || d > 3.0f) continue;  // near a wall, clear of its own cell
+      const maps::Point2 p = grid.cell_center(i, j);
+      const maps::DistanceSample g = field.sample(p.x, p.y);
+      const double norm = std::hypot(g.dx, g.dy);
+      if (norm < 0.5) continue;
+      const double a = 4.0 * std::atan2(g.dy, g.dx);
+      c4 += std::cos(a), s4 += std::sin(a), weight += 1.0;
+    }
+  }
+  if (weight < 100.0 || std::hypot(c4, s4) < 0.1 * weight) return 0.0;
+  const double phi = std::remainder(0.25 * std::atan2(s4, c4), kLayerStep);
+  return std::fabs(phi) < 1.0 * kPi / 180.0 ? 0.0 : phi;
+}
 
 double circular_distance(double a, double b) {
   double d = std::fmod(std::fabs(a - b), 2.0 * kPi);
@@ -76,6 +98,7 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
   fine_w_ = grid.width;
   fine_h_ = grid.height;
   r_in_ = checker.footprint().inscribed_radius();
+  heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
   const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
   const std::size_t fine_n = static_cast<std::size_t>(fine_w_) * fine_h_;
   point_.resize(n);
@@ -84,9 +107,10 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
   pose_bits_.assign(n * 4, 0);
   edge_bits_.assign(n * 4, 0);
   const bool unknown_blocks = checker.options().unknown_is_occupied;
-  // Bitmaps need cells small against the footprint (they grow it by up to half a cell diagonal);
-  // on coarse maps (e.g. Moving AI's 1 m cells) the exact checker is used instead.
-  bitmaps_ = 0.5 * std::sqrt(2.0) * grid.resolution <= 0.3 * r_in_;
+  // Bitmaps need cells small against the footprint (they grow it by up to half a cell diagonal,
+  // which closes doors a few centimetres wider than the vehicle); on coarser maps (Moving AI's 1 m
+  // cells, 10 cm SLAM maps for a 0.5 m vehicle) the exact checker is used instead.
+  bitmaps_ = 0.5 * std::sqrt(2.0) * grid.resolution <= 0.15 * r_in_;
   // Axis layers (0 and pi/2): the footprint box grown by half a cell (every centre in the cell)
   // against a 2-D prefix count of blocked cells. Touching counts, leaving the map is blocked.
   if (bitmaps_) {
@@ -146,9 +170,41 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
       if (best_col < 0) continue;
       point_[k] = grid.cell_center(best_col, best_row);
       fine_of_node_[k] = best_row * fine_w_ + best_col;
+      if (!bitmaps_) place_in_cell(grid, k, best_col, best_row);
       for (int layer = 0; layer < kLayers / 2 && !usable_[k]; ++layer) usable_[k] = pose_free(static_cast<int>(k), layer);
     }
   }
+}
+
+void SearchGraph::place_in_cell(const maps::OccupancyGrid& grid, int node, int col, int row) {
+  // Where the centre is not free at every layer heading (next to obstacles), a point of the cell
+  // that is free at more headings represents it instead: on coarse maps a passage only a few
+  // centimetres wider than the footprint can miss every cell centre.
+  const double rc = any_heading_radius(*checker_);
+  const maps::DistanceField& field = checker_->distance_field();
+  auto free_layers = [&](const maps::Point2& p) {
+    if (field.lower_bound(p.x, p.y) > rc) return kLayers / 2;
+    int n = 0;
+    for (int layer = 0; layer < kLayers / 2; ++layer) n += checker_->is_free({p.x, p.y, layer_heading(layer)});
+    return n;
+  };
+  int best = free_layers(point_[node]);
+  if (best == kLayers / 2) return;
+  constexpr double kOffsets[3] = {0.5, 1.0 / 6.0, 5.0 / 6.0};  // within the cell, thirds apart
+  for (const double a : kOffsets)
+    for (const double b : kOffsets) {
+      if (a == 0.5 && b == 0.5) continue;
+      const maps::Point2 p = grid.grid_to_map((col + a) * grid.resolution, (row + b) * grid.resolution);
+      const int n = free_layers(p);
+      if (n > best) best = n, point_[node] = p;
+    }
+}
+
+double SearchGraph::layer_heading(int layer) const { return heading_offset_ + layer * kLayerStep; }
+
+int SearchGraph::nearest_layer(double theta) const {
+  const int k = static_cast<int>(std::lround((theta - heading_offset_) / kLayerStep)) % kLayers;
+  return k < 0 ? k + kLayers : k;
 }
 
 bool SearchGraph::cell_free(int layer, int col, int row) const {
@@ -268,13 +324,7 @@ struct HeapEntry {
 
 }  // namespace
 
-SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
-                                  double rotation_weight, bool rotations, const StopCondition& stop) {
-  SearchOutcome out;
-  const int n_nodes = graph.node_count();
-  const int S = n_nodes, G = n_nodes + 1;
-  constexpr int L = kLayers + 1;  // layer kLayers = the exact start/goal heading at S/G
-  const std::size_t n_states = static_cast<std::size_t>(n_nodes + 2) * L;
+void AnyAngleSearch::reserve(std::size_t n_states) {
   if (g_.size() < n_states) {
     g_.resize(n_states);
     parent_.resize(n_states);
@@ -287,6 +337,104 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
     std::fill(stamp_.begin(), stamp_.end(), 0);
     generation_ = 1;
   }
+}
+
+double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
+                                   const StopCondition& stop) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int n_nodes = graph.node_count();
+  reserve(static_cast<std::size_t>(n_nodes) + 2);
+  const maps::DistanceField& field = graph.checker().distance_field();
+  const double r = graph.usable_clearance();
+  const double min_step = 0.25 * field.resolution();
+  auto clear = [&](const maps::Point2& a, const maps::Point2& b) {  // sphere tracing along a -> b
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    for (double t = 0.0;;) {
+      const double f = length > 0.0 ? std::min(1.0, t / length) : 1.0;
+      const double m = field.lower_bound(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)) - r;
+      if (m < 0.0) return false;
+      if (t >= length) return true;
+      t = std::min(length, t + std::max(m, min_step));
+    }
+  };
+  if (clear(start, goal)) return std::hypot(goal.x - start.x, goal.y - start.y);
+  const int S = n_nodes, G = n_nodes + 1;
+  auto position = [&](int s) { return s == S ? start : s == G ? goal : graph.point(s); };
+  auto touch = [&](int s) {
+    if (stamp_[s] != generation_) stamp_[s] = generation_, g_[s] = static_cast<float>(kInf), parent_[s] = -1, closed_[s] = 0;
+  };
+  auto dist = [&](int a, int b) {
+    const maps::Point2 p = position(a), q = position(b);
+    return std::hypot(p.x - q.x, p.y - q.y);
+  };
+  auto h = [&](int s) { return dist(s, G); };
+  int s_col, s_row, g_col, g_row;
+  graph.coarse_of(start.x, start.y, s_col, s_row);
+  graph.coarse_of(goal.x, goal.y, g_col, g_row);
+  auto near = [&](int node, int col, int row) {
+    return std::abs(node % graph.cols() - col) <= kLinkRadius && std::abs(node / graph.cols() - row) <= kLinkRadius;
+  };
+  std::priority_queue<HeapEntry> open;
+  touch(S);
+  g_[S] = 0.0f;
+  parent_[S] = S;
+  open.push({static_cast<float>(h(S)), 0.0f, S});
+  auto relax = [&](int s, int t) {
+    touch(t);
+    if (closed_[t]) return;
+    double best = g_[s] + dist(s, t);
+    int best_parent = s;
+    const int ps = parent_[s];
+    if (ps != s) {  // Theta*: straight from the grandparent when the disc clears it
+      const double via = g_[ps] + dist(ps, t);
+      if (via < best && via < g_[t] && clear(position(ps), position(t))) best = via, best_parent = ps;
+    }
+    if (best < g_[t]) {
+      g_[t] = static_cast<float>(best);
+      parent_[t] = best_parent;
+      open.push({static_cast<float>(best + h(t)), static_cast<float>(best), t});
+    }
+  };
+  long expansions = 0;
+  while (!open.empty()) {
+    const HeapEntry top = open.top();
+    open.pop();
+    const int s = top.state;
+    if (closed_[s] || top.g > g_[s] + 1e-4f) continue;
+    closed_[s] = 1;
+    if (s == G) return g_[G];
+    if ((++expansions & 1023) == 0 && stop.should_stop()) return kInf;
+    const maps::Point2 here = position(s);
+    if (s == S) {
+      for (int dr = -kLinkRadius; dr <= kLinkRadius; ++dr)
+        for (int dc = -kLinkRadius; dc <= kLinkRadius; ++dc) {
+          const int c = s_col + dc, rr = s_row + dr;
+          if (c < 0 || rr < 0 || c >= graph.cols() || rr >= graph.rows()) continue;
+          const int t = rr * graph.cols() + c;
+          if (graph.usable(t) && clear(here, graph.point(t))) relax(s, t);
+        }
+      continue;
+    }
+    if (near(s, g_col, g_row) && clear(here, goal)) relax(s, G);
+    for (int dir = 0; dir < 8; ++dir) {
+      const int t = graph.neighbour(s, dir);
+      if (t < 0 || !graph.usable(t)) continue;
+      touch(t);
+      if (closed_[t]) continue;
+      if (clear(here, graph.point(t))) relax(s, t);
+    }
+  }
+  return kInf;
+}
+
+SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
+                                  double rotation_weight, bool rotations, const StopCondition& stop) {
+  SearchOutcome out;
+  const int n_nodes = graph.node_count();
+  const int S = n_nodes, G = n_nodes + 1;
+  constexpr int L = kLayers + 1;  // layer kLayers = the exact start/goal heading at S/G
+  const std::size_t n_states = static_cast<std::size_t>(n_nodes + 2) * L;
+  reserve(n_states);
   const maps::FootprintChecker& checker = graph.checker();
   const double rw = std::max(rotation_weight, 1e-4);  // a tiny cost keeps needless turns out
 
@@ -300,7 +448,7 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
   };
   auto heading = [&](int node, int layer) {
     if (layer == kLayers) return node == S ? start.theta : goal.theta;
-    return layer_heading(layer);
+    return graph.layer_heading(layer);
   };
   auto pose = [&](int s) {
     const maps::Point2 p = position(node_of(s));
@@ -328,7 +476,7 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
   };
   // Layer of an exact heading, or -1 when it is between layers (then: lo/hi neighbours).
   auto exact_layer = [&](double theta, int& lo, int& hi) {
-    double u = std::fmod(theta, 2.0 * kPi);
+    double u = std::fmod(theta - graph.heading_offset(), 2.0 * kPi);
     if (u < 0) u += 2.0 * kPi;
     const double f = u / kLayerStep;
     const int nearest = static_cast<int>(std::lround(f)) % kLayers;
@@ -425,7 +573,7 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
       // Exact start/goal heading: rotate to the neighbouring layers first.
       const int lo = node == S ? s_lo : g_lo, hi = node == S ? s_hi : g_hi;
       for (int l : {lo, hi}) {
-        const maps::Pose2 to{here.x, here.y, layer_heading(l)};
+        const maps::Pose2 to{here.x, here.y, graph.layer_heading(l)};
         if (rotation_free(checker, here, to))
           relax(s, state(node, l), rw * circular_distance(here.theta, to.theta), false);
       }
@@ -439,7 +587,7 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
       if (node < n_nodes) {
         free = graph.rotation_free(node, d == 1 ? layer : l2);
       } else {
-        free = rotation_free(checker, here, {here.x, here.y, layer_heading(l2)});
+        free = rotation_free(checker, here, {here.x, here.y, graph.layer_heading(l2)});
       }
       if (free) relax(s, state(node, l2), rw * kLayerStep, false);
     }

@@ -11,11 +11,13 @@
 
 namespace holoplan::planner::detail {
 
-/// Headings of the search layers: kLayers evenly spaced on the circle from 0.
+/// Headings of the search layers: kLayers evenly spaced on the circle from the graph's heading
+/// offset (the map's dominant wall direction).
 constexpr int kLayers = 8;
 
 /// One node per coarse cell (factor x factor grid cells): the centre of the block's fine cell with
-/// the most clearance, usable when the footprint's inscribed disc fits there. Validity of poses,
+/// the most clearance (without bitmaps: moved within that cell, on a 3 x 3 pattern, where another
+/// point is free at more layer headings), usable when the footprint fits there at some layer. Validity of poses,
 /// grid edges and rotations at the layers' headings is cached across queries (lazily filled).
 class SearchGraph {
  public:
@@ -45,11 +47,18 @@ class SearchGraph {
 
   const maps::FootprintChecker& checker() const { return *checker_; }
   double usable_clearance() const { return r_in_; }
+  /// Heading of layer 0 (radians, map frame; 0 on maps whose walls follow the grid or no direction).
+  double heading_offset() const { return heading_offset_; }
+  double layer_heading(int layer) const;
+  int nearest_layer(double theta) const;  ///< 0 .. kLayers - 1
 
  private:
+  void place_in_cell(const maps::OccupancyGrid& grid, int node, int col, int row);
+
   const maps::FootprintChecker* checker_ = nullptr;
   int cols_ = 0, rows_ = 0, factor_ = 1;
   double r_in_ = 0.0;
+  double heading_offset_ = 0.0;
   std::vector<maps::Point2> point_;
   std::vector<std::uint8_t> usable_;
   int fine_w_ = 0, fine_h_ = 0;
@@ -84,8 +93,14 @@ class AnyAngleSearch {
  public:
   SearchOutcome run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
                     double rotation_weight, bool rotations, const StopCondition& stop);
+  /// Theta* length (m) for the footprint's inscribed disc alone, on the same nodes, with distance-
+  /// field checks only: an estimate of how short a path can be, cheap next to run(). Infinity when
+  /// the disc finds no path (or the stop condition fires).
+  double disc_length(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
+                     const StopCondition& stop);
 
  private:
+  void reserve(std::size_t n_states);
   std::vector<float> g_;
   std::vector<std::int32_t> parent_;
   std::vector<std::uint32_t> stamp_;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,6 +18,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using kinematics::Path;
 using kinematics::Pose;
+
+// On graphs up to kSecondOpinionNodes nodes, one-layer paths longer than kLayeredSearchTrigger
+// times the inscribed disc's path also get the layered search (on larger graphs both searches cost
+// more than the speed goals allow).
+constexpr double kLayeredSearchTrigger = 1.03;
+constexpr int kSecondOpinionNodes = 100000;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -248,9 +255,13 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     return finish(PlanStatus::Solved, "");
   }
   if (request.planner == kDefaultPlanner) {
-    // 1. One heading layer (no turns in the search), at the start heading, then at the goal heading;
-    //    the heading pass places the turn between them. 2. All layers. 3. OMPL RRTConnect.
+    // 1. One heading layer (no turns in the search), the one nearest the start heading, else the
+    //    one nearest the goal heading; the heading pass places the turns. 2. All layers, when 1
+    //    failed or (small graphs) its path is much longer than the disc's. 3. OMPL RRTConnect.
     const double rw = request.cost.rotation_weight();
+    // Each attempt that succeeds leaves a post-processed candidate; the cheapest one is returned.
+    Path best_path, best_waypoints;
+    double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
     auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name) -> bool {
       detail::SearchOutcome o = ctx.search.run(ctx.graph, s, g, rw, rotations, stop);
       result.stages.push_back(name);
@@ -271,18 +282,34 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       if (std::fabs(std::remainder(g.theta - request.goal.theta, 2 * 3.14159265358979323846)) > 1e-12)
         candidate.push_back({request.goal.x, request.goal.y, request.goal.theta});
       unwrap_headings(candidate);
-      Path dense = postprocess(ctx, request, candidate, result.stages, &result.waypoints);
+      Path waypoints;
+      Path dense = postprocess(ctx, request, candidate, result.stages, &waypoints);
       if (dense.empty()) return false;
-      result.path = std::move(dense);
+      const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
+      if (c.total < best_cost)
+        best_cost = c.total, best_length = c.translation_length, best_path = std::move(dense), best_waypoints = std::move(waypoints);
       return true;
     };
-    const maps::Pose2 goal_at_start{request.goal.x, request.goal.y, request.start.theta};
-    const maps::Pose2 start_at_goal{request.start.x, request.start.y, request.goal.theta};
-    if (attempt(request.start, goal_at_start, false, "search:start-heading") ||
-        (!stop.should_stop() && std::fabs(std::remainder(request.goal.theta - request.start.theta, 2 * 3.14159265358979323846)) > 1e-12 &&
-         attempt(start_at_goal, request.goal, false, "search:goal-heading")) ||
-        (!stop.should_stop() && attempt(request.start, request.goal, true, "search:layers")))
+    // The layers follow the map's walls, so the start/goal heading may lie between two layers.
+    const int start_layer = ctx.graph.nearest_layer(request.start.theta);
+    const int goal_layer = ctx.graph.nearest_layer(request.goal.theta);
+    auto in_layer = [&](const maps::Pose2& p, int layer) { return maps::Pose2{p.x, p.y, ctx.graph.layer_heading(layer)}; };
+    bool found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false, "search:start-heading");
+    if (!found && !stop.should_stop() && goal_layer != start_layer)
+      found = attempt(in_layer(request.start, goal_layer), in_layer(request.goal, goal_layer), false, "search:goal-heading");
+    // A one-layer path much longer than the inscribed disc's shortest path may have missed a passage
+    // that needs another heading: then the layered search gets its chance too.
+    bool search_all = !found;
+    if (found && !stop.should_stop() && ctx.graph.node_count() <= kSecondOpinionNodes) {
+      const double disc = ctx.search.disc_length(ctx.graph, {request.start.x, request.start.y}, {request.goal.x, request.goal.y}, stop);
+      search_all = best_length > kLayeredSearchTrigger * disc;
+    }
+    if (search_all && !stop.should_stop()) attempt(request.start, request.goal, true, "search:layers");
+    if (!best_path.empty()) {
+      result.path = std::move(best_path);
+      result.waypoints = std::move(best_waypoints);
       return finish(PlanStatus::Solved, "");
+    }
     if (!stop.should_stop()) raw = run_ompl("RRTConnect", true);
   } else {
     raw = run_ompl(request.planner, request.first_solution_only);

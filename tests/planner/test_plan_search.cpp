@@ -1,0 +1,96 @@
+// The default pipeline's search on maps where a grid-aligned search would fail: a corridor whose free
+// band of centre positions misses every cell centre, and corridors at a slant to the grid.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "holoplan/planner/plan.hpp"
+#include "planner_test_maps.hpp"
+
+namespace holoplan::planner {
+namespace {
+
+maps::Footprint square(double side) {
+  maps::Footprint f;
+  f.length = side;
+  f.width = side;
+  return f;
+}
+
+bool used_fallback(const PlanResult& r) {
+  return std::any_of(r.stages.begin(), r.stages.end(), [](const std::string& s) { return s.rfind("ompl:", 0) == 0; });
+}
+
+// 20 m x 6 m at 10 cm: two open rooms joined by a 0.6 m corridor (rows 27..32) for a 0.5 m
+// vehicle. Free centres lie strictly between y = 2.95 and 3.05, the only cell centres there are
+// y = 2.95 and 3.05, where the footprint touches the walls.
+TEST(PlanSearch, CorridorBetweenCellCentresIsFoundBySearch) {
+  maps::OccupancyGrid g;
+  g.width = 200;
+  g.height = 60;
+  g.resolution = 0.1;
+  g.cells.assign(g.cell_count(), maps::CellState::Occupied);
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i)
+      if (i < 50 || i >= 150 || (j >= 27 && j <= 32)) g.set(i, j, maps::CellState::Free);
+  const maps::Footprint f = square(0.5);
+  PlannerContext ctx(g, f);
+  PlanRequest r;
+  r.start = {2.0, 1.0, 0.0};  // not in line with the corridor: the search has to go through it
+  r.goal = {18.0, 5.0, 0.0};
+  const PlanResult res = plan(ctx, r, StopCondition::after(5.0));
+  ASSERT_TRUE(res.solved()) << res.message;
+  EXPECT_EQ(res.stages.front(), "search:start-heading");
+  EXPECT_FALSE(used_fallback(res));
+  // Corridor mouths at (5, 3) and (15, 3): at least 2 hypot(3, 2) + 10; a few cm more at most.
+  EXPECT_GT(res.cost.translation_length, 2 * std::hypot(3.0, 2.0) + 10.0 - 0.05);
+  EXPECT_LT(res.cost.translation_length, 2 * std::hypot(3.0, 2.0) + 10.0 + 0.1);
+  EXPECT_NEAR(res.cost.rotation, 0.0, 1e-9);
+  EXPECT_TRUE(testing::path_free_independently(res.path, g, f));
+}
+
+// 12 m x 7 m at 2 cm, blocked except two round rooms joined by a corridor at 20 degrees whose cells
+// lie within 0.305 m of its centre line. At 20 degrees a 0.5 m square needs 0.25 m each side (it
+// fits); at 0 or 45 degrees it needs 0.32 or 0.33 m (it does not). The search layers must follow
+// the walls to find it without the sampling fallback, and without turning.
+TEST(PlanSearch, LayersFollowWallsAtASlantToTheGrid) {
+  maps::OccupancyGrid g;
+  g.width = 600;
+  g.height = 350;
+  g.resolution = 0.02;
+  g.cells.assign(g.cell_count(), maps::CellState::Occupied);
+  const double angle = 20.0 * M_PI / 180.0, ux = std::cos(angle), uy = std::sin(angle);
+  const maps::Point2 a{1.5, 1.5}, b{a.x + 9.0 * ux, a.y + 9.0 * uy};
+  const double half = 0.305, room = 1.2, h = 0.5 * std::sqrt(2.0) * g.resolution;
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      const maps::Point2 c = g.cell_center(i, j);
+      const double along = (c.x - a.x) * ux + (c.y - a.y) * uy, across = -(c.x - a.x) * uy + (c.y - a.y) * ux;
+      // the whole cell square within `half` of the line (its centre within half - half diagonal)
+      const bool corridor = along >= 0.0 && along <= 9.0 && std::fabs(across) + h <= half;
+      const bool rooms = std::hypot(c.x - a.x, c.y - a.y) < room || std::hypot(c.x - b.x, c.y - b.y) < room;
+      if (corridor || rooms) g.set(i, j, maps::CellState::Free);
+    }
+  const maps::Footprint f = square(0.5);
+  PlannerContext ctx(g, f);
+  PlanRequest r;
+  r.start = {a.x, a.y, angle};
+  r.goal = {b.x, b.y, angle};
+  r.cost.slip_ratio = 0.2;
+  const PlanResult res = plan(ctx, r, StopCondition::after(10.0));
+  ASSERT_TRUE(res.solved()) << res.message;
+  EXPECT_FALSE(used_fallback(res));
+  EXPECT_NEAR(res.cost.translation_length, 9.0, 0.05);
+  EXPECT_NEAR(res.cost.rotation, 0.0, 1e-6);
+  EXPECT_TRUE(testing::path_free_independently(res.path, g, f));
+  // Grid-aligned headings do not fit in the corridor's middle.
+  const maps::Point2 mid{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+  EXPECT_FALSE(ctx.checker().is_free({mid.x, mid.y, 0.0}));
+  EXPECT_FALSE(ctx.checker().is_free({mid.x, mid.y, M_PI / 4}));
+  EXPECT_TRUE(ctx.checker().is_free({mid.x, mid.y, angle}));
+}
+
+}  // namespace
+}  // namespace holoplan::planner
