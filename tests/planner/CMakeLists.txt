@@ -5,5 +5,6 @@ holoplan_add_test(test_timing_time_path SOURCES test_timing_time_path.cpp LIBS h
 holoplan_add_test(test_plan SOURCES test_plan.cpp LIBS holoplan::planner holoplan::maps)
 holoplan_add_test(test_postprocess SOURCES test_postprocess.cpp LIBS holoplan::planner holoplan::maps)
 holoplan_add_test(test_roadmap SOURCES test_roadmap.cpp LIBS holoplan::planner holoplan::maps)
+holoplan_add_test(test_ompl_planners SOURCES test_ompl_planners.cpp LIBS holoplan::planner holoplan::maps)
 holoplan_add_test(test_lower_bound SOURCES test_lower_bound.cpp LIBS holoplan::planner holoplan::maps)
 holoplan_add_test(test_plan_search SOURCES test_plan_search.cpp LIBS holoplan::planner holoplan::maps)

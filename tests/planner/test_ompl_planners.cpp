@@ -1,0 +1,125 @@
+// Every registered planner in-process on queries that used to abort the process (a goal heading of
+// pi, outside OMPL's SO2 interval [-pi, pi)), and every OMPL planner stopping when its termination
+// condition fires (counted in validity checks, not timed).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "../../planner/src/ompl_probe.hpp"
+#include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/maps/factory_generator.hpp"
+#include "holoplan/maps/map_loader.hpp"
+#include "holoplan/maps/stations.hpp"
+#include "holoplan/planner/plan.hpp"
+#include "holoplan/planner/planner_registry.hpp"
+#include "planner_test_maps.hpp"
+
+namespace holoplan::planner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+kinematics::Vehicle factory_vehicle() {
+  return kinematics::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml");
+}
+
+bool leaky_under_asan(const std::string& name) {
+#if defined(__SANITIZE_ADDRESS__)
+  // OMPL 1.5.2's LazyPRM leaks SE(2) states inside libompl (LeakSanitizer); see test_plan.cpp.
+  return name == "LazyPRM*";
+#else
+  (void)name;
+  return false;
+#endif
+}
+
+// Runs `request` with every planner name; each must return (no abort) with a sensible status, and a
+// solved path must be collision-free and end at the goal heading.
+void expect_every_planner_returns(PlannerContext& ctx, PlanRequest request, double time_limit_s) {
+  for (const std::string& name : planner_names()) {
+    if (leaky_under_asan(name)) continue;
+    request.planner = name;
+    const PlanResult r = plan(ctx, request, StopCondition::after(time_limit_s));
+    SCOPED_TRACE(name + ": " + r.message);
+    EXPECT_TRUE(r.status == PlanStatus::Solved || r.status == PlanStatus::Timeout) << to_string(r.status);
+    if (!r.solved()) continue;
+    ASSERT_FALSE(r.path.empty());
+    // The hand-written baseline checks poses only (motions may clip corners) and is not post-processed.
+    if (name != kBaselinePlanner) {
+      EXPECT_LT(first_collision(ctx, r.path), 0);
+    }
+    EXPECT_NEAR(std::remainder(r.path.back().theta - request.goal.theta, 2 * kPi), 0.0, 1e-9);
+    EXPECT_NEAR(r.path.back().x, request.goal.x, 1e-9);
+  }
+}
+
+// The query of the abort report: the generated factory (seed 1, the factory AGV), press_1 ->
+// conveyor_8, whose heading is pi.
+TEST(OmplPlanners, EveryPlannerReturnsOnTheFactoryQueryWithGoalHeadingPi) {
+  const kinematics::Vehicle vehicle = factory_vehicle();
+  maps::FactoryParams params;
+  params.seed = 1;
+  params.vehicle_length = vehicle.geometry.footprint_length;
+  params.vehicle_width = vehicle.geometry.footprint_width;
+  const maps::FactoryMap factory = maps::generate_factory(params);
+  const maps::Station* from = maps::find_station(factory.stations, "press_1");
+  const maps::Station* to = maps::find_station(factory.stations, "conveyor_8");
+  ASSERT_TRUE(from && to);
+  ASSERT_NEAR(std::fabs(to->pose.theta), kPi, 1e-12);  // the premise: a heading on SO2's seam
+  PlannerContext ctx(factory.grid, vehicle_footprint(vehicle));
+  PlanRequest request;
+  request.start = from->pose;
+  request.goal = to->pose;
+  request.cost.slip_ratio = vehicle.geometry.slip_ratio();
+  expect_every_planner_returns(ctx, request, 0.3);
+}
+
+// Headings on and beyond the seam at both ends: pi, -pi, 3 pi, -pi + 1e-15.
+TEST(OmplPlanners, EveryPlannerReturnsWithHeadingsOnTheSeam) {
+  const maps::OccupancyGrid grid = testing::wall_map();
+  PlannerContext ctx(grid, testing::small_footprint());
+  PlanRequest request;
+  request.cost.slip_ratio = 0.2;
+  const double headings[][2] = {{kPi, -kPi}, {3 * kPi, kPi}, {-kPi + 1e-15, kPi - 1e-15}};
+  for (const auto& h : headings) {
+    SCOPED_TRACE("headings " + std::to_string(h[0]) + " -> " + std::to_string(h[1]));
+    request.start = {2, 5, h[0]};
+    request.goal = {6, 3, h[1]};  // same side of the wall: every planner should solve it quickly
+    expect_every_planner_returns(ctx, request, 0.2);
+  }
+}
+
+// A stop that fires after a fixed number of validity checks: the planner must come back within a
+// bounded number of further checks. LazyPRM*'s path repair in OMPL 1.5.2 ignored the condition
+// (25 s past a 1 s limit on this query); BIT*'s pruning stalled in GNAT rebuilds.
+TEST(OmplPlanners, EveryOmplPlannerStopsSoonAfterItsConditionFires) {
+  maps::MapLoadOptions load;
+  load.resolution = 1.0;
+  const maps::LoadedMap map =
+      maps::load_map(std::string(HOLOPLAN_SHARED_DIR) + "/maps/movingai_mapf/warehouse-20-40-10-2-2.map", load);
+  const kinematics::Vehicle vehicle = factory_vehicle();
+  PlannerContext ctx(map.grid, vehicle_footprint(vehicle));
+  const maps::Pose2 start{77.5, 50.5, 0.0}, goal{86.5, 120.5, kPi / 2};
+  CostParams cost;
+  cost.slip_ratio = vehicle.geometry.slip_ratio();
+  for (const std::size_t budget : {300u, 1000u}) {
+    for (const std::string& name : ompl_planner_names()) {
+      if (leaky_under_asan(name)) continue;
+      detail::SolveProbe probe;
+      probe.stop_after_checks = budget;
+      const detail::OmplOutcome out = detail::solve_ompl_probed(ctx.impl(), name, start, goal, cost, 7,
+                                                                StopCondition::after(10.0), false, true, probe);
+      SCOPED_TRACE(name + " after " + std::to_string(budget) + " checks: " + out.message);
+      EXPECT_TRUE(probe.stop_fired || out.solved);
+      // One iteration's worth (measured: BIT*'s batch about 570 checks and cost evaluations, the
+      // others below 200); OMPL's own LazyPRM* went on with about 12 000 (300 checks) and 16 million
+      // (3000 checks) cost evaluations.
+      EXPECT_LE(probe.work_after_stop, 2000u) << probe.checks << " checks in all";
+      RecordProperty(name + "_" + std::to_string(budget) + "_after_stop", static_cast<int>(probe.work_after_stop));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace holoplan::planner
