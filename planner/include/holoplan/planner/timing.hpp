@@ -73,9 +73,11 @@ struct TimingRequest {
   int ipopt_max_iterations = 200;   ///< Ipopt's max_iter per solve
   /// Enforce rod_jerk / sprocket_jerk when the vehicle file gives them (rest-to-rest motions only).
   bool enforce_jerk = true;
-  /// The final check may slow the motion down to this many times the optimum's duration; beyond that the
-  /// timing fails (LimitCheckFailed), e.g. when jerk limits are too small for the acceleration limits.
-  double max_slow_down = 4.0;
+  /// The trajectory may take at most this many times the jerk-free optimum's duration (smoothing for
+  /// jerk, local and uniform slow-downs); beyond that the timing fails (LimitCheckFailed), e.g. when jerk
+  /// limits are far too small for the acceleration limits. (With factory-agv's jerk limits the smoothing
+  /// alone exceeds 10 times the optimum for moves shorter than ~0.06 mm.)
+  double max_slow_down = 10.0;
 
   /// Empty when usable, else what is wrong (naming the path row or field).
   std::string validate() const;
