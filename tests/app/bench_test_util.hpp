@@ -3,13 +3,12 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
+
+#include "cli_runner.hpp"
 
 namespace holoplan::testing {
 
@@ -30,20 +29,13 @@ inline std::string read_text(const std::string& path) {
 
 struct ShellRun {
   int exit_code = -1;
-  std::string out;
+  std::string out;  ///< stdout and stderr
 };
 
-/// Runs `command` in a shell, capturing stdout (stderr is merged in).
+/// Runs `command` in a shell, capturing stdout with stderr merged in.
 inline ShellRun shell(const std::string& command) {
-  ShellRun run;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer{};
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  const CliRun r = run_command(command + " 2>&1");
+  return {r.exit_code, r.out + r.err};
 }
 
 constexpr const char* kOmplStatistics = "/usr/bin/ompl_benchmark_statistics";

@@ -17,15 +17,14 @@ struct CliRun {
   std::string err;  ///< stderr
 };
 
-/// Runs `holoplan <args>` (args are passed to the shell as written).
-inline CliRun run_cli(const std::string& args) {
+/// Runs `command` in a shell (as written), capturing its stdout and stderr separately.
+inline CliRun run_command(const std::string& command) {
   static int counter = 0;
   // ctest runs test processes in parallel: the pid keeps their stderr files apart.
   const std::string err_path = ::testing::TempDir() + "cli_stderr_" + std::to_string(::getpid()) + "_" +
                                std::to_string(++counter) + ".txt";
-  const std::string command = std::string(HOLOPLAN_CLI) + " " + args + " 2>" + err_path;
   CliRun run;
-  FILE* pipe = ::popen(command.c_str(), "r");
+  FILE* pipe = ::popen(("( " + command + " ) 2>" + err_path).c_str(), "r");
   if (!pipe) return run;
   std::array<char, 4096> buffer{};
   size_t n;
@@ -39,6 +38,9 @@ inline CliRun run_cli(const std::string& args) {
   std::remove(err_path.c_str());
   return run;
 }
+
+/// Runs `holoplan <args>` (args are passed to the shell as written).
+inline CliRun run_cli(const std::string& args) { return run_command(std::string(HOLOPLAN_CLI) + " " + args); }
 
 inline std::string source_path(const std::string& relative) { return std::string(HOLOPLAN_SOURCE_DIR) + "/" + relative; }
 
