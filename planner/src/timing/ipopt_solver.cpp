@@ -355,7 +355,8 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
     if (!added) break;
     out.ok = false;
     out.status = "rows left out were broken";
-    start = out.b;
+    // Again from the warm start: it keeps every row (Ipopt's solution breaks the added ones).
+    start = warm_b;
   }
   return out;
 }
