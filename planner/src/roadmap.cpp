@@ -1,5 +1,6 @@
-// Stored PRM* roadmaps: build with OMPL, store/load with PlannerDataStorage, query with our own A*
-// (which also side-steps OMPL 1.5.2's lost components on reload, ompl issue 1112).
+// Stored PRM* and LazyPRM* roadmaps: build with OMPL, store/load with PlannerDataStorage, query with
+// our own A* (which also side-steps OMPL 1.5.2's lost components on reload, ompl issue 1112); a
+// LazyPRM* roadmap's vertices and edges are checked at query time, where a path uses them.
 #include "holoplan/planner/roadmap.hpp"
 
 #include <ompl/base/PlannerData.h>
@@ -56,6 +57,19 @@ std::string read_key(const std::string& sidecar) {
   return line;
 }
 
+// The planner named on the sidecar's second line ("... planner LazyPRM*"); PRM* when absent (files
+// written before LazyPRM* roadmaps existed).
+std::string read_planner(const std::string& sidecar) {
+  std::ifstream in(sidecar);
+  std::string line, word, planner = "PRM*";
+  std::getline(in, line);
+  std::getline(in, line);
+  std::istringstream words(line);
+  while (words >> word)
+    if (word == "planner" && (words >> word)) planner = word;
+  return planner;
+}
+
 // PRM* with its disjoint sets exposed, to count the components OMPL itself sees.
 class ExposedPrm : public og::PRMstar {
  public:
@@ -70,9 +84,11 @@ class ExposedPrm : public og::PRMstar {
 }  // namespace
 
 std::string RoadmapOptions::validate() const {
-  if (planner != "PRM*") return "roadmap planner '" + planner + "' is not supported (valid: PRM*)";
+  if (planner != "PRM*" && planner != "LazyPRM*")
+    return "roadmap planner '" + planner + "' is not supported (valid: PRM*, LazyPRM*)";
   if (!(std::isfinite(build_time_s) && build_time_s > 0.0)) return "build_time_s = " + std::to_string(build_time_s) + " must be > 0";
   if (connect_neighbours < 1) return "connect_neighbours = " + std::to_string(connect_neighbours) + " must be >= 1";
+  if (lazy_max_vertices < 2) return "lazy_max_vertices = " + std::to_string(lazy_max_vertices) + " must be >= 2";
   return "";
 }
 
@@ -98,6 +114,7 @@ std::string roadmap_key(const std::string& map_file, const maps::OccupancyGrid& 
          << ' ' << grid.origin.theta << ' ';
   params << footprint.length << ' ' << footprint.width << ' ' << footprint.padding << ' ' << options.planner << ' '
          << options.build_time_s << ' ' << options.seed << ' ' << options.connect_neighbours;
+  if (options.planner == "LazyPRM*") params << ' ' << options.lazy_max_vertices;
   const std::string p = params.str();
   h = fnv1a(h, p.data(), p.size());
   std::ostringstream key;
@@ -175,12 +192,25 @@ Roadmap Roadmap::build(const PlannerContext& context, const RoadmapOptions& opti
   ob::ScopedState<> anywhere(si->getStateSpace());
   anywhere.random();
   pdef->setStartAndGoalStates(anywhere, anywhere);  // PRM's setup wants a problem; unused here
-  og::PRMstar prm(si);
-  prm.setProblemDefinition(pdef);
-  prm.setup();
-  prm.constructRoadmap(ob::timedPlannerTerminationCondition(options.build_time_s));
   ob::PlannerData pd(si);
-  prm.getPlannerData(pd);
+  if (options.planner == "LazyPRM*") {
+    // Milestones and edges without checks; queries check what their paths use.
+    detail::StoppableLazyPrmStar lazy(si);
+    lazy.setProblemDefinition(pdef);
+    lazy.setup();
+    const auto deadline = ob::timedPlannerTerminationCondition(options.build_time_s);
+    const auto cap = static_cast<unsigned>(options.lazy_max_vertices);
+    lazy.grow(ob::PlannerTerminationCondition([&] { return deadline() || lazy.milestoneCount() >= cap; }));
+    lazy.getPlannerData(pd);
+    pd.decoupleFromPlanner();  // the planner owns the states until then
+  } else {
+    og::PRMstar prm(si);
+    prm.setProblemDefinition(pdef);
+    prm.setup();
+    prm.constructRoadmap(ob::timedPlannerTerminationCondition(options.build_time_s));
+    prm.getPlannerData(pd);
+    pd.decoupleFromPlanner();
+  }
   std::vector<std::vector<std::pair<std::int32_t, float>>> adj;
   read_planner_data(pd, r.vertices_, adj);
   r.adopt_edges(adj);
@@ -210,7 +240,8 @@ void Roadmap::save(const PlannerContext& context, const std::string& file) const
   if (!check) throw std::runtime_error("roadmap: cannot write " + file);
   if (std::rename(tmp.c_str(), file.c_str()) != 0) throw std::runtime_error("roadmap: cannot write " + file);
   std::ofstream side(file + ".key");
-  side << info_.key << "\nvertices " << info_.vertices << " edges " << info_.edges << " components " << info_.components << "\n";
+  side << info_.key << "\nvertices " << info_.vertices << " edges " << info_.edges << " components " << info_.components
+       << " planner " << options_.planner << "\n";
   if (!side) throw std::runtime_error("roadmap: cannot write " + file + ".key");
 }
 
@@ -228,6 +259,7 @@ std::optional<Roadmap> Roadmap::load(const PlannerContext& context, const std::s
   }
   if (pd.numVertices() == 0) throw std::runtime_error("roadmap: " + file + " holds no roadmap");
   Roadmap r;
+  r.options_.planner = read_planner(file + ".key");
   std::vector<std::vector<std::pair<std::int32_t, float>>> adj;
   read_planner_data(pd, r.vertices_, adj);
   r.adopt_edges(adj);
@@ -289,41 +321,80 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
   const auto to_goal = links(request.goal);
   std::vector<double> goal_link(n, -1.0);
   for (const auto& [v, c] : to_goal) goal_link[v] = c;
-  std::vector<double> g(n + 2, std::numeric_limits<double>::infinity());
-  std::vector<int> parent(n + 2, -1);
+  std::vector<double> g(n + 2);
+  std::vector<int> parent(n + 2);
   using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   auto pos = [&](int v) -> maps::Pose2 { return v == S ? request.start : v == G ? request.goal : vertices_[v]; };
   auto h = [&](int v) { const maps::Pose2 p = pos(v); return std::hypot(p.x - request.goal.x, p.y - request.goal.y); };
-  g[S] = 0.0;
-  open.push({h(S), S});
-  if (detail::fast_motion_free(checker, request.start,
-                               {request.goal.x, request.goal.y, request.start.theta + wrap(request.goal.theta - request.start.theta)})) {
-    g[G] = edge_cost(request.start, request.goal, rw);
-    parent[G] = S;
-    open.push({g[G], G});
-  }
-  while (!open.empty()) {
-    const auto [f, v] = open.top();
-    open.pop();
-    if (f - h(v) > g[v] + 1e-9) continue;
-    if (v == G) break;
-    if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped");
-    auto relax = [&](int to, double c) {
-      if (g[v] + c < g[to]) {
-        g[to] = g[v] + c;
-        parent[to] = v;
-        open.push({g[to] + h(to), to});
-      }
-    };
-    if (v == S) {
-      for (const auto& [to, c] : from_start) relax(to, c);
-      continue;
+  const bool lazy = options_.planner == "LazyPRM*";
+  if (lazy && vertex_state_.size() != vertices_.size()) vertex_state_.assign(vertices_.size(), Validity::Unknown);
+  auto edge_key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b)); };
+  auto blocked = [&](int a, int b) {
+    if (!lazy) return false;
+    const auto it = edge_state_.find(edge_key(a, b));
+    return it != edge_state_.end() && it->second == Validity::Invalid;
+  };
+  const bool direct = detail::fast_motion_free(
+      checker, request.start, {request.goal.x, request.goal.y, request.start.theta + wrap(request.goal.theta - request.start.theta)});
+  // A* on the graph; for a lazy roadmap, check the path's unknown vertices and edges, drop what is
+  // blocked and search again until the path holds (or the stop condition fires).
+  int repairs = 0;
+  for (;; ++repairs) {
+    std::fill(g.begin(), g.end(), std::numeric_limits<double>::infinity());
+    std::fill(parent.begin(), parent.end(), -1);
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    g[S] = 0.0;
+    open.push({h(S), S});
+    if (direct) {
+      g[G] = edge_cost(request.start, request.goal, rw);
+      parent[G] = S;
+      open.push({g[G], G});
     }
-    for (const Edge& e : adjacency_[v]) relax(e.to, e.cost + rw * std::fabs(wrap(vertices_[e.to].theta - vertices_[v].theta)));
-    if (goal_link[v] >= 0.0) relax(G, goal_link[v]);
+    while (!open.empty()) {
+      const auto [f, v] = open.top();
+      open.pop();
+      if (f - h(v) > g[v] + 1e-9) continue;
+      if (v == G) break;
+      if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped");
+      auto relax = [&](int to, double c) {
+        if (to < n && lazy && vertex_state_[to] == Validity::Invalid) return;
+        if (g[v] + c < g[to]) {
+          g[to] = g[v] + c;
+          parent[to] = v;
+          open.push({g[to] + h(to), to});
+        }
+      };
+      if (v == S) {
+        for (const auto& [to, c] : from_start) relax(to, c);
+        continue;
+      }
+      for (const Edge& e : adjacency_[v])
+        if (!blocked(v, e.to)) relax(e.to, e.cost + rw * std::fabs(wrap(vertices_[e.to].theta - vertices_[v].theta)));
+      if (goal_link[v] >= 0.0) relax(G, goal_link[v]);
+    }
+    if (!std::isfinite(g[G]) || !lazy) break;
+    // Vertices first (one failed vertex drops all its edges), then edges, each result kept.
+    bool holds = true;
+    for (int v = parent[G]; v != S && v >= 0; v = parent[v]) {
+      if (vertex_state_[v] == Validity::Unknown)
+        vertex_state_[v] = checker.is_free(vertices_[v]) ? Validity::Valid : Validity::Invalid;
+      holds = holds && vertex_state_[v] == Validity::Valid;
+    }
+    for (int v = G; holds && parent[v] != S && parent[v] >= 0 && v != S; v = parent[v]) {
+      const int u = parent[v];
+      if (v == G) continue;  // the goal link was checked when it was made
+      Validity& state = edge_state_[edge_key(u, v)];
+      if (state == Validity::Unknown) {
+        const maps::Pose2 a = vertices_[u], b = vertices_[v];
+        state = detail::fast_motion_free(checker, a, {b.x, b.y, a.theta + wrap(b.theta - a.theta)}) ? Validity::Valid
+                                                                                                    : Validity::Invalid;
+      }
+      holds = state == Validity::Valid;
+    }
+    if (holds) break;
+    if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped while checking lazy edges");
   }
-  result.stages.push_back("roadmap-query");
+  result.stages.push_back(lazy ? "roadmap-query:lazy(" + std::to_string(repairs) + " repairs)" : "roadmap-query");
   if (!std::isfinite(g[G]))
     return finish(PlanStatus::NoPath, "the roadmap (" + std::to_string(n) + " vertices, " + std::to_string(info_.components) +
                                           " components) does not connect start and goal");

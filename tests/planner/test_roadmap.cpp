@@ -83,6 +83,76 @@ TEST(Roadmap, ReusedRoadmapAnswersLikeTheFreshOne) {
   EXPECT_LT(a.cost.translation_length, 1.25 * scratch.cost.translation_length);
 }
 
+RoadmapOptions lazy_options() {
+  RoadmapOptions o = quick_options();
+  o.planner = "LazyPRM*";
+  o.lazy_max_vertices = 800;
+  return o;
+}
+
+void expect_same_path(const PlanResult& a, const PlanResult& b) {
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    EXPECT_NEAR(a.path[i].x, b.path[i].x, 1e-6);
+    EXPECT_NEAR(a.path[i].y, b.path[i].y, 1e-6);
+    EXPECT_NEAR(a.path[i].theta, b.path[i].theta, 1e-6);
+  }
+}
+
+TEST(Roadmap, LazyRoadmapReloadKeepsGraphAndPlanner) {
+  const maps::OccupancyGrid grid = testing::wall_map(true);
+  PlannerContext ctx(grid, testing::small_footprint());
+  const Roadmap built = Roadmap::build(ctx, lazy_options(), "lazy-key");
+  EXPECT_EQ(built.planner(), "LazyPRM*");
+  EXPECT_EQ(built.info().vertices, 800u);  // the cap, well inside 0.3 s (growth makes no checks)
+  const std::string file = ::testing::TempDir() + "roadmap_lazy.roadmap";
+  built.save(ctx, file);
+  const std::optional<Roadmap> loaded = Roadmap::load(ctx, file, "lazy-key");
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->planner(), "LazyPRM*");  // from the sidecar: queries on it check lazily
+  EXPECT_EQ(loaded->info().vertices, built.info().vertices);
+  EXPECT_EQ(loaded->info().edges, built.info().edges);
+  EXPECT_EQ(loaded->info().components, built.info().components);
+  EXPECT_EQ(loaded->component_ids(), built.component_ids());
+  for (std::size_t i = 0; i < built.vertices().size(); ++i) {
+    EXPECT_NEAR(loaded->vertices()[i].x, built.vertices()[i].x, 1e-9);
+    EXPECT_NEAR(loaded->vertices()[i].y, built.vertices()[i].y, 1e-9);
+    EXPECT_NEAR(loaded->vertices()[i].theta, built.vertices()[i].theta, 1e-9);
+  }
+}
+
+TEST(Roadmap, LazyRoadmapAnswersAreCheckedAndMatchPlanningFromScratch) {
+  const maps::OccupancyGrid grid = testing::wall_map(true);
+  PlannerContext ctx(grid, testing::small_footprint());
+  const Roadmap built = Roadmap::build(ctx, lazy_options(), "k");
+  const std::string file = ::testing::TempDir() + "roadmap_lazy_reuse.roadmap";
+  built.save(ctx, file);
+  const Roadmap loaded = *Roadmap::load(ctx, file, "k");
+  // Through the gap: the unchecked graph has edges through the wall; the answer must not use them.
+  PlanRequest through = query();
+  through.goal = {17, 7, 0};  // beside the closed box
+  const PlanResult a = built.plan(ctx, through, StopCondition::after(10.0));
+  const PlanResult b = loaded.plan(ctx, through, StopCondition::after(10.0));
+  ASSERT_EQ(a.status, PlanStatus::Solved) << a.message;
+  ASSERT_EQ(b.status, PlanStatus::Solved) << b.message;
+  expect_same_path(a, b);
+  EXPECT_TRUE(testing::path_free_independently(a.path, grid, testing::small_footprint()));
+  EXPECT_GT(a.cost.translation_length, 16.0);  // straight: 15.8 m
+  const PlanResult scratch = plan(ctx, through, StopCondition::after(5.0));
+  ASSERT_TRUE(scratch.solved());
+  EXPECT_LT(a.cost.translation_length, 1.25 * scratch.cost.translation_length);
+  // Asked again, with the checks of the first answer remembered: the same path.
+  expect_same_path(built.plan(ctx, through, StopCondition::after(10.0)), a);
+  // Into the closed box: planning from scratch proves there is no path, and the lazy roadmap, once
+  // its edges into the box are checked, finds none either.
+  PlanRequest boxed = query();
+  boxed.goal = {16, 2, 0};
+  const PlanResult scratch_boxed = plan(ctx, boxed, StopCondition::after(1.0));
+  EXPECT_FALSE(scratch_boxed.solved());
+  const PlanResult lazy_boxed = loaded.plan(ctx, boxed, StopCondition::after(10.0));
+  EXPECT_EQ(lazy_boxed.status, PlanStatus::NoPath) << lazy_boxed.message;
+}
+
 TEST(Roadmap, RebuiltWhenTheMapFileChanges) {
   const std::string dir = ::testing::TempDir();
   const std::string map_file = dir + "roadmap_map.map";
@@ -107,6 +177,9 @@ TEST(Roadmap, RebuiltWhenTheMapFileChanges) {
   EXPECT_FALSE(Roadmap::load_or_build(ctx, map_file, file, o).info().loaded);
   o.seed = 6;  // other options: other key
   EXPECT_FALSE(Roadmap::load_or_build(ctx, map_file, file, o).info().loaded);
+  o.planner = "LazyPRM*";  // the planner is part of the key
+  EXPECT_FALSE(Roadmap::load_or_build(ctx, map_file, file, o).info().loaded);
+  EXPECT_TRUE(Roadmap::load_or_build(ctx, map_file, file, o).info().loaded);
 }
 
 }  // namespace

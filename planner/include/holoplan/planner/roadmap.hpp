@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct RoadmapOptions {
   double build_time_s = 2.0;     ///< s spent growing the roadmap
   std::uint32_t seed = 1;
   int connect_neighbours = 12;   ///< roadmap vertices tried when linking a query's start or goal
+  /// LazyPRM*: stop growing at this many vertices even before build_time_s (its growth costs no
+  /// checks, 17 000 vertices/s on the factory, and every query repeats A* on the whole graph).
+  int lazy_max_vertices = 5000;
   std::string validate() const;
 };
 
@@ -52,7 +56,8 @@ class Roadmap {
  public:
   /// Grows a roadmap on the context's map (OMPL PRM* or LazyPRM*, the footprint checker).
   static Roadmap build(const PlannerContext& context, const RoadmapOptions& options, const std::string& key = "");
-  /// Reads `file` if its sidecar holds `key`; nothing when missing or stale. Throws
+  /// Reads `file` if its sidecar holds `key` (the sidecar also names the planner that grew it);
+  /// nothing when missing or stale. Throws
   /// std::runtime_error naming the file when it exists but cannot be parsed.
   static std::optional<Roadmap> load(const PlannerContext& context, const std::string& file, const std::string& key);
   /// load() when fresh, else build() and save() (the map file is hashed for the key).
@@ -63,11 +68,16 @@ class Roadmap {
   void save(const PlannerContext& context, const std::string& file) const;
 
   /// Answers a query on the roadmap: links start and goal to nearby vertices, A* on the graph
-  /// (slip objective), then the same post-processing as plan(). Status NoPath when the roadmap does
-  /// not connect them (the roadmap is not complete: plan() may still find a path).
+  /// (slip objective), then the same post-processing as plan(). On a LazyPRM* roadmap the path's
+  /// unchecked vertices and edges are checked, the blocked ones dropped (remembered for later
+  /// queries) and A* repeated until the path holds. Status NoPath when the roadmap does not connect
+  /// them (the roadmap is not complete: plan() may still find a path). Not thread-safe (the lazy
+  /// checks are cached in the roadmap).
   PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& stop = StopCondition::never()) const;
 
   const RoadmapInfo& info() const { return info_; }
+  /// "PRM*" or "LazyPRM*": what grew the roadmap (and so whether queries check lazily).
+  const std::string& planner() const { return options_.planner; }
   const std::vector<maps::Pose2>& vertices() const { return vertices_; }
   /// Component id of each vertex (0-based, dense).
   std::vector<int> component_ids() const;
@@ -80,8 +90,11 @@ class Roadmap {
   /// Takes the edges (to, cost) read from a PlannerData and completes the graph (finish_graph).
   void adopt_edges(const std::vector<std::vector<std::pair<std::int32_t, float>>>& adjacency);
   void finish_graph();
+  enum class Validity : std::uint8_t { Unknown, Valid, Invalid };
   RoadmapOptions options_;
   RoadmapInfo info_;
+  mutable std::vector<Validity> vertex_state_;                   ///< LazyPRM*: per vertex
+  mutable std::unordered_map<std::uint64_t, Validity> edge_state_;  ///< LazyPRM*: (min, max) vertex ids
   std::vector<maps::Pose2> vertices_;
   std::vector<std::vector<Edge>> adjacency_;
 };
