@@ -32,8 +32,9 @@ struct PlanOptions {
   bool json = false;
   bool verbose = false;
   TimingCliOptions timing;  ///< --out etc.: plan + timing in one go
-  bool roadmap = false;      ///< answer on a stored PRM* roadmap next to the map
+  bool roadmap = false;      ///< answer on a stored PRM* / LazyPRM* roadmap next to the map
   double roadmap_build_time = 5.0;
+  std::string roadmap_planner;  ///< PRM* or LazyPRM*; empty: LazyPRM* when --planner says so, else PRM*
 };
 
 maps::Pose2 station_pose(const std::vector<maps::Station>& stations, const std::string& name, const std::string& file) {
@@ -114,12 +115,15 @@ void run_plan(const PlanOptions& o) {
     planner::RoadmapOptions ro;
     ro.build_time_s = o.roadmap_build_time;
     ro.seed = o.seed;
-    if (const std::string p = ro.validate(); !p.empty()) throw CliError(kExitBadInput, p);
-    const std::string file = planner::default_roadmap_path(o.map, vehicle.name.empty() ? "vehicle" : vehicle.name);
+    ro.planner = !o.roadmap_planner.empty() ? o.roadmap_planner : o.planner == "LazyPRM*" ? "LazyPRM*" : "PRM*";
+    if (const std::string p = ro.validate(); !p.empty()) throw CliError(kExitBadInput, "--roadmap-planner: " + p);
+    // One file per roadmap planner, so that switching between them does not rebuild each time.
+    const std::string tag = (vehicle.name.empty() ? "vehicle" : vehicle.name) + (ro.planner == "LazyPRM*" ? ".lazyprmstar" : "");
+    const std::string file = planner::default_roadmap_path(o.map, tag);
     try {
       const planner::Roadmap roadmap = planner::Roadmap::load_or_build(*context, o.map, file, ro);
       const planner::RoadmapInfo& info = roadmap.info();
-      roadmap_info = {{"file", file}, {"loaded", info.loaded}, {"vertices", info.vertices}, {"edges", info.edges},
+      roadmap_info = {{"file", file}, {"planner", roadmap.planner()}, {"loaded", info.loaded}, {"vertices", info.vertices}, {"edges", info.edges},
                       {"components", info.components}, {"time_s", info.build_time_s}};
       result = roadmap.plan(*context, request, planner::StopCondition::after(o.time_limit));
     } catch (const std::runtime_error& e) {
@@ -207,8 +211,11 @@ void add_plan_command(CLI::App& app) {
   cmd->add_flag("--json", o->json, "Print one JSON object");
   add_timing_options(*cmd, o->timing, false);
   cmd->add_flag("--roadmap", o->roadmap,
-                "Answer on a PRM* roadmap stored next to the map (<map>.<vehicle>.roadmap; built when missing or stale)");
+                "Answer on a PRM* or LazyPRM* roadmap stored next to the map (<map>.<vehicle>[.lazyprmstar].roadmap; built when missing or stale)");
   cmd->add_option("--roadmap-build-time", o->roadmap_build_time, "Seconds to grow a new roadmap (default 5)");
+  cmd->add_option("--roadmap-planner", o->roadmap_planner,
+                  "Roadmap kind: PRM* (edges checked when built) or LazyPRM* (checked by the queries that use them); "
+                  "default LazyPRM* with --planner LazyPRM*, else PRM*");
   cmd->add_flag("--verbose", o->verbose, "Show OMPL's log and the pipeline stages");
   cmd->callback([o] { run_plan(*o); });
 }
