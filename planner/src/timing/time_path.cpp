@@ -299,15 +299,31 @@ TimingResult time_path(const TimingRequest& request) {
         points = std::clamp(static_cast<int>(std::ceil(want)), points + points / 4, kMaxIpoptPoints);
       }
       int iterations = 0;
-      if (warm) {
+      // Ipopt's solution differs from the warm start where the exact back-EMF term lets it go faster;
+      // where that breaks a limit between grid points, the points go into the grid and Ipopt solves
+      // once more (otherwise the final check's uniform slow-down would cost up to ~0.3% everywhere).
+      for (int round = 0; warm && round < 2; ++round) {
         std::vector<const TimingGrid*> grids;
         for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
         o = solve_with_ipopt(grids, coarse.b, settings);
-        iterations = o.iterations;
-        if (o.ok) coarse.b = o.b;
-      } else {
-        o.status = "no warm start: " + why;
+        iterations += o.iterations;
+        if (!o.ok) break;
+        if (round == 1 || iterations >= request.ipopt_max_iterations) {
+          coarse.b = o.b;
+          break;
+        }
+        bool added = false;
+        std::vector<std::vector<double>> refined(splines.size());
+        for (size_t k = 0; k < splines.size(); ++k)
+          added |= refine_grid(*splines[k], coarse.grids[k], o.b[k], constraints, kRefineTolerance, refined[k]) > 0;
+        if (!added) {
+          coarse.b = o.b;
+          break;
+        }
+        for (size_t k = 0; k < splines.size(); ++k) coarse.grids[k] = grid_from(*splines[k], refined[k], coarse.grids[k], constraints);
+        warm = solve_reachability(reachability, coarse, splines, constraints, why);
       }
+      if (!warm) o.status = "no warm start: " + why;
       result.ipopt_time_s = seconds_since(t1);
       result.ipopt_iterations = iterations;
       if (o.ok) {
