@@ -62,6 +62,7 @@ void time_path_benchmark(benchmark::State& state, const kin::Path& path, pl::Sol
   req.vehicle = factory_agv();
   req.solver = solver;
   req.use_motor_model = motor;
+  req.enforce_jerk = false;  // the jerk-free solvers (BM_StationPath measures the jerk-limited ones)
   pl::TimingResult r;
   for (auto _ : state) {
     r = pl::time_path(req);
