@@ -358,6 +358,12 @@ double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2&
     }
   };
   if (clear(start, goal)) return std::hypot(goal.x - start.x, goal.y - start.y);
+  // The disc's own node test: nodes the footprint cannot use at any layer may still pass the disc.
+  auto disc_fits = [&](int node) {
+    if (!graph.has_point(node)) return false;
+    const maps::Point2 p = graph.point(node);
+    return field.lower_bound(p.x, p.y) >= r;
+  };
   const int S = n_nodes, G = n_nodes + 1;
   auto position = [&](int s) { return s == S ? start : s == G ? goal : graph.point(s); };
   auto touch = [&](int s) {
@@ -411,14 +417,14 @@ double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2&
           const int c = s_col + dc, rr = s_row + dr;
           if (c < 0 || rr < 0 || c >= graph.cols() || rr >= graph.rows()) continue;
           const int t = rr * graph.cols() + c;
-          if (graph.usable(t) && clear(here, graph.point(t))) relax(s, t);
+          if (disc_fits(t) && clear(here, graph.point(t))) relax(s, t);
         }
       continue;
     }
     if (near(s, g_col, g_row) && clear(here, goal)) relax(s, G);
     for (int dir = 0; dir < 8; ++dir) {
       const int t = graph.neighbour(s, dir);
-      if (t < 0 || !graph.usable(t)) continue;
+      if (t < 0 || !disc_fits(t)) continue;
       touch(t);
       if (closed_[t]) continue;
       if (clear(here, graph.point(t))) relax(s, t);

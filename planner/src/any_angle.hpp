@@ -29,6 +29,7 @@ class SearchGraph {
   int factor() const { return factor_; }
   int node_count() const { return cols_ * rows_; }
   bool usable(int node) const { return usable_[node] != 0; }
+  bool has_point(int node) const { return fine_of_node_[node] >= 0; }  ///< the block has a free cell
   const maps::Point2& point(int node) const { return point_[node]; }
   /// Coarse cell of a map point (may be outside).
   void coarse_of(double x, double y, int& col, int& row) const;
