@@ -43,6 +43,35 @@ namespace og = ompl::geometric;
 
 namespace holoplan::planner {
 namespace detail {
+
+InformedSuperset informed_superset(const maps::Pose2& s, const maps::Pose2& g, double rotation_weight, double cost) {
+  constexpr double pi = 3.14159265358979323846;
+  InformedSuperset e;
+  if (!std::isfinite(cost)) return e;
+  const double focal = std::hypot(g.x - s.x, g.y - s.y);
+  const double dtheta = std::fabs(std::remainder(g.theta - s.theta, 2.0 * pi));
+  const double diameter = std::max(cost - rotation_weight * dtheta, focal * (1.0 + 1e-9) + 1e-9);
+  e.bounded = true;
+  e.semi_major = 0.5 * diameter;
+  e.semi_minor = std::sqrt(std::max(0.0, e.semi_major * e.semi_major - 0.25 * focal * focal));
+  e.cx = 0.5 * (s.x + g.x);
+  e.cy = 0.5 * (s.y + g.y);
+  e.ux = focal > 0.0 ? (g.x - s.x) / focal : 1.0;
+  e.uy = focal > 0.0 ? (g.y - s.y) / focal : 0.0;
+  e.mid_theta = s.theta + 0.5 * std::remainder(g.theta - s.theta, 2.0 * pi);
+  // B + |dtheta| with the rotation bound B = (cost - focal) / w = (diameter - focal) / w + |dtheta|.
+  if (rotation_weight > 0.0) e.arc = std::min(2 * pi, 2.0 * dtheta + (diameter - focal) / rotation_weight);
+  return e;
+}
+
+bool InformedSuperset::contains(const maps::Pose2& p) const {
+  if (!bounded) return true;
+  const double dx = p.x - cx, dy = p.y - cy;
+  const double a = dx * ux + dy * uy, b = -dx * uy + dy * ux;
+  const double in = (a * a) / (semi_major * semi_major) + (semi_minor > 0.0 ? (b * b) / (semi_minor * semi_minor) : (b == 0.0 ? 0.0 : 2.0));
+  return in <= 1.0 + 1e-9 && std::fabs(std::remainder(p.theta - mid_theta, 2.0 * 3.14159265358979323846)) <= 0.5 * arc + 1e-9;
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -123,8 +152,10 @@ class FootprintMotion : public ob::MotionValidator {
 // short, nearly straight query the informed set is a sliver and AIT* never returned (a 0.2 s limit
 // ran for minutes). Every pose x with h(s, x) + h(x, g) <= c has its position in the ellipse with
 // foci s, g and transverse diameter c - w |dtheta(s, g)| (the rotation term is at least w
-// |dtheta(s, g)|) and its heading within an arc of length |dtheta(s, g)| + slack / w around the short
-// arc from s to g. Uniform samples of that superset, kept when inside the set, are uniform in it;
+// |dtheta(s, g)|) and its heading within (B + |dtheta(s, g)|) / 2 of the middle m of the short arc
+// from s to g, where B = (c - |s g|) / w bounds the rotation (by the triangle inequality on the
+// circle, d(th, s) + d(th, g) >= 2 d(th, m) - |dtheta(s, g)|). Uniform samples of that superset,
+// kept when inside the set, are uniform in it;
 // after kMaxAttempts misses the last superset sample is returned (still in the map, just not informed).
 class SlipInformedSampler : public ob::InformedSampler {
  public:
@@ -135,15 +166,8 @@ class SlipInformedSampler : public ob::InformedSampler {
         rotation_weight_(rotation_weight),
         s_(to_pose(start)),
         g_(to_pose(goal)),
-        bounds_(space_->as<ob::SE2StateSpace>()->getBounds()) {
-    const double dx = g_.x - s_.x, dy = g_.y - s_.y;
-    focal_ = std::hypot(dx, dy);
-    ux_ = focal_ > 0.0 ? dx / focal_ : 1.0;
-    uy_ = focal_ > 0.0 ? dy / focal_ : 0.0;
-    dtheta_ = std::fabs(wrap(g_.theta - s_.theta));
-    mid_theta_ = s_.theta + 0.5 * wrap(g_.theta - s_.theta);
-    map_area_ = (bounds_.high[0] - bounds_.low[0]) * (bounds_.high[1] - bounds_.low[1]);
-  }
+        bounds_(space_->as<ob::SE2StateSpace>()->getBounds()),
+        map_area_((bounds_.high[0] - bounds_.low[0]) * (bounds_.high[1] - bounds_.low[1])) {}
 
   bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
     const Shape e = shape(max_cost.value());
@@ -155,11 +179,11 @@ class SlipInformedSampler : public ob::InformedSampler {
         do {  // a point of the unit disc, mapped into the ellipse; redrawn while off the map
           const double r = std::sqrt(rng_.uniform01()), phi = rng_.uniformReal(-kPi, kPi);
           const double a = e.semi_major * r * std::cos(phi), b = e.semi_minor * r * std::sin(phi);
-          x = e.cx + a * ux_ - b * uy_;
-          y = e.cy + a * uy_ + b * ux_;
+          x = e.cx + a * e.ux - b * e.uy;
+          y = e.cy + a * e.uy + b * e.ux;
         } while (!(x >= bounds_.low[0] && x <= bounds_.high[0] && y >= bounds_.low[1] && y <= bounds_.high[1]) &&
                  ++i < attempts());
-        from_pose({x, y, mid_theta_ + (rng_.uniform01() - 0.5) * e.arc}, state);
+        from_pose({x, y, e.mid_theta + (rng_.uniform01() - 0.5) * e.arc}, state);
       }
       if (!opt_->isCostBetterThan(max_cost, heuristicSolnCost(state))) return true;
     }
@@ -180,21 +204,11 @@ class SlipInformedSampler : public ob::InformedSampler {
 
  private:
   static constexpr unsigned kMaxAttempts = 1000;
-  struct Shape {
-    bool bounded = false;  ///< false: sample the whole map
-    double cx = 0, cy = 0, semi_major = 0, semi_minor = 0, arc = 2 * kPi;
-  };
+  using Shape = InformedSuperset;
   unsigned attempts() const { return std::min(numIters_, kMaxAttempts); }
   Shape shape(double cost) const {
-    Shape e;
-    if (!std::isfinite(cost)) return e;
-    const double diameter = std::max(cost - rotation_weight_ * dtheta_, focal_ * (1.0 + 1e-9) + 1e-9);
-    e.semi_major = 0.5 * diameter;
-    e.semi_minor = std::sqrt(std::max(0.0, e.semi_major * e.semi_major - 0.25 * focal_ * focal_));
-    e.cx = 0.5 * (s_.x + g_.x);
-    e.cy = 0.5 * (s_.y + g_.y);
-    if (rotation_weight_ > 0.0) e.arc = std::min(2 * kPi, dtheta_ + (diameter - focal_) / rotation_weight_);
-    e.bounded = kPi * e.semi_major * e.semi_minor < map_area_;
+    Shape e = informed_superset(s_, g_, rotation_weight_, cost);
+    e.bounded = e.bounded && kPi * e.semi_major * e.semi_minor < map_area_;
     return e;
   }
 
@@ -203,7 +217,7 @@ class SlipInformedSampler : public ob::InformedSampler {
   double rotation_weight_;
   maps::Pose2 s_, g_;
   ob::RealVectorBounds bounds_;
-  double focal_ = 0, ux_ = 1, uy_ = 0, dtheta_ = 0, mid_theta_ = 0, map_area_ = 0;
+  double map_area_;
 };
 
 // J = translation + w (l_t / 2) |rotation| (+ clearance term), eq. (27). Admissible heuristic: the

@@ -19,6 +19,17 @@ struct SolveProbe {
   bool stop_fired = false;  ///< out: the stop became due
 };
 
+/// The superset of the informed set {x : h(s, x) + h(x, g) <= cost} (h = straight-motion slip
+/// cost, translation + rotation_weight * |rotation|) that the informed sampler draws from: an
+/// ellipse in x-y times a heading arc. Unbounded for an infinite cost.
+struct InformedSuperset {
+  bool bounded = false;
+  double cx = 0, cy = 0, ux = 1, uy = 0, semi_major = 0, semi_minor = 0;
+  double mid_theta = 0, arc = 2 * 3.14159265358979323846;  ///< headings within arc / 2 of mid_theta
+  bool contains(const maps::Pose2& p) const;
+};
+InformedSuperset informed_superset(const maps::Pose2& s, const maps::Pose2& g, double rotation_weight, double cost);
+
 /// solve_ompl() (context_impl.hpp) with `probe` counting.
 OmplOutcome solve_ompl_probed(const PlannerContext::Impl& context, const std::string& name, const maps::Pose2& start,
                               const maps::Pose2& goal, const CostParams& cost, std::uint32_t seed,

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "../../planner/src/ompl_probe.hpp"
@@ -119,6 +120,37 @@ TEST(OmplPlanners, EveryOmplPlannerStopsSoonAfterItsConditionFires) {
       RecordProperty(name + "_" + std::to_string(budget) + "_after_stop", static_cast<int>(probe.work_after_stop));
     }
   }
+}
+
+// The informed sampler draws from a superset of the informed set: every pose whose straight-motion
+// cost through it is within the bound must be inside it (else informed planners would never sample
+// parts of the set), and it must be much smaller than the map for a tight bound.
+TEST(OmplPlanners, InformedSupersetCoversTheInformedSet) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> xy(-5.0, 15.0), th(-4.0, 4.0), slack(0.0, 3.0);
+  auto h = [](const maps::Pose2& a, const maps::Pose2& b, double w) {
+    return std::hypot(b.x - a.x, b.y - a.y) + w * std::fabs(std::remainder(b.theta - a.theta, 2 * kPi));
+  };
+  int inside_set = 0, inside_superset = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const maps::Pose2 s{xy(rng), xy(rng), th(rng)}, g{xy(rng), xy(rng), trial % 4 == 0 ? s.theta + kPi : th(rng)};
+    const double w = trial % 5 == 0 ? 0.0 : 0.4;
+    const double cost = h(s, g, w) + slack(rng);
+    const detail::InformedSuperset e = detail::informed_superset(s, g, w, cost);
+    ASSERT_TRUE(e.bounded);
+    for (int k = 0; k < 2000; ++k) {
+      const maps::Pose2 x{xy(rng), xy(rng), th(rng)};
+      const bool in_set = h(s, x, w) + h(x, g, w) <= cost;
+      inside_set += in_set;
+      inside_superset += e.contains(x);
+      if (in_set) {
+        ASSERT_TRUE(e.contains(x)) << "trial " << trial << " pose " << x.x << " " << x.y << " " << x.theta;
+      }
+    }
+  }
+  EXPECT_GT(inside_set, 100);
+  EXPECT_LT(inside_superset, 20 * inside_set);  // informed: far from the whole box
+  EXPECT_FALSE(detail::informed_superset({0, 0, 0}, {1, 0, 0}, 0.4, INFINITY).bounded);
 }
 
 }  // namespace
