@@ -28,10 +28,11 @@ double dominant_wall_direction(const maps::OccupancyGrid& grid, const maps::Dist
       if (d < 1.0f || d > 3.0f) continue;  // near a wall, clear of its own cell
       const maps::Point2 p = grid.cell_center(i, j);
       const maps::DistanceSample g = field.sample(p.x, p.y);
-      const double norm = std::hypot(g.dx, g.dy);
-      if (norm < 0.5) continue;
-      const double a = 4.0 * std::atan2(g.dy, g.dx);
-      c4 += std::cos(a), s4 += std::sin(a), weight += 1.0;
+      const double norm2 = g.dx * g.dx + g.dy * g.dy;
+      if (norm2 < 0.25) continue;
+      // (cos 4a, sin 4a) of the gradient's angle a, as the 4th power of the unit complex number.
+      const double c2 = (g.dx * g.dx - g.dy * g.dy) / norm2, s2 = 2.0 * g.dx * g.dy / norm2;
+      c4 += c2 * c2 - s2 * s2, s4 += 2.0 * c2 * s2, weight += 1.0;
     }
   }
   if (weight < 100.0 || std::hypot(c4, s4) < 0.1 * weight) return 0.0;
@@ -98,7 +99,9 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
   fine_w_ = grid.width;
   fine_h_ = grid.height;
   r_in_ = checker.footprint().inscribed_radius();
-  heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
+  // Where a cell holds the footprint at every heading (Moving AI's 1 m cells), headings do not matter.
+  if (checker.footprint().circumscribed_radius() > 0.5 * grid.resolution)
+    heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
   const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
   const std::size_t fine_n = static_cast<std::size_t>(fine_w_) * fine_h_;
   point_.resize(n);
@@ -340,7 +343,7 @@ void AnyAngleSearch::reserve(std::size_t n_states) {
 }
 
 double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
-                                   const StopCondition& stop) {
+                                   double max_length, const StopCondition& stop) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const int n_nodes = graph.node_count();
   reserve(static_cast<std::size_t>(n_nodes) + 2);
@@ -407,6 +410,7 @@ double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2&
     open.pop();
     const int s = top.state;
     if (closed_[s] || top.g > g_[s] + 1e-4f) continue;
+    if (top.f >= max_length) return kInf;  // the heuristic is admissible: nothing shorter is left
     closed_[s] = 1;
     if (s == G) return g_[G];
     if ((++expansions & 1023) == 0 && stop.should_stop()) return kInf;

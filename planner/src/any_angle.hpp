@@ -96,9 +96,9 @@ class AnyAngleSearch {
                     double rotation_weight, bool rotations, const StopCondition& stop);
   /// Theta* length (m) for the footprint's inscribed disc alone, on the same nodes, with distance-
   /// field checks only: an estimate of how short a path can be, cheap next to run(). Infinity when
-  /// the disc finds no path (or the stop condition fires).
+  /// the disc finds no path shorter than `max_length` (or the stop condition fires).
   double disc_length(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
-                     const StopCondition& stop);
+                     double max_length, const StopCondition& stop);
 
  private:
   void reserve(std::size_t n_states);
