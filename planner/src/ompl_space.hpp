@@ -56,6 +56,8 @@ void ensure_ompl_quiet();
 class StoppableLazyPrmStar : public ompl::geometric::LazyPRMstar {
  public:
   using ompl::geometric::LazyPRMstar::LazyPRMstar;
+  /// Frees the roadmap's states: OMPL 1.5.2's ~LazyPRM() is defaulted and leaks every milestone.
+  ~StoppableLazyPrmStar() override { freeMemory(); }
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   /// Adds milestones (and their lazy edges) without any validity check until `ptc`: the roadmap
   /// a stored LazyPRM* keeps. Needs setup().

@@ -25,21 +25,10 @@ kinematics::Vehicle factory_vehicle() {
   return kinematics::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml");
 }
 
-bool leaky_under_asan(const std::string& name) {
-#if defined(__SANITIZE_ADDRESS__)
-  // OMPL 1.5.2's LazyPRM leaks SE(2) states inside libompl (LeakSanitizer); see test_plan.cpp.
-  return name == "LazyPRM*";
-#else
-  (void)name;
-  return false;
-#endif
-}
-
 // Runs `request` with every planner name; each must return (no abort) with a sensible status, and a
 // solved path must be collision-free and end at the goal heading.
 void expect_every_planner_returns(PlannerContext& ctx, PlanRequest request, double time_limit_s) {
   for (const std::string& name : planner_names()) {
-    if (leaky_under_asan(name)) continue;
     request.planner = name;
     const PlanResult r = plan(ctx, request, StopCondition::after(time_limit_s));
     SCOPED_TRACE(name + ": " + r.message);
@@ -106,8 +95,7 @@ TEST(OmplPlanners, EveryOmplPlannerStopsSoonAfterItsConditionFires) {
   cost.slip_ratio = vehicle.geometry.slip_ratio();
   for (const std::size_t budget : {300u, 1000u}) {
     for (const std::string& name : ompl_planner_names()) {
-      if (leaky_under_asan(name)) continue;
-      detail::SolveProbe probe;
+        detail::SolveProbe probe;
       probe.stop_after_checks = budget;
       const detail::OmplOutcome out = detail::solve_ompl_probed(ctx.impl(), name, start, goal, cost, 7,
                                                                 StopCondition::after(10.0), false, true, probe);
