@@ -133,8 +133,11 @@ Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker,
     for (int attempt = 0; attempt < 4 && cut > 1e-3; ++attempt, cut *= 0.5) {
       const Pose in = point_on(c, p, cut / l_in);
       const Pose out = point_on(c, q, cut / l_out);
-      const double chord = std::hypot(out.x - in.x, out.y - in.y);
-      const int m = std::max(2, static_cast<int>(std::ceil(1.2 * chord / spacing)));
+      // Uniform steps in t are at most 2 cut / m long (the curve's speed is below twice its legs);
+      // pieces within `spacing` and 0.05 rad leave densify nothing to split, which would otherwise
+      // alternate straight pairs and kinks along the arc (curvature spikes for the timing).
+      const double turn = std::fabs(out.theta - in.theta);
+      const int m = std::max(2, static_cast<int>(std::ceil(std::max(2.0 * cut / spacing, turn / 0.05) + 1e-9)));
       Path arc;
       bool free = true;
       maps::Pose2 prev = to_pose2(in);

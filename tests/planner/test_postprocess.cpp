@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/planner/path_postprocess.hpp"
@@ -74,6 +75,32 @@ TEST(Postprocess, ShortcutDropsWaypointsAndStaysFree) {
   EXPECT_EQ(shortcut(q, checker, CostParams{}).size(), 4u);
 }
 
+// Regression: arc samples further apart than the output spacing were split in two by densify, so the
+// direction of travel kinked at every other pose along an arc (curvature spikes the timing had to
+// crawl through). Each step along a rounded corner now turns a little, none is straight.
+TEST(Postprocess, RoundedCornerTurnsAtEveryStep) {
+  const maps::OccupancyGrid grid = testing::wall_map();
+  const maps::FootprintChecker checker(grid, testing::small_footprint());
+  const kinematics::Path p = {{2, 2, 0}, {6, 2, 0.4}, {6, 6, 0.8}};
+  const kinematics::Path r = round_corners(p, checker, 1.5, 0.03);
+  std::vector<double> direction;
+  for (std::size_t i = 1; i < r.size(); ++i) {
+    const double dx = r[i].x - r[i - 1].x, dy = r[i].y - r[i - 1].y;
+    EXPECT_LE(std::hypot(dx, dy), 0.03 + 1e-12) << "at " << i;
+    direction.push_back(std::atan2(dy, dx));
+  }
+  int turning = 0, straight_between_turns = 0;
+  for (std::size_t i = 1; i + 1 < direction.size(); ++i) {
+    const double before = std::fabs(direction[i] - direction[i - 1]), after = std::fabs(direction[i + 1] - direction[i]);
+    turning += before > 1e-6;
+    straight_between_turns += before > 1e-6 && after < 1e-9 && i + 2 < direction.size() &&
+                              std::fabs(direction[i + 2] - direction[i + 1]) > 1e-6;
+  }
+  EXPECT_GT(turning, 20);  // the corner was rounded
+  EXPECT_EQ(straight_between_turns, 0);
+  EXPECT_NEAR(r.back().x, 6.0, 1e-12);
+  EXPECT_EQ(first_collision(r, checker), -1);
+}
 
 // Regression: where two rounded corners met, densify repeated a pose and the timing rejected the
 // demo's path ("path rows 1164 and 1165: repeated pose").
