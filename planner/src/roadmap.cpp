@@ -336,10 +336,23 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
   };
   const bool direct = detail::fast_motion_free(
       checker, request.start, {request.goal.x, request.goal.y, request.start.theta + wrap(request.goal.theta - request.start.theta)});
-  // A* on the graph; for a lazy roadmap, check the path's unknown vertices and edges, drop what is
-  // blocked and search again until the path holds (or the stop condition fires).
-  int repairs = 0;
-  for (;; ++repairs) {
+  auto edge_free = [&](int u, int v) {  // roadmap edge u-v, checked once and remembered
+    Validity& state = edge_state_[edge_key(u, v)];
+    if (state == Validity::Unknown) {
+      const maps::Pose2 a = vertices_[u], b = vertices_[v];
+      state = detail::fast_motion_free(checker, a, {b.x, b.y, a.theta + wrap(b.theta - a.theta)}) ? Validity::Valid
+                                                                                                  : Validity::Invalid;
+    }
+    return state == Validity::Valid;
+  };
+  auto vertex_free = [&](int v) {
+    if (vertex_state_[v] == Validity::Unknown)
+      vertex_state_[v] = checker.is_free(vertices_[v]) ? Validity::Valid : Validity::Invalid;
+    return vertex_state_[v] == Validity::Valid;
+  };
+  std::size_t lazy_checks = 0;
+  if (!lazy) {
+    // A* on the graph (every vertex and edge was checked when the roadmap was built).
     std::fill(g.begin(), g.end(), std::numeric_limits<double>::infinity());
     std::fill(parent.begin(), parent.end(), -1);
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
@@ -357,7 +370,6 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
       if (v == G) break;
       if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped");
       auto relax = [&](int to, double c) {
-        if (to < n && lazy && vertex_state_[to] == Validity::Invalid) return;
         if (g[v] + c < g[to]) {
           g[to] = g[v] + c;
           parent[to] = v;
@@ -368,33 +380,56 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
         for (const auto& [to, c] : from_start) relax(to, c);
         continue;
       }
-      for (const Edge& e : adjacency_[v])
-        if (!blocked(v, e.to)) relax(e.to, e.cost + rw * std::fabs(wrap(vertices_[e.to].theta - vertices_[v].theta)));
+      for (const Edge& e : adjacency_[v]) relax(e.to, e.cost + rw * std::fabs(wrap(vertices_[e.to].theta - vertices_[v].theta)));
       if (goal_link[v] >= 0.0) relax(G, goal_link[v]);
     }
-    if (!std::isfinite(g[G]) || !lazy) break;
-    // Vertices first (one failed vertex drops all its edges), then edges, each result kept.
-    bool holds = true;
-    for (int v = parent[G]; v != S && v >= 0; v = parent[v]) {
-      if (vertex_state_[v] == Validity::Unknown)
-        vertex_state_[v] = checker.is_free(vertices_[v]) ? Validity::Valid : Validity::Invalid;
-      holds = holds && vertex_state_[v] == Validity::Valid;
-    }
-    for (int v = G; holds && parent[v] != S && parent[v] >= 0 && v != S; v = parent[v]) {
-      const int u = parent[v];
-      if (v == G) continue;  // the goal link was checked when it was made
-      Validity& state = edge_state_[edge_key(u, v)];
-      if (state == Validity::Unknown) {
-        const maps::Pose2 a = vertices_[u], b = vertices_[v];
-        state = detail::fast_motion_free(checker, a, {b.x, b.y, a.theta + wrap(b.theta - a.theta)}) ? Validity::Valid
-                                                                                                    : Validity::Invalid;
+  } else {
+    // Lazy A*: an entry (vertex, parent) is checked when it is popped (the vertex, then the edge
+    // from the parent); a blocked one is dropped and the vertex can still be reached through its
+    // other entries. One search gives the shortest path of the valid graph and checks only what it
+    // pops. Start and goal links were checked when they were made.
+    struct LazyEntry {
+      double f, g;
+      int v, from;
+      bool operator>(const LazyEntry& o) const { return f > o.f; }
+    };
+    std::fill(g.begin(), g.end(), std::numeric_limits<double>::infinity());
+    std::fill(parent.begin(), parent.end(), -1);
+    std::vector<char> closed(n + 2, 0);
+    std::priority_queue<LazyEntry, std::vector<LazyEntry>, std::greater<LazyEntry>> open;
+    auto push = [&](int to, int from, double cost) {
+      if (closed[to] || (to < n && vertex_state_[to] == Validity::Invalid) || (from < n && to < n && blocked(from, to)))
+        return;
+      open.push({cost + h(to), cost, to, from});
+    };
+    push(S, -1, 0.0);
+    while (!open.empty()) {
+      const LazyEntry e = open.top();
+      open.pop();
+      if (closed[e.v]) continue;
+      if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped");
+      if (e.v < n && e.from < n && e.from >= 0) {
+        ++lazy_checks;
+        if (!vertex_free(e.v) || !edge_free(e.from, e.v)) continue;
+      } else if (e.v < n) {
+        ++lazy_checks;
+        if (!vertex_free(e.v)) continue;
       }
-      holds = state == Validity::Valid;
+      closed[e.v] = 1;
+      g[e.v] = e.g;
+      parent[e.v] = e.from;
+      if (e.v == G) break;
+      if (e.v == S) {
+        if (direct) push(G, S, edge_cost(request.start, request.goal, rw));
+        for (const auto& [to, c] : from_start) push(to, S, e.g + c);
+        continue;
+      }
+      for (const Edge& edge : adjacency_[e.v])
+        push(edge.to, e.v, e.g + edge.cost + rw * std::fabs(wrap(vertices_[edge.to].theta - vertices_[e.v].theta)));
+      if (goal_link[e.v] >= 0.0) push(G, e.v, e.g + goal_link[e.v]);
     }
-    if (holds) break;
-    if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped while checking lazy edges");
   }
-  result.stages.push_back(lazy ? "roadmap-query:lazy(" + std::to_string(repairs) + " repairs)" : "roadmap-query");
+  result.stages.push_back(lazy ? "roadmap-query:lazy(" + std::to_string(lazy_checks) + " checks)" : "roadmap-query");
   if (!std::isfinite(g[G]))
     return finish(PlanStatus::NoPath, "the roadmap (" + std::to_string(n) + " vertices, " + std::to_string(info_.components) +
                                           " components) does not connect start and goal");
