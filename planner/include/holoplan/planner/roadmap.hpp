@@ -68,9 +68,10 @@ class Roadmap {
   void save(const PlannerContext& context, const std::string& file) const;
 
   /// Answers a query on the roadmap: links start and goal to nearby vertices, A* on the graph
-  /// (slip objective), then the same post-processing as plan(). On a LazyPRM* roadmap the path's
-  /// unchecked vertices and edges are checked, the blocked ones dropped (remembered for later
-  /// queries) and A* repeated until the path holds. Status NoPath when the roadmap does not connect
+  /// (slip objective), then the same post-processing as plan(). On a LazyPRM* roadmap the A* is
+  /// lazy: each vertex and edge is checked when the search pops it (results remembered for later
+  /// queries) and blocked ones are dropped, which gives the shortest path over the valid graph.
+  /// Status NoPath when the roadmap does not connect
   /// them (the roadmap is not complete: plan() may still find a path). Not thread-safe (the lazy
   /// checks are cached in the roadmap).
   PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& stop = StopCondition::never()) const;
