@@ -240,11 +240,14 @@ double DistanceField::lower_bound(double x, double y) const {
   const int vw = width_ + 1;
   const float* lo = corner_cells_.data() + static_cast<std::size_t>(j) * vw + i;
   const float* hi = lo + vw;
-  double best = lo[0] - std::hypot(fx, fy);
-  best = std::max(best, lo[1] - std::hypot(1.0 - fx, fy));
-  best = std::max(best, hi[0] - std::hypot(fx, 1.0 - fy));
-  best = std::max(best, hi[1] - std::hypot(1.0 - fx, 1.0 - fy));
-  return std::max(0.0, best) * resolution_;
+  // sqrt instead of std::hypot (several times slower; the arguments are within [0, 1], so there is
+  // nothing to guard against), a hair of slack for its last-bit rounding keeps this a lower bound.
+  auto norm = [](double x, double y) { return std::sqrt(x * x + y * y); };
+  double best = lo[0] - norm(fx, fy);
+  best = std::max(best, lo[1] - norm(1.0 - fx, fy));
+  best = std::max(best, hi[0] - norm(fx, 1.0 - fy));
+  best = std::max(best, hi[1] - norm(1.0 - fx, 1.0 - fy));
+  return std::max(0.0, best - 1e-12) * resolution_;
 }
 
 }  // namespace holoplan::maps
