@@ -143,22 +143,9 @@ void run_plan(const PlanOptions& o) {
   }
   nlohmann::json timing;
   if (!o.timing.out.empty()) {
-    timing = run_timing_and_write(result.path, vehicle, o.timing);
-    // The spline through the path deviates a little from it: re-check the timed poses.
-    const bool csv = o.timing.format == "csv" || (o.timing.format.empty() && o.timing.out.size() >= 4 &&
-                                                  o.timing.out.substr(o.timing.out.size() - 4) != "json");
-    if (csv) {
-      const kinematics::TimedTrajectory traj = kinematics::read_trajectory_csv(o.timing.out);
-      kinematics::Path poses;
-      for (const auto& sample : traj.samples) poses.push_back(sample.pose);
-      bool free = true;
-      for (const auto& p : poses) free = free && context->checker().is_free({p.x, p.y, p.theta});
-      const long hit = free ? planner::first_collision(*context, poses) : 0;
-      timing["trajectory_collision_free"] = free && hit < 0;
-      if (!(free && hit < 0))
-        std::cerr << "holoplan: warning: the timed trajectory " << o.timing.out
-                  << " leaves the collision-free path (spline deviation); see max_deviation\n";
-    }
+    timing = run_timing_and_write(result.path, vehicle, o.timing,
+                                  [&context](const kinematics::Path& poses) { return planner::first_collision(*context, poses); });
+    timing["trajectory_collision_free"] = true;
   }
   if (o.json) {
     nlohmann::json j = {{"status", planner::to_string(result.status)},

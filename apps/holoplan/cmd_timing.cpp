@@ -2,10 +2,15 @@
 #include "timing_cli.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
+#include "holoplan/maps/footprint_checker.hpp"
+#include "holoplan/maps/map_loader.hpp"
+#include "holoplan/planner/path_postprocess.hpp"
+#include "holoplan/planner/plan.hpp"
 #include "holoplan/planner/timing.hpp"
 
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 namespace holoplan::cli {
 namespace kin = holoplan::kinematics;
@@ -25,7 +30,8 @@ void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
                "Do not enforce the vehicle file's rod_jerk / sprocket_jerk (they are then only reported)");
 }
 
-nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& vehicle, const TimingCliOptions& o) {
+nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& vehicle, const TimingCliOptions& o,
+                                    const CollisionCheck& collides) {
   planner::TimingRequest req;
   req.path = path;
   req.vehicle = vehicle;
@@ -53,6 +59,14 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
     case planner::TimingStatus::Infeasible:
     case planner::TimingStatus::LimitCheckFailed:
       throw CliError(kExitTimingFailed, "timing failed: " + r.message);
+  }
+  if (collides) {
+    kin::Path poses;
+    for (const auto& sample : r.trajectory.samples) poses.push_back(sample.pose);
+    if (const long hit = collides(poses); hit >= 0)
+      throw CliError(kExitTimingFailed, "the timed trajectory collides with the map at t = " +
+                                            std::to_string(r.trajectory.samples[hit].t) + " s (sample " +
+                                            std::to_string(hit) + "); nothing written");
   }
   try {
     if (format == "json")
@@ -99,7 +113,8 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
 
 void add_timing_command(CLI::App& app) {
   struct Options {
-    std::string path, vehicle;
+    std::string path, vehicle, map;
+    double resolution = 0.0;
     TimingCliOptions timing;
     bool json = false;
   };
@@ -108,6 +123,8 @@ void add_timing_command(CLI::App& app) {
   cmd->add_option("--path", o->path, "Path CSV (x,y,theta)")->required();
   cmd->add_option("--vehicle", o->vehicle, "Vehicle YAML file")->required();
   add_timing_options(*cmd, o->timing, true);
+  cmd->add_option("--map", o->map, "Map to check the timed trajectory against (nothing is written when it collides)");
+  cmd->add_option("--resolution", o->resolution, "Metres per cell for .map files and bare images (with --map)");
   cmd->add_flag("--json", o->json, "Print a JSON summary on stdout");
   cmd->callback([o] {
     kin::Vehicle vehicle;
@@ -122,12 +139,30 @@ void add_timing_command(CLI::App& app) {
     } catch (const std::exception& e) {
       throw CliError(kExitBadInput, e.what());
     }
+    std::unique_ptr<maps::FootprintChecker> checker;
+    maps::LoadedMap map;
+    if (!o->map.empty()) {
+      maps::MapLoadOptions load;
+      load.resolution = o->resolution;
+      try {
+        if (const std::string p = load.validate(); !p.empty()) throw std::invalid_argument(p);
+        map = maps::load_map(o->map, load);
+      } catch (const std::exception& e) {
+        throw CliError(kExitBadInput, e.what());
+      }
+      maps::CheckerOptions options;
+      options.unknown_is_occupied = map.unknown_is_occupied;
+      checker = std::make_unique<maps::FootprintChecker>(map.grid, planner::vehicle_footprint(vehicle), options);
+    }
+    CollisionCheck collides;
+    if (checker) collides = [&checker](const kin::Path& poses) { return planner::first_collision(poses, *checker); };
     nlohmann::json summary;
     try {
-      summary = run_timing_and_write(path, vehicle, o->timing);
+      summary = run_timing_and_write(path, vehicle, o->timing, collides);
     } catch (const CliError& e) {
       throw CliError(e.exit_code, o->path + ": " + e.what());
     }
+    if (checker) summary["trajectory_collision_free"] = true;
     if (o->json) {
       std::cout << summary.dump(2) << "\n";
       return;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 
 namespace holoplan::cli {
@@ -29,11 +30,16 @@ struct TimingCliOptions {
 /// `out_required` makes --out required (timing) or optional (plan).
 void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required);
 
+/// Index of the first pose (or motion between poses) in collision, -1 when all are free.
+using CollisionCheck = std::function<long(const kinematics::Path&)>;
+
 /// Times `path` for `vehicle`, writes o.out atomically, and returns the summary (duration,
 /// timing_time_s, solver, grid_points, max_limit_ratio, limiting, reachability_time_s, ipopt_time_s,
-/// ipopt_iterations, samples, ...). Throws CliError: kExitBadInput for bad options or an unusable path,
-/// kExitTimingFailed when no trajectory meets the limits (nothing is written then).
+/// ipopt_iterations, samples, ...). With `collides`, the timed poses are checked first (the spline
+/// through the path deviates from it a little). Throws CliError: kExitBadInput for bad options or an
+/// unusable path, kExitTimingFailed when no trajectory meets the limits or the timed one collides
+/// (nothing is written then).
 nlohmann::json run_timing_and_write(const kinematics::Path& path, const kinematics::Vehicle& vehicle,
-                                    const TimingCliOptions& o);
+                                    const TimingCliOptions& o, const CollisionCheck& collides = {});
 
 }  // namespace holoplan::cli

@@ -155,6 +155,34 @@ TEST_F(TimingCli, BadInputExitsWithTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --map: the timed poses are checked against the map before anything is written. A planned path
+// passes; the same path moved 0.9 m sideways runs into the factory's machines.
+TEST_F(TimingCli, MapCheckWritesOnlyCollisionFreeTrajectories) {
+  const std::string map = std::string(HOLOPLAN_SOURCE_DIR) + "/data/factory/factory.yaml";
+  const std::string planned = std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/planner_rack_1_cnc_1.csv";
+  const std::string good = file("good.csv");
+  CliRun r = holoplan("timing --path " + planned + " --vehicle " + vehicle() + " --map " + map + " --out " + good + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["trajectory_collision_free"].get<bool>());
+  EXPECT_TRUE(fs::exists(good));
+
+  std::ifstream in(planned);
+  std::string line, moved = "x,y,theta\n";
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.find(',');
+    moved += std::to_string(std::stod(line.substr(0, comma)) + 0.9) + line.substr(comma) + "\n";
+  }
+  const std::string bad = file("bad.csv");
+  r = holoplan("timing --path " + file("moved.csv", moved) + " --vehicle " + vehicle() + " --map " + map + " --out " + bad);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("collides with the map"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad));
+  r = holoplan("timing --path " + planned + " --vehicle " + vehicle() + " --map " + file("nope.yaml") + " --out " + bad);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("nope.yaml"), std::string::npos) << r.err;
+}
+
 TEST_F(TimingCli, InfeasibleLimitsExitWithFourAndWriteNothing) {
   const std::string out = file("traj.csv");
   const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
