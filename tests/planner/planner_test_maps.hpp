@@ -36,6 +36,13 @@ inline maps::OccupancyGrid wall_map(bool walled_goal = false, double yaw = 0.0) 
   return g;
 }
 
+inline maps::Footprint square(double side) {
+  maps::Footprint f;
+  f.length = side;
+  f.width = side;
+  return f;
+}
+
 inline maps::Footprint small_footprint() {
   maps::Footprint f;
   f.length = 0.8;

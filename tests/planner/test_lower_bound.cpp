@@ -15,12 +15,7 @@
 namespace holoplan::planner {
 namespace {
 
-maps::Footprint square(double side) {
-  maps::Footprint f;
-  f.length = side;
-  f.width = side;
-  return f;
-}
+using testing::square;
 
 // 10 m x 10 m at 5 cm with a 2 m x 2 m block at [4, 6]^2.
 maps::OccupancyGrid block_map() {

@@ -12,12 +12,7 @@
 namespace holoplan::planner {
 namespace {
 
-maps::Footprint square(double side) {
-  maps::Footprint f;
-  f.length = side;
-  f.width = side;
-  return f;
-}
+using testing::square;
 
 bool used_fallback(const PlanResult& r) {
   return std::any_of(r.stages.begin(), r.stages.end(), [](const std::string& s) { return s.rfind("ompl:", 0) == 0; });

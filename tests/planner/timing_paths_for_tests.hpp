@@ -4,6 +4,7 @@
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -89,6 +90,27 @@ inline kin::Path planner_like(std::mt19937_64& rng, double noise_m = 0.0) {
     path.push_back({x + (end ? 0.0 : noise_m * noise(rng)), y + (end ? 0.0 : noise_m * noise(rng)), theta});
   }
   return path;
+}
+
+// Largest |second divided difference of an actuator rate| / its jerk limit: the jerk a reader of the
+// trajectory file sees.
+inline double sample_jerk_ratio(const kin::TimedTrajectory& t, const kin::Vehicle& v) {
+  double worst = 0.0;
+  for (size_t k = 1; k + 1 < t.samples.size(); ++k) {
+    const auto& a = t.samples[k - 1];
+    const auto& b = t.samples[k];
+    const auto& c = t.samples[k + 1];
+    const double h0 = b.t - a.t, h1 = c.t - b.t;
+    const double ua[3] = {a.actuators.phi_dot, a.actuators.psi_f_dot, a.actuators.psi_r_dot};
+    const double ub[3] = {b.actuators.phi_dot, b.actuators.psi_f_dot, b.actuators.psi_r_dot};
+    const double uc[3] = {c.actuators.phi_dot, c.actuators.psi_f_dot, c.actuators.psi_r_dot};
+    const double limit[3] = {*v.limits.rod_jerk, *v.limits.sprocket_jerk, *v.limits.sprocket_jerk};
+    for (int i = 0; i < 3; ++i) {
+      const double jerk = 2.0 * ((uc[i] - ub[i]) / h1 - (ub[i] - ua[i]) / h0) / (h0 + h1);
+      worst = std::max(worst, std::abs(jerk) / limit[i]);
+    }
+  }
+  return worst;
 }
 
 }  // namespace holoplan::planner::testing
