@@ -100,6 +100,22 @@ double profile_duration(const std::vector<PieceProfile>& pieces) {
 
 namespace {
 
+// One output sample at path position s with path speed sdot and acceleration sddot (unscaled
+// time; k stretches it), and its world acceleration when asked for.
+void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration, const PathSpline& path,
+                   const kin::Geometry& geometry, double t, double s, double sdot, double sddot, double k) {
+  Eigen::Vector3d q, dq, ddq;
+  path.evaluate(s, q, dq, ddq);
+  kin::TrajectorySample sample;
+  sample.t = t;
+  sample.pose = kin::Pose{flush(q.x()), flush(q.y()), flush(q.z())};
+  const Eigen::Vector3d v = (dq * (sdot / k)).unaryExpr(&flush);
+  sample.velocity = kin::world_twist_from(v);
+  sample.actuators = kin::actuator_rates_from((kin::world_to_actuator(geometry, q.z()) * v).unaryExpr(&flush).eval());
+  traj.samples.push_back(sample);
+  if (world_acceleration) world_acceleration->push_back((dq * sddot + ddq * sdot * sdot) / (k * k));
+}
+
 // resample() with the jerk window W: piece j occupies [start_j, start_j + T_j + W] (unscaled time).
 kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, const kin::Geometry& geometry,
                                        double dt, double k, std::vector<Eigen::Vector3d>* world_acceleration,
@@ -132,17 +148,7 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
     const PieceProfile& p = pieces[piece];
     const double s = std::clamp((i1 - i0) / w, 0.0, p.s.back());
     const double sdot = std::max((s1 - s0) / w, 0.0), sddot = (v1 - v0) / w;
-    Eigen::Vector3d q, dq, ddq;
-    p.path->evaluate(s, q, dq, ddq);
-    kin::TrajectorySample sample;
-    sample.t = t_out;
-    sample.pose = kin::Pose{flush(q.x()), flush(q.y()), flush(q.z())};
-    const Eigen::Vector3d v = (dq * (sdot / k)).unaryExpr(&flush);
-    sample.velocity = kin::world_twist_from(v);
-    sample.actuators =
-        kin::actuator_rates_from((kin::world_to_actuator(geometry, q.z()) * v).unaryExpr(&flush).eval());
-    traj.samples.push_back(sample);
-    if (world_acceleration) world_acceleration->push_back((dq * sddot + ddq * sdot * sdot) / (k * k));
+    append_sample(traj, world_acceleration, *p.path, geometry, t_out, s, sdot, sddot, k);
     if (origins) origins->push_back(SampleOrigin{static_cast<int>(piece), s0, s1});
   };
   for (size_t sample = 0; sample < steps; ++sample) emit(sample * dt);
@@ -170,17 +176,7 @@ kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin
     world_acceleration->reserve(steps + 1);
   }
   auto emit = [&](double t, const PathSpline& path, double s, double sdot, double sddot) {
-    Eigen::Vector3d q, dq, ddq;
-    path.evaluate(s, q, dq, ddq);
-    kin::TrajectorySample sample;
-    sample.t = t;
-    sample.pose = kin::Pose{flush(q.x()), flush(q.y()), flush(q.z())};
-    const Eigen::Vector3d v = (dq * (sdot / k)).unaryExpr(&flush);
-    sample.velocity = kin::world_twist_from(v);
-    sample.actuators =
-        kin::actuator_rates_from((kin::world_to_actuator(geometry, q.z()) * v).unaryExpr(&flush).eval());
-    traj.samples.push_back(sample);
-    if (world_acceleration) world_acceleration->push_back((dq * sddot + ddq * sdot * sdot) / (k * k));
+    append_sample(traj, world_acceleration, path, geometry, t, s, sdot, sddot, k);
   };
 
   size_t sample = 0;
