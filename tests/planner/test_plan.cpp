@@ -111,11 +111,6 @@ TEST(Plan, EveryPlannerNameRunsAndStaysCollisionFree) {
   const maps::OccupancyGrid grid = wall_map();
   PlannerContext ctx(grid, small_footprint());
   for (const std::string& name : planner_names()) {
-#if defined(__SANITIZE_ADDRESS__)
-    // OMPL 1.5.2's LazyPRM leaks about 20 SE(2) states per solve inside libompl (LeakSanitizer);
-    // not ours to fix - covered by the plain build.
-    if (name == "LazyPRM*") continue;
-#endif
     PlanRequest r = request({2, 2, 0}, {18, 2, 0}, name);
     r.first_solution_only = true;
     const PlanResult res = plan(ctx, r, StopCondition::after(2.0));
