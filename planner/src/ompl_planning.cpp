@@ -76,12 +76,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double wrap(double a) {
-  double w = std::remainder(a, 2.0 * kPi);
-  if (w <= -kPi) w += 2.0 * kPi;
-  return w;
-}
-
 // Into OMPL's SO2 interval [-pi, pi): SO2StateSpace::satisfiesBounds rejects +pi and its distance
 // asserts on it. A station facing -x has heading pi; handing that over unwrapped aborted the
 // process (RRT*, InformedRRT*, FMT*, KPIECE1) or made the goal invalid (PRM*, LazyPRM*, AIT*).
@@ -245,9 +239,9 @@ class SlipObjective : public ob::OptimizationObjective {
     if (counter_) counter_->count_work();
     const maps::Pose2 a = to_pose(s1), b = to_pose(s2);
     const double len = std::hypot(b.x - a.x, b.y - a.y);
-    double c = len + params_.rotation_weight() * std::fabs(wrap(b.theta - a.theta));
+    double c = len + params_.rotation_weight() * std::fabs(detail::shortest_turn(b.theta - a.theta));
     if (params_.clearance_weight > 0.0 && len > 0.0) {
-      const maps::Pose2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y), a.theta + 0.5 * wrap(b.theta - a.theta)};
+      const maps::Pose2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y), a.theta + 0.5 * detail::shortest_turn(b.theta - a.theta)};
       const double d = std::max(0.0, checker_.clearance(m).distance);
       c += params_.clearance_weight * len * std::max(0.0, 1.0 - d / params_.clearance_distance);
     }
@@ -256,7 +250,7 @@ class SlipObjective : public ob::OptimizationObjective {
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
     if (counter_) counter_->count_work();
     const maps::Pose2 a = to_pose(s1), b = to_pose(s2);
-    return ob::Cost(std::hypot(b.x - a.x, b.y - a.y) + params_.rotation_weight() * std::fabs(wrap(b.theta - a.theta)));
+    return ob::Cost(std::hypot(b.x - a.x, b.y - a.y) + params_.rotation_weight() * std::fabs(detail::shortest_turn(b.theta - a.theta)));
   }
 
  private:

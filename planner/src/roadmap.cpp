@@ -32,16 +32,8 @@ namespace og = ompl::geometric;
 namespace holoplan::planner {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double wrap(double a) {
-  double w = std::remainder(a, 2.0 * kPi);
-  if (w <= -kPi) w += 2.0 * kPi;
-  return w;
-}
-
 double edge_cost(const maps::Pose2& a, const maps::Pose2& b, double rotation_weight) {
-  return std::hypot(b.x - a.x, b.y - a.y) + rotation_weight * std::fabs(wrap(b.theta - a.theta));
+  return std::hypot(b.x - a.x, b.y - a.y) + rotation_weight * std::fabs(detail::shortest_turn(b.theta - a.theta));
 }
 
 std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
@@ -312,7 +304,7 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
     std::vector<std::pair<int, double>> out;
     for (std::size_t i = 0; i < k; ++i) {
       const maps::Pose2& v = vertices_[near[i].second];
-      const maps::Pose2 to{v.x, v.y, p.theta + wrap(v.theta - p.theta)};
+      const maps::Pose2 to{v.x, v.y, p.theta + detail::shortest_turn(v.theta - p.theta)};
       if (detail::fast_motion_free(checker, p, to)) out.push_back({near[i].second, edge_cost(p, v, rw)});
     }
     return out;
@@ -335,12 +327,12 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
     return it != edge_state_.end() && it->second == Validity::Invalid;
   };
   const bool direct = detail::fast_motion_free(
-      checker, request.start, {request.goal.x, request.goal.y, request.start.theta + wrap(request.goal.theta - request.start.theta)});
+      checker, request.start, {request.goal.x, request.goal.y, request.start.theta + detail::shortest_turn(request.goal.theta - request.start.theta)});
   auto edge_free = [&](int u, int v) {  // roadmap edge u-v, checked once and remembered
     Validity& state = edge_state_[edge_key(u, v)];
     if (state == Validity::Unknown) {
       const maps::Pose2 a = vertices_[u], b = vertices_[v];
-      state = detail::fast_motion_free(checker, a, {b.x, b.y, a.theta + wrap(b.theta - a.theta)}) ? Validity::Valid
+      state = detail::fast_motion_free(checker, a, {b.x, b.y, a.theta + detail::shortest_turn(b.theta - a.theta)}) ? Validity::Valid
                                                                                                   : Validity::Invalid;
     }
     return state == Validity::Valid;
@@ -380,7 +372,7 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
         for (const auto& [to, c] : from_start) relax(to, c);
         continue;
       }
-      for (const Edge& e : adjacency_[v]) relax(e.to, e.cost + rw * std::fabs(wrap(vertices_[e.to].theta - vertices_[v].theta)));
+      for (const Edge& e : adjacency_[v]) relax(e.to, e.cost + rw * std::fabs(detail::shortest_turn(vertices_[e.to].theta - vertices_[v].theta)));
       if (goal_link[v] >= 0.0) relax(G, goal_link[v]);
     }
   } else {
@@ -425,7 +417,7 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
         continue;
       }
       for (const Edge& edge : adjacency_[e.v])
-        push(edge.to, e.v, e.g + edge.cost + rw * std::fabs(wrap(vertices_[edge.to].theta - vertices_[e.v].theta)));
+        push(edge.to, e.v, e.g + edge.cost + rw * std::fabs(detail::shortest_turn(vertices_[edge.to].theta - vertices_[e.v].theta)));
       if (goal_link[e.v] >= 0.0) push(G, e.v, e.g + goal_link[e.v]);
     }
   }
