@@ -13,6 +13,20 @@
 namespace holoplan::planner {
 namespace {
 
+// A reloaded roadmap has the stored one's vertices, edges and components.
+void expect_same_graph(const Roadmap& loaded, const Roadmap& built) {
+  EXPECT_EQ(loaded.info().vertices, built.info().vertices);
+  EXPECT_EQ(loaded.info().edges, built.info().edges);
+  EXPECT_EQ(loaded.info().components, built.info().components);
+  EXPECT_EQ(loaded.component_ids(), built.component_ids());
+  ASSERT_EQ(loaded.vertices().size(), built.vertices().size());
+  for (std::size_t i = 0; i < built.vertices().size(); ++i) {
+    EXPECT_NEAR(loaded.vertices()[i].x, built.vertices()[i].x, 1e-9);
+    EXPECT_NEAR(loaded.vertices()[i].y, built.vertices()[i].y, 1e-9);
+    EXPECT_NEAR(loaded.vertices()[i].theta, built.vertices()[i].theta, 1e-9);
+  }
+}
+
 RoadmapOptions quick_options() {
   RoadmapOptions o;
   o.build_time_s = 0.3;
@@ -40,14 +54,7 @@ TEST(Roadmap, ReloadKeepsVerticesEdgesAndComponents) {
   const std::optional<Roadmap> loaded = Roadmap::load(ctx, file, "test-key");
   ASSERT_TRUE(loaded.has_value());
   EXPECT_TRUE(loaded->info().loaded);
-  EXPECT_EQ(loaded->info().vertices, built.info().vertices);
-  EXPECT_EQ(loaded->info().edges, built.info().edges);
-  EXPECT_EQ(loaded->info().components, built.info().components);
-  EXPECT_EQ(loaded->component_ids(), built.component_ids());
-  for (std::size_t i = 0; i < built.vertices().size(); ++i) {
-    EXPECT_NEAR(loaded->vertices()[i].x, built.vertices()[i].x, 1e-9);
-    EXPECT_NEAR(loaded->vertices()[i].theta, built.vertices()[i].theta, 1e-9);
-  }
+  expect_same_graph(*loaded, built);
   // What OMPL 1.5.2's own PRM(PlannerData) makes of the same file (issue 1112): its disjoint sets
   // are not rebuilt, so its component count is wrong (measured here: 1 instead of 2 - the walled box
   // looks connected to the rest). Recorded, not asserted: it is OMPL's behaviour, and our graph
@@ -110,15 +117,7 @@ TEST(Roadmap, LazyRoadmapReloadKeepsGraphAndPlanner) {
   const std::optional<Roadmap> loaded = Roadmap::load(ctx, file, "lazy-key");
   ASSERT_TRUE(loaded.has_value());
   EXPECT_EQ(loaded->planner(), "LazyPRM*");  // from the sidecar: queries on it check lazily
-  EXPECT_EQ(loaded->info().vertices, built.info().vertices);
-  EXPECT_EQ(loaded->info().edges, built.info().edges);
-  EXPECT_EQ(loaded->info().components, built.info().components);
-  EXPECT_EQ(loaded->component_ids(), built.component_ids());
-  for (std::size_t i = 0; i < built.vertices().size(); ++i) {
-    EXPECT_NEAR(loaded->vertices()[i].x, built.vertices()[i].x, 1e-9);
-    EXPECT_NEAR(loaded->vertices()[i].y, built.vertices()[i].y, 1e-9);
-    EXPECT_NEAR(loaded->vertices()[i].theta, built.vertices()[i].theta, 1e-9);
-  }
+  expect_same_graph(*loaded, built);
 }
 
 TEST(Roadmap, LazyRoadmapAnswersAreCheckedAndMatchPlanningFromScratch) {
