@@ -116,6 +116,17 @@ void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* wor
   if (world_acceleration) world_acceleration->push_back((dq * sddot + ddq * sdot * sdot) / (k * k));
 }
 
+// Number of whole dt steps in `total` (s); room in `traj` and `world_acceleration` for their samples.
+size_t sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration) {
+  const size_t steps = static_cast<size_t>(std::ceil(total / dt - 1e-9));
+  traj.samples.reserve(steps + 1);
+  if (world_acceleration) {
+    world_acceleration->clear();
+    world_acceleration->reserve(steps + 1);
+  }
+  return steps;
+}
+
 // resample() with the jerk window W: piece j occupies [start_j, start_j + T_j + W] (unscaled time).
 kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, const kin::Geometry& geometry,
                                        double dt, double k, std::vector<Eigen::Vector3d>* world_acceleration,
@@ -130,12 +141,7 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
   }
   const double total = start.back() * k;
   kin::TimedTrajectory traj;
-  const size_t steps = static_cast<size_t>(std::ceil(total / dt - 1e-9));
-  traj.samples.reserve(steps + 1);
-  if (world_acceleration) {
-    world_acceleration->clear();
-    world_acceleration->reserve(steps + 1);
-  }
+  const size_t steps = sample_steps(total, dt, traj, world_acceleration);
   size_t piece = 0;
   auto emit = [&](double t_out) {
     const double t = t_out / k;
@@ -169,12 +175,7 @@ kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin
   const double total = profile_duration(pieces) * k;
   if (!std::isfinite(total)) throw std::invalid_argument("resample: the profile has an interval at rest at both ends");
   kin::TimedTrajectory traj;
-  const size_t steps = static_cast<size_t>(std::ceil(total / dt - 1e-9));
-  traj.samples.reserve(steps + 1);
-  if (world_acceleration) {
-    world_acceleration->clear();
-    world_acceleration->reserve(steps + 1);
-  }
+  const size_t steps = sample_steps(total, dt, traj, world_acceleration);
   auto emit = [&](double t, const PathSpline& path, double s, double sdot, double sddot) {
     append_sample(traj, world_acceleration, path, geometry, t, s, sdot, sddot, k);
   };
