@@ -99,9 +99,10 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
   fine_w_ = grid.width;
   fine_h_ = grid.height;
   r_in_ = checker.footprint().inscribed_radius();
-  // Where a cell holds the footprint at every heading (Moving AI's 1 m cells), headings do not matter.
-  if (checker.footprint().circumscribed_radius() > 0.5 * grid.resolution)
-    heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
+  // Where a cell holds the footprint at every heading (Moving AI's 1 m cells), no heading opens a
+  // passage that another closes: the layers then stay at grid angles.
+  headings_matter_ = checker.footprint().circumscribed_radius() > 0.5 * grid.resolution;
+  if (headings_matter_) heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
   const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
   const std::size_t fine_n = static_cast<std::size_t>(fine_w_) * fine_h_;
   point_.resize(n);

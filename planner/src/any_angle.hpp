@@ -50,6 +50,8 @@ class SearchGraph {
   double usable_clearance() const { return r_in_; }
   /// Heading of layer 0 (radians, map frame; 0 on maps whose walls follow the grid or no direction).
   double heading_offset() const { return heading_offset_; }
+  /// false where every cell holds the footprint at every heading (then no heading opens a passage).
+  bool headings_matter() const { return headings_matter_; }
   double layer_heading(int layer) const;
   int nearest_layer(double theta) const;  ///< 0 .. kLayers - 1
 
@@ -60,6 +62,7 @@ class SearchGraph {
   int cols_ = 0, rows_ = 0, factor_ = 1;
   double r_in_ = 0.0;
   double heading_offset_ = 0.0;
+  bool headings_matter_ = true;
   std::vector<maps::Point2> point_;
   std::vector<std::uint8_t> usable_;
   int fine_w_ = 0, fine_h_ = 0;

@@ -301,10 +301,8 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // that needs another heading: then the layered search gets its chance too.
     bool search_all = !found;
     const double straight = std::hypot(request.goal.x - request.start.x, request.goal.y - request.start.y);
-    // Where a cell holds the footprint at every heading (Moving AI's 1 m cells), no heading opens a
-    // passage that another closes; and a disc path is never shorter than the straight line.
-    const bool heading_matters = ctx.footprint.circumscribed_radius() > 0.5 * ctx.grid.resolution;
-    if (found && heading_matters && !stop.should_stop() && ctx.graph.node_count() <= kSecondOpinionNodes &&
+    // (A disc path is never shorter than the straight line.)
+    if (found && ctx.graph.headings_matter() && !stop.should_stop() && ctx.graph.node_count() <= kSecondOpinionNodes &&
         best_length > kLayeredSearchTrigger * straight) {
       const double disc = ctx.search.disc_length(ctx.graph, {request.start.x, request.start.y}, {request.goal.x, request.goal.y},
                                                  best_length / kLayeredSearchTrigger, stop);
