@@ -78,6 +78,28 @@ void ReachabilitySolver::linearise(const TimingGrid& grid, const std::vector<dou
   }
 }
 
+bool ReachabilitySolver::sqrt_rows_bind(const TimingGrid& grid, const std::vector<double>& b, double margin) const {
+  const int n = grid.size();
+  for (int i = 0; i + 1 < n; ++i) {
+    const double a = (b[i + 1] - b[i]) / (2.0 * (grid.s[i + 1] - grid.s[i]));
+    for (int end = 0; end < 2; ++end) {
+      const int p = i + end;
+      const ConstraintRow* rows = grid.rows_at(p);
+      const Linear* linear = linear_.data() + static_cast<size_t>(p) * linear_per_point_;
+      for (int r = 0; r < grid.rows_per_point; ++r) {
+        if (rows[r].cv == 0.0) continue;
+        for (int side = 0; side < 2; ++side) {
+          const Linear& l = linear[2 * r + side];
+          const double v = l.ca * a + l.cb * b[p];
+          if (l.hi < kInf && v >= l.hi - margin * std::abs(rows[r].hi)) return true;
+          if (l.lo > -kInf && v <= l.lo + margin * std::abs(rows[r].lo)) return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
 void ReachabilitySolver::interval_bounds(const TimingGrid& grid, int i, double lo_next, double hi_next) {
   lower_.clear();
   upper_.clear();

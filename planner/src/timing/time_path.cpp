@@ -140,7 +140,7 @@ Pieces make_grids(const std::vector<const PathSpline*>& splines, int total_point
 bool solve_piece(ReachabilitySolver& solver, Pieces& pieces, size_t k, std::string& message) {
   const TimingGrid& g = pieces.grids[k];
   ReachabilityOutcome o = solver.solve(g, pieces.b[k]);
-  if (o.ok && has_sqrt_rows(g)) {
+  if (o.ok && has_sqrt_rows(g) && solver.sqrt_rows_bind(g, pieces.b[k])) {
     // Tangents at the last solution: converges quadratically to the exact sqrt(b) rows.
     double duration = profile_duration(g.s, pieces.b[k]);
     for (int pass = 0; pass < kLinearisationPasses; ++pass) {

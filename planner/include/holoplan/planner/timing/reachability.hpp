@@ -30,6 +30,12 @@ class ReachabilitySolver {
   ReachabilityOutcome solve(const TimingGrid& grid, std::vector<double>& b,
                             const std::vector<double>* b_reference = nullptr);
 
+  /// Whether a linearised sqrt(b) row of the last solve is within `margin` (relative to its limit) of
+  /// its limit on the profile `b` at either end of some interval. If none is, linearising elsewhere
+  /// cannot change the solution (the rows that shape it, including the braking curves it follows, are
+  /// exact linear rows), so a re-linearisation at `b` can be skipped.
+  bool sqrt_rows_bind(const TimingGrid& grid, const std::vector<double>& b, double margin = 1e-6) const;
+
   /// The controllable sets of the last solve.
   const std::vector<double>& controllable_lo() const { return k_lo_; }
   const std::vector<double>& controllable_hi() const { return k_hi_; }
