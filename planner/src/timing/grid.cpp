@@ -135,7 +135,7 @@ void evaluate_point(const PathSpline& path, double s, const std::vector<std::uni
 
 int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vector<double>& b,
                 const std::vector<std::unique_ptr<PathConstraint>>& constraints, double tolerance,
-                std::vector<double>& s) {
+                std::vector<double>& s, int checks) {
   std::vector<ConstraintRow> rows(grid.rows_per_point);
   std::vector<double> out;
   out.reserve(2 * grid.s.size());
@@ -147,7 +147,7 @@ int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vecto
     out.push_back(grid.s[i]);
     const double s0 = grid.s[i], s1 = grid.s[i + 1], ds = s1 - s0;
     const double a = (b[i + 1] - b[i]) / (2.0 * ds);
-    // Quarter points and the spline knots inside the interval (where |q''| has its kinks).
+    // `checks` evenly spaced points and the spline knots inside the interval (where |q''| has its kinks).
     double worst_s = 0.0, worst = 0.0;
     auto check = [&](double sc) {
       const double bc = std::max(b[i] + 2.0 * a * (sc - s0), 0.0);
@@ -165,7 +165,7 @@ int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vecto
         worst_s = sc;
       }
     };
-    for (double f : {0.25, 0.5, 0.75}) check(s0 + f * ds);
+    for (int c = 1; c <= checks; ++c) check(s0 + ds * c / (checks + 1));
     while (knot < knots.size() && knots[knot] <= s0) ++knot;
     for (size_t k = knot; k < knots.size() && knots[k] < s1; ++k)
       if (knots[k] - s0 > 1e-6 * ds && s1 - knots[k] > 1e-6 * ds) check(knots[k]);

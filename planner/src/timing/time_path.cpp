@@ -74,6 +74,12 @@ constexpr int kRefinePasses = 4;
 constexpr int kLinearisationPasses = 8;
 constexpr int kMaxGridGrowth = 3;
 constexpr double kRefineTolerance = 1e-4;
+// Points checked between grid points (besides the spline knots): the quarter points on the fine grid;
+// on Ipopt's grid, whose intervals span several knots of a planner path (3 cm poses whose turns
+// alternate), eighth points: with quarter points a limit broken between them cost up to 0.38% of
+// uniform slow-down in the final check (conveyor_8 -> conveyor_5, sprocket_accel 1.0076).
+constexpr int kFineGridChecks = 3;
+constexpr int kCoarseGridChecks = 7;
 constexpr int kMaxJerkRounds = 40;
 constexpr double kJerkSlowDownMargin = 1.02;  // local slow-downs aim a little below the limit
 constexpr double kFlatTolerance = 1e-3;       // a profile this close to constant counts as cruising
@@ -165,7 +171,8 @@ bool solve_piece(ReachabilitySolver& solver, Pieces& pieces, size_t k, std::stri
 // Reachability on every piece. Where the solution breaks a limit between grid points, the grid gets
 // the midpoint of that interval and is solved again (a few passes at most).
 bool solve_reachability(ReachabilitySolver& solver, Pieces& pieces, const std::vector<const PathSpline*>& splines,
-                        const std::vector<std::unique_ptr<PathConstraint>>& constraints, std::string& message) {
+                        const std::vector<std::unique_ptr<PathConstraint>>& constraints, std::string& message,
+                        int checks = kFineGridChecks) {
   for (size_t k = 0; k < pieces.grids.size(); ++k) {
     const int initial = pieces.grids[k].size();
     for (int pass = 0;; ++pass) {
@@ -173,7 +180,7 @@ bool solve_reachability(ReachabilitySolver& solver, Pieces& pieces, const std::v
       const TimingGrid& g = pieces.grids[k];
       std::vector<double> s;
       if (pass == kRefinePasses || g.size() >= kMaxGridGrowth * initial) break;
-      if (refine_grid(*splines[k], g, pieces.b[k], constraints, kRefineTolerance, s) == 0) break;
+      if (refine_grid(*splines[k], g, pieces.b[k], constraints, kRefineTolerance, s, checks) == 0) break;
       pieces.grids[k] = grid_from(*splines[k], s, g, constraints);
     }
   }
@@ -282,7 +289,7 @@ TimingResult time_path(const TimingRequest& request) {
           coarse.grids.push_back(grid_from(*splines[k], profile_grid(fine, pieces.b[k], n), fine, constraints));
         }
         coarse.b.resize(splines.size());
-        warm = solve_reachability(reachability, coarse, splines, constraints, why);
+        warm = solve_reachability(reachability, coarse, splines, constraints, why, kCoarseGridChecks);
         if (!warm) break;
         double duration = 0.0;
         for (size_t k = 0; k < splines.size(); ++k) duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
@@ -315,13 +322,14 @@ TimingResult time_path(const TimingRequest& request) {
         bool added = false;
         std::vector<std::vector<double>> refined(splines.size());
         for (size_t k = 0; k < splines.size(); ++k)
-          added |= refine_grid(*splines[k], coarse.grids[k], o.b[k], constraints, kRefineTolerance, refined[k]) > 0;
+          added |= refine_grid(*splines[k], coarse.grids[k], o.b[k], constraints, kRefineTolerance, refined[k],
+                               kCoarseGridChecks) > 0;
         if (!added) {
           coarse.b = o.b;
           break;
         }
         for (size_t k = 0; k < splines.size(); ++k) coarse.grids[k] = grid_from(*splines[k], refined[k], coarse.grids[k], constraints);
-        warm = solve_reachability(reachability, coarse, splines, constraints, why);
+        warm = solve_reachability(reachability, coarse, splines, constraints, why, kCoarseGridChecks);
       }
       if (!warm) o.status = "no warm start: " + why;
       result.ipopt_time_s = seconds_since(t1);

@@ -51,13 +51,13 @@ TimingGrid make_timing_grid(const PathSpline& path, const std::vector<double>& s
 void evaluate_point(const PathSpline& path, double s, const std::vector<std::unique_ptr<PathConstraint>>& constraints,
                     PathPoint& point, double& max_b, const char*& max_b_limit, ConstraintRow* rows);
 
-/// Check of a solved profile between grid points: the largest ratio value / limit at the quarter points
-/// and the spline knots inside each interval (b linear in s there, a constant). Intervals above
-/// 1 + `tolerance` get their worst point added to `s`.
+/// Check of a solved profile between grid points: the largest ratio value / limit at `checks` evenly
+/// spaced points (3: the quarter points) and the spline knots inside each interval (b linear in s
+/// there, a constant). Intervals above 1 + `tolerance` get their worst point added to `s`.
 /// Returns the number of points added.
 int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vector<double>& b,
                 const std::vector<std::unique_ptr<PathConstraint>>& constraints, double tolerance,
-                std::vector<double>& s);
+                std::vector<double>& s, int checks = 3);
 
 /// Duration of a profile b on the grid: sum 2 ds / (sqrt(b_i) + sqrt(b_{i+1})). Infinity if some
 /// interval has b = 0 at both ends.
