@@ -306,30 +306,40 @@ TimingResult time_path(const TimingRequest& request) {
         points = std::clamp(static_cast<int>(std::ceil(want)), points + points / 4, kMaxIpoptPoints);
       }
       int iterations = 0;
-      // Ipopt's solution differs from the warm start where the exact back-EMF term lets it go faster;
-      // where that breaks a limit between grid points, the points go into the grid and Ipopt solves
-      // once more (otherwise the final check's uniform slow-down would cost up to ~0.3% everywhere).
-      for (int round = 0; warm && round < 2; ++round) {
+      if (warm) {
         std::vector<const TimingGrid*> grids;
         for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
         o = solve_with_ipopt(grids, coarse.b, settings);
-        iterations += o.iterations;
-        if (!o.ok) break;
-        if (round == 1 || iterations >= request.ipopt_max_iterations) {
-          coarse.b = o.b;
-          break;
-        }
+        iterations = o.iterations;
+      }
+      if (warm && o.ok) {
+        // Ipopt's solution differs from the warm start where the exact back-EMF term lets it go faster
+        // or where a slower grid point buys faster neighbours (each point's rows hold for both of its
+        // accelerations); where that breaks a limit between grid points, those points join the grid
+        // and reachability solves the refined grid with Ipopt's solution as speed caps. Ipopt's profile
+        // keeps every row at its grid points, so the greedy forward pass reproduces it there and slows
+        // it down only around the new points: on the factory station paths within 0.0003% of a second
+        // Ipopt solve on the refined grid, in 2-5 ms instead of 45-170 ms (without the refinement the
+        // final check's uniform slow-down would cost up to ~0.3% everywhere).
         bool added = false;
         std::vector<std::vector<double>> refined(splines.size());
         for (size_t k = 0; k < splines.size(); ++k)
           added |= refine_grid(*splines[k], coarse.grids[k], o.b[k], constraints, kRefineTolerance, refined[k],
                                kCoarseGridChecks) > 0;
-        if (!added) {
-          coarse.b = o.b;
-          break;
+        Pieces capped;
+        if (added) {
+          capped = coarse;
+          for (size_t k = 0; k < splines.size(); ++k) {
+            TimingGrid& g = capped.grids[k];
+            for (int i = 1; i + 1 < g.size(); ++i) g.max_b[i] = std::min(g.max_b[i], o.b[k][i]);
+            g = grid_from(*splines[k], refined[k], g, constraints);
+          }
+          added = solve_reachability(reachability, capped, splines, constraints, why, kCoarseGridChecks);
         }
-        for (size_t k = 0; k < splines.size(); ++k) coarse.grids[k] = grid_from(*splines[k], refined[k], coarse.grids[k], constraints);
-        warm = solve_reachability(reachability, coarse, splines, constraints, why, kCoarseGridChecks);
+        if (added)
+          coarse = std::move(capped);
+        else
+          coarse.b = o.b;  // kept every limit the refinement checks, or (rarely) the capped grid failed
       }
       if (!warm) o.status = "no warm start: " + why;
       result.ipopt_time_s = seconds_since(t1);
