@@ -68,8 +68,16 @@ std::vector<double> profile_grid(const TimingGrid& grid, const std::vector<doubl
   std::vector<double> root_bend(n, 0.0);
   double bend_mass = 0.0;
   auto accel = [&](int i) { return (b[i + 1] - b[i]) / (2.0 * (grid.s[i + 1] - grid.s[i])); };
+  // |b''| / b: a point's loss of speed (the discretisation error, ~ the change of acceleration there)
+  // costs more time where the vehicle is slow (dt = ds / sdot). Measured on 8 curvy factory station
+  // paths against |b''| alone: 9-22% fewer points for the accepted gap, and smaller gaps (0.17-0.25%
+  // instead of 0.23-0.38%, the 600-point cap no longer reached).
+  double fastest = 0.0;
+  for (double v : b) fastest = std::max(fastest, v);
+  const double slowest = 1e-6 * fastest;  // rest points: b = 0
   for (int i = 1; i + 1 < n; ++i)
-    root_bend[i] = std::sqrt(std::abs(accel(i) - accel(i - 1)) / (0.5 * (grid.s[i + 1] - grid.s[i - 1])));
+    root_bend[i] = std::sqrt(std::abs(accel(i) - accel(i - 1)) / (0.5 * (grid.s[i + 1] - grid.s[i - 1])) /
+                             std::max(b[i], slowest));
   std::vector<double> mass(n - 1);
   for (int i = 0; i + 1 < n; ++i) bend_mass += mass[i] = 0.5 * (root_bend[i] + root_bend[i + 1]) * (grid.s[i + 1] - grid.s[i]);
   constexpr double kUniformShare = 0.25;

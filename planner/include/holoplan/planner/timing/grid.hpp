@@ -30,10 +30,10 @@ struct TimingGrid {
 /// curvature |q''| (metric of the spline), so that turns and heading changes get dense points.
 std::vector<double> adaptive_grid(const PathSpline& path, int points);
 /// At most `points` grid points chosen among `grid`'s points where a solved profile b bends:
-/// density ~ sqrt(|b''|) (the
-/// equidistribution of the piecewise-linear interpolation error of b), plus a uniform share. A coarse
-/// grid placed this way keeps the fine grid's duration where b is straight (bang and cruise arcs) and
-/// spends its points on switches and on arcs that follow a speed or acceleration limit.
+/// density ~ sqrt(|b''| / b) (the equidistribution of the piecewise-linear interpolation error of b,
+/// weighted by the time a loss of speed costs), plus a uniform share. A coarse grid placed this way
+/// keeps the fine grid's duration where b is straight (bang and cruise arcs) and spends its points on
+/// switches and on arcs that follow a speed or acceleration limit, most where the vehicle is slow.
 std::vector<double> profile_grid(const TimingGrid& grid, const std::vector<double>& b, int points);
 
 /// `s` merged with the spline's knots (where |q''| has its kinks); near-duplicates dropped.
