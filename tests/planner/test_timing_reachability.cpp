@@ -1,5 +1,6 @@
-// The reachability solver's handling of the sqrt(b) (back-EMF) rows: when a re-linearisation may be
-// skipped (no linearised sqrt row binds), and that it then changes nothing.
+// The reachability solver: its controllable sets against pairwise elimination written out here, and
+// its handling of the sqrt(b) (back-EMF) rows (when a re-linearisation may be skipped: no linearised
+// sqrt row binds, and it then changes nothing).
 #include "holoplan/planner/timing/constraint.hpp"
 #include "holoplan/planner/timing/grid.hpp"
 #include "holoplan/planner/timing/path_spline.hpp"
@@ -9,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace holoplan::planner::timing {
 namespace {
@@ -48,6 +51,71 @@ double voltage_ratio(const TimingGrid& g, const std::vector<double>& b) {
     }
   }
   return worst;
+}
+
+// K_i by eliminating u pairwise from every lower and upper bound on it (rows without sqrt(b) terms).
+void reference_controllable_sets(const TimingGrid& g, std::vector<double>& lo, std::vector<double>& hi) {
+  const int n = g.size();
+  lo.assign(n, g.b_end);
+  hi.assign(n, g.b_end);
+  for (int i = n - 2; i >= 0; --i) {
+    const double two_ds = 2.0 * (g.s[i + 1] - g.s[i]);
+    // Rows as alpha u + beta x within [row_lo, row_hi]; x = b_i, b_{i+1} = x + two_ds u.
+    struct Row {
+      double alpha, beta, row_lo, row_hi;
+    };
+    std::vector<Row> rows;
+    for (int r = 0; r < g.rows_per_point; ++r) {
+      const ConstraintRow& near = g.rows_at(i)[r];
+      const ConstraintRow& far = g.rows_at(i + 1)[r];
+      rows.push_back({near.ca, near.cb, near.lo, near.hi});
+      rows.push_back({far.ca + two_ds * far.cb, far.cb, far.lo, far.hi});
+    }
+    rows.push_back({two_ds, 1.0, lo[i + 1], hi[i + 1]});
+    rows.push_back({two_ds, 1.0, 0.0, g.max_b[i + 1]});
+    double x_lo = 0.0, x_hi = g.max_b[i];
+    std::vector<std::pair<double, double>> lower, upper;  // u >= p x + q, u <= p x + q
+    for (const Row& r : rows) {
+      if (r.alpha == 0.0) continue;  // none on these paths: every row has a q' term
+      const double p = -r.beta / r.alpha;
+      if (r.alpha > 0.0) {
+        lower.push_back({p, r.row_lo / r.alpha});
+        upper.push_back({p, r.row_hi / r.alpha});
+      } else {
+        lower.push_back({p, r.row_hi / r.alpha});
+        upper.push_back({p, r.row_lo / r.alpha});
+      }
+    }
+    for (const auto& l : lower)
+      for (const auto& u : upper) {
+        const double c = l.first - u.first, d = u.second - l.second;
+        if (c > 0.0) x_hi = std::min(x_hi, d / c);
+        if (c < 0.0) x_lo = std::max(x_lo, d / c);
+      }
+    ASSERT_LE(x_lo, x_hi * (1.0 + 1e-12) + 1e-15) << i;
+    lo[i] = x_lo;
+    hi[i] = std::max(x_lo, x_hi);
+  }
+}
+
+TEST(Reachability, ControllableSetsMatchPairwiseElimination) {
+  // Without the motor model every row is linear in (a, b): the solver's sets must be the exact ones.
+  std::mt19937_64 rng(7);
+  const kin::Vehicle v = factory_agv();
+  for (const kin::Path& path : {s_curve(3.0, 1.0, 100), arc(1.0, 1.5, 60), planner_like(rng)}) {
+    const PathSpline spline(path, v.geometry.slip_ratio());
+    const auto constraints = vehicle_constraints(v, false);
+    const TimingGrid g = make_timing_grid(spline, with_knots(spline, adaptive_grid(spline, 400)), constraints);
+    ReachabilitySolver solver;
+    std::vector<double> b;
+    ASSERT_TRUE(solver.solve(g, b).ok);
+    std::vector<double> lo, hi;
+    reference_controllable_sets(g, lo, hi);
+    for (int i = 0; i < g.size(); ++i) {
+      ASSERT_NEAR(solver.controllable_hi()[i], hi[i], 1e-9 * (hi[i] + 1e-3)) << i << " of " << g.size();
+      ASSERT_NEAR(solver.controllable_lo()[i], lo[i], 1e-9 * (hi[i] + 1e-3)) << i << " of " << g.size();
+    }
+  }
 }
 
 TEST(Reachability, SqrtRowsBindOnlyWhereTheVoltageShapesTheProfile) {

@@ -140,6 +140,38 @@ void ReachabilitySolver::interval_bounds(const TimingGrid& grid, int i, double l
   add(two_ds, 1.0, lo_next, hi_next);
 }
 
+bool ReachabilitySolver::newton_end(double x, double direction, double limit, double& end) const {
+  // g(x) = max_l (l.p x + l.q) - min_u (u.p x + u.q) is convex and piecewise linear, and K = {g <= 0}.
+  // From a point outside K, the line of the active lower and upper bound (the one-sided derivative
+  // towards K) lies below g, so its root is still outside K or K's end: Newton's method reaches the end
+  // in a few steps, each the intersection of one lower and one upper bound (the pair that pairwise
+  // elimination would pick), O(bounds) per step instead of O(lower x upper).
+  for (int step = 0; step < 32; ++step) {
+    // Values of the envelopes at x, then among the bounds active there (ties within rounding) the
+    // slope of the one-sided derivative towards K.
+    double lv = -kInf, uv = kInf;
+    for (const Bound& l : lower_) lv = std::max(lv, l.p * x + l.q);
+    for (const Bound& u : upper_) uv = std::min(uv, u.p * x + u.q);
+    const double tie = 1e-12 * (std::abs(lv) + std::abs(uv));
+    double lp = direction < 0.0 ? kInf : -kInf, up = direction < 0.0 ? -kInf : kInf;
+    for (const Bound& l : lower_)
+      if (l.p * x + l.q >= lv - tie) lp = direction < 0.0 ? std::min(lp, l.p) : std::max(lp, l.p);
+    for (const Bound& u : upper_)
+      if (u.p * x + u.q <= uv + tie) up = direction < 0.0 ? std::max(up, u.p) : std::min(up, u.p);
+    const double g = lv - uv;
+    if (!(g > 1e-12 * (std::abs(lv) + std::abs(uv)) + 1e-300)) {  // also with no lower or no upper bound
+      end = x;
+      return true;
+    }
+    const double slope = lp - up;
+    if (!(direction * slope < 0.0)) return false;  // K empty here: pairwise elimination says why
+    const double next = x - g / slope;
+    if (!(direction * (next - x) > 0.0) || direction * (next - limit) > 0.0) return false;
+    x = next;
+  }
+  return false;
+}
+
 ReachabilityOutcome ReachabilitySolver::solve(const TimingGrid& grid, std::vector<double>& b,
                                               const std::vector<double>* b_reference) {
   ReachabilityOutcome out;
@@ -168,6 +200,14 @@ ReachabilityOutcome ReachabilitySolver::solve(const TimingGrid& grid, std::vecto
   for (int i = n - 2; i >= 0; --i) {
     interval_bounds(grid, i, k_lo_[i + 1], k_hi_[i + 1]);
     double lo = x_min_, hi = x_max_;
+    if (std::isfinite(hi) && newton_end(hi, -1.0, std::max(lo, 0.0), hi) &&
+        newton_end(std::max(lo, 0.0), 1.0, hi, lo)) {
+      k_lo_[i] = lo;
+      k_hi_[i] = hi;
+      continue;
+    }
+    lo = x_min_;
+    hi = x_max_;
     for (const Bound& l : lower_) {
       for (const Bound& u : upper_) {
         // l.p x + l.q <= u.p x + u.q

@@ -48,6 +48,11 @@ class ReachabilitySolver {
     double p, q;  // u >= p x + q (lower) or u <= p x + q (upper)
   };
   void linearise(const TimingGrid& grid, const std::vector<double>* b_reference);
+  // The end of K = {x : every lower bound on u <= every upper bound} reached from `x` (outside K or on
+  // its end) moving in `direction` (-1: the upper end, from above; +1: the lower end, from below), not
+  // past `limit`. False if K is empty on the way or the steps do not settle: then the caller
+  // eliminates pairwise.
+  bool newton_end(double x, double direction, double limit, double& end) const;
   // Bounds on u of interval i (rows at both ends and the reach row into [lo_next, hi_next]).
   void interval_bounds(const TimingGrid& grid, int i, double lo_next, double hi_next);
 
