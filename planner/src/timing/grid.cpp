@@ -143,7 +143,8 @@ void evaluate_point(const PathSpline& path, double s, const std::vector<std::uni
 
 int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vector<double>& b,
                 const std::vector<std::unique_ptr<PathConstraint>>& constraints, double tolerance,
-                std::vector<double>& s, int checks) {
+                std::vector<double>& s, int checks, const std::vector<double>* passed_s,
+                const std::vector<double>* passed_b) {
   std::vector<ConstraintRow> rows(grid.rows_per_point);
   std::vector<double> out;
   out.reserve(2 * grid.s.size());
@@ -151,9 +152,17 @@ int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vecto
   PathPoint p;
   const std::vector<double>& knots = path.knots();
   size_t knot = 0;
+  size_t passed = 0;
   for (int i = 0; i + 1 < grid.size(); ++i) {
     out.push_back(grid.s[i]);
     const double s0 = grid.s[i], s1 = grid.s[i + 1], ds = s1 - s0;
+    if (passed_s) {
+      // The same interval with the same speeds at both ends passed before: same samples, same result.
+      while (passed + 1 < passed_s->size() && (*passed_s)[passed] < s0) ++passed;
+      if (passed + 1 < passed_s->size() && (*passed_s)[passed] == s0 && (*passed_s)[passed + 1] == s1 &&
+          (*passed_b)[passed] == b[i] && (*passed_b)[passed + 1] == b[i + 1])
+        continue;
+    }
     const double a = (b[i + 1] - b[i]) / (2.0 * ds);
     // `checks` evenly spaced points and the spline knots inside the interval (where |q''| has its kinks).
     double worst_s = 0.0, worst = 0.0;

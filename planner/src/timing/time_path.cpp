@@ -173,6 +173,7 @@ bool solve_piece(ReachabilitySolver& solver, Pieces& pieces, size_t k, std::stri
 bool solve_reachability(ReachabilitySolver& solver, Pieces& pieces, const std::vector<const PathSpline*>& splines,
                         const std::vector<std::unique_ptr<PathConstraint>>& constraints, std::string& message,
                         int checks = kFineGridChecks) {
+  std::vector<double> checked_s, checked_b;  // the last pass's grid and profile
   for (size_t k = 0; k < pieces.grids.size(); ++k) {
     const int initial = pieces.grids[k].size();
     for (int pass = 0;; ++pass) {
@@ -180,7 +181,12 @@ bool solve_reachability(ReachabilitySolver& solver, Pieces& pieces, const std::v
       const TimingGrid& g = pieces.grids[k];
       std::vector<double> s;
       if (pass == kRefinePasses || g.size() >= kMaxGridGrowth * initial) break;
-      if (refine_grid(*splines[k], g, pieces.b[k], constraints, kRefineTolerance, s, checks) == 0) break;
+      // Intervals of the last pass that come back unchanged passed then and are not checked again.
+      const int added = refine_grid(*splines[k], g, pieces.b[k], constraints, kRefineTolerance, s, checks,
+                                    pass > 0 ? &checked_s : nullptr, pass > 0 ? &checked_b : nullptr);
+      if (added == 0) break;
+      checked_s = g.s;
+      checked_b = pieces.b[k];
       pieces.grids[k] = grid_from(*splines[k], s, g, constraints);
     }
   }

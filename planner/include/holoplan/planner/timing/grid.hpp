@@ -54,10 +54,13 @@ void evaluate_point(const PathSpline& path, double s, const std::vector<std::uni
 /// Check of a solved profile between grid points: the largest ratio value / limit at `checks` evenly
 /// spaced points (3: the quarter points) and the spline knots inside each interval (b linear in s
 /// there, a constant). Intervals above 1 + `tolerance` get their worst point added to `s`.
+/// `passed_s`, `passed_b` (optional): a grid and profile that passed this check except where points
+/// were added; its intervals that recur with the same speeds at both ends are not checked again.
 /// Returns the number of points added.
 int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vector<double>& b,
                 const std::vector<std::unique_ptr<PathConstraint>>& constraints, double tolerance,
-                std::vector<double>& s, int checks = 3);
+                std::vector<double>& s, int checks = 3, const std::vector<double>* passed_s = nullptr,
+                const std::vector<double>* passed_b = nullptr);
 
 /// Duration of a profile b on the grid: sum 2 ds / (sqrt(b_i) + sqrt(b_{i+1})). Infinity if some
 /// interval has b = 0 at both ends.
