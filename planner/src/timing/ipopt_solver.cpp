@@ -291,7 +291,8 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 
 IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
-                              const std::vector<std::vector<double>>& warm_b, const IpoptSettings& settings) {
+                              const std::vector<std::vector<double>>& warm_b, const IpoptSettings& settings,
+                              const std::vector<char>* given) {
   IpoptOutcome out;
   for (const TimingGrid* g : grids) {
     if (g->size() < 3) {
@@ -329,9 +330,10 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
   // (one slack and one multiplier per row) shrinks from 2 x rows-per-point per interval to about two.
   // The rows left out are checked on the solution; any that it breaks join and Ipopt solves again.
   const std::vector<NlpRow> candidates = candidate_rows(grids);
-  std::vector<char> active(candidates.size(), 0);
+  std::vector<char>& active = out.active;
+  active.assign(candidates.size(), 0);
   for (size_t k = 0; k < candidates.size(); ++k)
-    active[k] = row_ratio(grids, warm_b, candidates[k]) >= settings.screen_ratio;
+    active[k] = (given && k < given->size() && (*given)[k]) || row_ratio(grids, warm_b, candidates[k]) >= settings.screen_ratio;
   std::vector<std::vector<double>> start = warm_b;
   for (int pass = 0; pass < 4; ++pass) {
     std::vector<NlpRow> rows;
@@ -353,6 +355,10 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
       if (ratio >= settings.screen_ratio) active[k] = 1;
     }
     if (!added) break;
+    if (!settings.resolve_broken_rows) {
+      out.rows_broken = true;
+      break;
+    }
     out.ok = false;
     out.status = "rows left out were broken";
     // Again from the warm start: it keeps every row (Ipopt's solution breaks the added ones).

@@ -281,6 +281,7 @@ TimingResult time_path(const TimingRequest& request) {
       IpoptSettings settings;
       settings.max_cpu_time = request.ipopt_max_time;
       settings.max_iterations = request.ipopt_max_iterations;
+      settings.resolve_broken_rows = false;  // repaired below
       IpoptOutcome o;
       Pieces coarse;
       bool warm = false;
@@ -317,6 +318,34 @@ TimingResult time_path(const TimingRequest& request) {
         for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
         o = solve_with_ipopt(grids, coarse.b, settings);
         iterations = o.iterations;
+        if (o.ok && o.rows_broken) {
+          // Ipopt's solution breaks rows that were left out of the NLP (it moved far where the warm start
+          // used them to less than screen_ratio, typically at slow points). Reachability with that
+          // solution as speed caps keeps every row and follows Ipopt's profile elsewhere; if that beats
+          // the warm start it is the answer (on press_1->mill_7 0.005% slower than a second Ipopt solve
+          // with the broken rows, which took 15 iterations), otherwise Ipopt solves again with them.
+          Pieces capped = coarse;
+          for (size_t k = 0; k < splines.size(); ++k) {
+            TimingGrid& g = capped.grids[k];
+            for (int i = 1; i + 1 < g.size(); ++i) g.max_b[i] = std::min(g.max_b[i], o.b[k][i]);
+          }
+          double warm_duration = 0.0, capped_duration = 0.0;
+          const bool repaired = solve_reachability(reachability, capped, splines, constraints, why, kCoarseGridChecks);
+          for (size_t k = 0; repaired && k < splines.size(); ++k) {
+            warm_duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
+            capped_duration += profile_duration(capped.grids[k].s, capped.b[k]);
+          }
+          if (repaired && capped_duration < warm_duration) {
+            coarse = std::move(capped);
+            o.b = coarse.b;
+          } else {
+            IpoptSettings again = settings;
+            again.resolve_broken_rows = true;
+            const std::vector<char> active = o.active;
+            o = solve_with_ipopt(grids, coarse.b, again, &active);
+            iterations += o.iterations;
+          }
+        }
       }
       if (warm && o.ok) {
         // Ipopt's solution differs from the warm start where the exact back-EMF term lets it go faster
