@@ -250,4 +250,43 @@ double DistanceField::lower_bound(double x, double y) const {
   return std::max(0.0, best - 1e-12) * resolution_;
 }
 
+// Sites propagate over the 8-neighbourhood in two raster passes (any blocked point keeps the users'
+// bounds valid; nearer ones make them tight, so the propagation's usual small errors cost only tightness).
+std::vector<std::int32_t> DistanceField::nearby_blocked_corners() const {
+  const int cw = width_ + 1, ch = height_ + 1;
+  const std::vector<float>& d = corner_cells_;
+  std::vector<std::int32_t> site(static_cast<std::size_t>(cw) * ch, -1);
+  std::vector<double> best(site.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < site.size(); ++k)
+    if (d[k] <= 0.0f) site[k] = static_cast<std::int32_t>(k), best[k] = 0.0;
+  auto relax = [&](int i, int j, int ni, int nj) {
+    if (ni < 0 || nj < 0 || ni >= cw || nj >= ch) return;
+    const std::int32_t s = site[static_cast<std::size_t>(nj) * cw + ni];
+    if (s < 0) return;
+    const double dx = s % cw - i, dy = s / cw - j;
+    const double d2 = dx * dx + dy * dy;
+    const std::size_t k = static_cast<std::size_t>(j) * cw + i;
+    if (d2 < best[k]) best[k] = d2, site[k] = s;
+  };
+  for (int j = 0; j < ch; ++j) {
+    for (int i = 0; i < cw; ++i) {
+      relax(i, j, i - 1, j);
+      relax(i, j, i - 1, j - 1);
+      relax(i, j, i, j - 1);
+      relax(i, j, i + 1, j - 1);
+    }
+    for (int i = cw - 1; i >= 0; --i) relax(i, j, i + 1, j);
+  }
+  for (int j = ch - 1; j >= 0; --j) {
+    for (int i = cw - 1; i >= 0; --i) {
+      relax(i, j, i + 1, j);
+      relax(i, j, i + 1, j + 1);
+      relax(i, j, i, j + 1);
+      relax(i, j, i - 1, j + 1);
+    }
+    for (int i = 0; i < cw; ++i) relax(i, j, i - 1, j);
+  }
+  return site;
+}
+
 }  // namespace holoplan::maps

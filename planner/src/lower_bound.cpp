@@ -74,45 +74,6 @@ const std::vector<Move>& lattice_moves() {
   return moves;
 }
 
-// For every grid corner, a blocked corner near it (index into the corner array), by propagating sites
-// over the 8-neighbourhood in two raster passes. Any blocked point gives a valid bound; nearer ones
-// give tighter bounds, so the usual small errors of this propagation only cost tightness.
-std::vector<std::int32_t> blocked_sites(const maps::DistanceField& field) {
-  const int cw = field.width() + 1, ch = field.height() + 1;
-  const std::vector<float>& d = field.corner_cells();
-  std::vector<std::int32_t> site(static_cast<std::size_t>(cw) * ch, -1);
-  std::vector<double> best(site.size(), std::numeric_limits<double>::infinity());
-  for (std::size_t k = 0; k < site.size(); ++k)
-    if (d[k] <= 0.0f) site[k] = static_cast<std::int32_t>(k), best[k] = 0.0;
-  auto relax = [&](int i, int j, int ni, int nj) {
-    if (ni < 0 || nj < 0 || ni >= cw || nj >= ch) return;
-    const std::int32_t s = site[static_cast<std::size_t>(nj) * cw + ni];
-    if (s < 0) return;
-    const double dx = s % cw - i, dy = s / cw - j;
-    const double d2 = dx * dx + dy * dy;
-    const std::size_t k = static_cast<std::size_t>(j) * cw + i;
-    if (d2 < best[k]) best[k] = d2, site[k] = s;
-  };
-  for (int j = 0; j < ch; ++j) {
-    for (int i = 0; i < cw; ++i) {
-      relax(i, j, i - 1, j);
-      relax(i, j, i - 1, j - 1);
-      relax(i, j, i, j - 1);
-      relax(i, j, i + 1, j - 1);
-    }
-    for (int i = cw - 1; i >= 0; --i) relax(i, j, i + 1, j);
-  }
-  for (int j = ch - 1; j >= 0; --j) {
-    for (int i = cw - 1; i >= 0; --i) {
-      relax(i, j, i + 1, j);
-      relax(i, j, i + 1, j + 1);
-      relax(i, j, i, j + 1);
-      relax(i, j, i - 1, j + 1);
-    }
-    for (int i = 0; i < cw; ++i) relax(i, j, i - 1, j);
-  }
-  return site;
-}
 
 }  // namespace
 
@@ -132,7 +93,7 @@ DiscLowerBound::DiscLowerBound(const PlannerContext& context, int subdivision) :
   const int scw = sub_w_ + 1;
   // In map-cell units, with a hair of slack so rounding never drops a cell that meets F.
   const double r = context.footprint().inscribed_radius() / field.resolution() - 1e-6;
-  const std::vector<std::int32_t> site = blocked_sites(field);
+  const std::vector<std::int32_t> site = field.nearby_blocked_corners();
   // A blocked point near each sub-corner: the nearest of the sites of the map corners around it.
   std::vector<std::array<double, 2>> sub_site(static_cast<std::size_t>(scw) * (sub_h_ + 1), {NAN, NAN});
   for (int J = 0; J <= sub_h_; ++J) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <utility>
@@ -127,6 +128,32 @@ TEST(DistanceField, GradientOfTheBilinearFieldMatchesFiniteDifferences) {
     EXPECT_NEAR(s.dy, fy, 1e-5);
   }
   EXPECT_GT(compared, 300);
+}
+
+// The sites are blocked corners, so |corner - site| is never below the exact distance; the two-pass
+// propagation keeps it close (its errors are small and rare).
+TEST(DistanceField, NearbyBlockedCornersAreBlockedAndNearest) {
+  std::mt19937 rng(5);
+  const OccupancyGrid g = testing::random_grid(rng, 83, 61, 0.1, 0.03);
+  const DistanceField field(g);
+  const std::vector<std::int32_t> site = field.nearby_blocked_corners();
+  const int cw = g.width + 1;
+  ASSERT_EQ(site.size(), static_cast<std::size_t>(cw) * (g.height + 1));
+  double worst = 0.0;
+  int exact = 0;
+  for (int j = 0; j <= g.height; ++j)
+    for (int i = 0; i <= g.width; ++i) {
+      const std::int32_t s = site[static_cast<std::size_t>(j) * cw + i];
+      ASSERT_GE(s, 0);
+      EXPECT_EQ(field.corner_distance(s % cw, s / cw), 0.0);
+      const double to_site = std::hypot(i - s % cw, j - s / cw) * g.resolution;
+      const double excess = to_site - field.corner_distance(i, j);
+      EXPECT_GE(excess, -1e-6);
+      worst = std::max(worst, excess);
+      exact += excess < 1e-6;
+    }
+  EXPECT_LT(worst, 0.5 * g.resolution);
+  EXPECT_GT(exact, 0.95 * site.size());
 }
 
 TEST(DistanceField, DefaultConstructedAnswersZero) {

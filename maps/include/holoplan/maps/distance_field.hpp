@@ -4,6 +4,7 @@
 /// (not their centres), for collision fast paths, clearance and any-angle search.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "holoplan/maps/occupancy_grid.hpp"
@@ -66,6 +67,12 @@ class DistanceField {
   const std::vector<float>& corner_cells() const { return corner_cells_; }
   /// Rounded down: never above the exact cell clearance (cell units).
   const std::vector<float>& cell_clearance_cells() const { return cell_cells_; }
+
+  /// For every grid corner (row-major, (width+1) x (height+1)), the index of a blocked corner near
+  /// it, -1 when none is blocked: the nearest one up to the small errors of a two-pass propagation.
+  /// Computed on each call (O(corners)); |p - site| bounds the distance from p to the blocked set
+  /// from above, and is close to it.
+  std::vector<std::int32_t> nearby_blocked_corners() const;
 
  private:
   int width_ = 0;
