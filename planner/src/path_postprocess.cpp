@@ -206,67 +206,100 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
   const std::size_t n = samples.size();
   const double rc = checker.footprint().circumscribed_radius() + 1e-6;
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> cost(K, inf), next(K);
-  std::vector<std::int8_t> back(n * K, 0);
-  std::vector<std::uint8_t> free(K);
-  auto fill_free = [&](const maps::Point2& p) {
+  // Free headings per sample (computed once: the solve below may run several times).
+  std::vector<std::uint8_t> free(n * K);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint8_t* f = free.data() + i * K;
+    const maps::Point2& p = samples[i];
     if (checker.distance_field().lower_bound(p.x, p.y) > rc) {
-      std::fill(free.begin(), free.end(), 1);
-      return;
+      std::fill(f, f + K, 1);
+      continue;
     }
     for (int k = 0; k < K / 2; ++k) {  // a half turn gives the same rectangle
-      const bool f = checker.is_free({p.x, p.y, start_theta + k * step});
-      free[k] = free[k + K / 2] = f;
+      const bool ok = checker.is_free({p.x, p.y, start_theta + k * step});
+      f[k] = f[k + K / 2] = ok;
     }
-  };
-  fill_free(samples[0]);
+  }
   if (!free[0]) return std::nullopt;
+  // Motions between samples, per (sample, heading there, turn): 0 unchecked, 1 free, 2 collides
+  // (excluded when solving again).
+  const int turns = 2 * max_d + 1;
+  std::vector<std::uint8_t> motion(n * K * turns, 0);
+  auto motion_at = [&](std::size_t i, int k, int d) -> std::uint8_t& { return motion[(i * K + k) * turns + d + max_d]; };
+  // Least rotation to each (sample, heading); a re-solve starts at the sample of the excluded turn.
+  std::vector<double> cost(n * K, inf);
+  std::vector<std::int8_t> back(n * K, 0);
   cost[0] = 0.0;
-  for (std::size_t i = 1; i < n; ++i) {
-    fill_free(samples[i]);
-    for (int k = 0; k < K; ++k) {
-      next[k] = inf;
-      if (!free[k]) continue;
-      // Prefer keeping the heading; then the smaller turn.
-      for (int dd = 0; dd <= max_d; ++dd) {
-        for (int sgn : {1, -1}) {
-          if (dd == 0 && sgn < 0) continue;
-          const int d = sgn * dd;
-          const int from = ((k - d) % K + K) % K;
-          const double c = cost[from] + dd * step;
-          if (c < next[k] - 1e-12) {
-            next[k] = c;
-            back[i * K + k] = static_cast<std::int8_t>(d);
+  std::size_t first_changed = 1;
+  auto solve = [&]() -> std::optional<Path> {
+    for (std::size_t i = first_changed; i < n; ++i) {
+      const double* prev_cost = cost.data() + (i - 1) * K;
+      double* next = cost.data() + i * K;
+      for (int k = 0; k < K; ++k) {
+        next[k] = inf;
+        if (!free[i * K + k]) continue;
+        // Prefer keeping the heading; then the smaller turn.
+        for (int dd = 0; dd <= max_d; ++dd) {
+          for (int sgn : {1, -1}) {
+            if (dd == 0 && sgn < 0) continue;
+            const int d = sgn * dd;
+            const int from = ((k - d) % K + K) % K;
+            const double c = prev_cost[from] + dd * step;
+            if (c < next[k] - 1e-12 && motion_at(i, k, d) != 2) {
+              next[k] = c;
+              back[i * K + k] = static_cast<std::int8_t>(d);
+            }
           }
         }
       }
     }
-    std::swap(cost, next);
+    // End: the grid heading nearest the goal heading, then exactly the goal heading.
+    const double* last = cost.data() + (n - 1) * K;
+    int best = -1;
+    double best_cost = inf;
+    for (int k = 0; k < K; ++k) {
+      const double off = std::fabs(wrap(start_theta + k * step - goal_theta));
+      if (off > 0.5 * step + 1e-9) continue;
+      if (last[k] + off < best_cost) best_cost = last[k] + off, best = k;
+    }
+    // Repairs only add rotation: past the caller's limit there is nothing left to gain.
+    if (best < 0 || !std::isfinite(best_cost) || best_cost > params.max_rotation + 1e-9) return std::nullopt;
+    std::vector<int> ks(n);
+    ks[n - 1] = best;
+    for (std::size_t i = n - 1; i > 0; --i) ks[i - 1] = ((ks[i] - back[i * K + ks[i]]) % K + K) % K;
+    // The first colliding motion between samples: exclude it and solve again.
+    maps::Pose2 prev{samples[0].x, samples[0].y, start_theta};
+    double theta = start_theta;
+    for (std::size_t i = 1; i < n; ++i) {
+      theta += back[i * K + ks[i]] * step;
+      const maps::Pose2 cur{samples[i].x, samples[i].y, theta};
+      std::uint8_t& m = motion_at(i, ks[i], back[i * K + ks[i]]);
+      if (m == 0) m = detail::fast_motion_free(checker, prev, cur) ? 1 : 2;
+      if (m == 2) {
+        first_changed = i;
+        return Path{};
+      }
+      prev = cur;
+    }
+    Path out;
+    theta = start_theta;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0) theta += back[i * K + ks[i]] * step;
+      const Pose p{samples[i].x, samples[i].y, theta};
+      if (!out.empty() && std::fabs(out.back().x - p.x) < 1e-12 && std::fabs(out.back().y - p.y) < 1e-12 &&
+          std::fabs(out.back().theta - p.theta) < 1e-12)
+        continue;
+      out.push_back(p);
+    }
+    out.back().theta += wrap(goal_theta - out.back().theta);
+    return out;
+  };
+  for (int round = 0; round <= params.max_repairs; ++round) {
+    std::optional<Path> out = solve();
+    if (!out) return std::nullopt;
+    if (!out->empty()) return out;
   }
-  // End: the grid heading nearest the goal heading, then exactly the goal heading.
-  int best = -1;
-  double best_cost = inf;
-  for (int k = 0; k < K; ++k) {
-    const double off = std::fabs(wrap(start_theta + k * step - goal_theta));
-    if (off > 0.5 * step + 1e-9) continue;
-    if (cost[k] + off < best_cost) best_cost = cost[k] + off, best = k;
-  }
-  if (best < 0 || !std::isfinite(best_cost)) return std::nullopt;
-  std::vector<int> ks(n);
-  ks[n - 1] = best;
-  for (std::size_t i = n - 1; i > 0; --i) ks[i - 1] = ((ks[i] - back[i * K + ks[i]]) % K + K) % K;
-  Path out;
-  double theta = start_theta;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i > 0) theta += back[i * K + ks[i]] * step;
-    const Pose p{samples[i].x, samples[i].y, theta};
-    if (!out.empty() && std::fabs(out.back().x - p.x) < 1e-12 && std::fabs(out.back().y - p.y) < 1e-12 &&
-        std::fabs(out.back().theta - p.theta) < 1e-12)
-      continue;
-    out.push_back(p);
-  }
-  out.back().theta += wrap(goal_theta - out.back().theta);
-  return out;
+  return std::nullopt;
 }
 
 long first_collision(const Path& path, const maps::FootprintChecker& checker) {

@@ -4,6 +4,7 @@
 /// the heading pass (rotate only where the free heading set forces it) and densifying.
 /// Every step re-checks what it changes with the footprint checker.
 
+#include <limits>
 #include <optional>
 
 #include "holoplan/kinematics/trajectory.hpp"
@@ -36,12 +37,16 @@ struct HeadingPassParams {
   int headings = 72;             ///< discrete headings on the circle (aligned with the start heading)
   double sample_spacing = 0.05;  ///< m between the samples headings are chosen at
   double max_step = 0.27;        ///< rad, largest heading change between two samples
+  int max_repairs = 0;           ///< re-solves without a turn found to collide between two samples
+  double max_rotation = std::numeric_limits<double>::infinity();  ///< rad; nothing when more is needed
 };
 
 /// The heading pass: keeps the x-y track of `path` and chooses headings that make every sample's
 /// footprint free with the least total rotation (dynamic programming over discrete headings, rotation
 /// bounded per sample so turns spread out), starting at start_theta and ending exactly at goal_theta.
-/// Returns a path sampled every <= sample_spacing, or nothing when no heading sequence exists.
+/// The motions between samples are checked (swept); a turn that collides there is excluded and the
+/// headings are solved again, up to max_repairs times. Returns a path sampled every <= sample_spacing
+/// whose motions are free (up to the final turn onto goal_theta), or nothing.
 std::optional<kinematics::Path> assign_headings(const kinematics::Path& path, const maps::FootprintChecker& checker,
                                                 double start_theta, double goal_theta,
                                                 const HeadingPassParams& params = {});
