@@ -102,7 +102,10 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
   // Where a cell holds the footprint at every heading (Moving AI's 1 m cells), no heading opens a
   // passage that another closes: the layers then stay at grid angles.
   headings_matter_ = checker.footprint().circumscribed_radius() > 0.5 * grid.resolution;
-  if (headings_matter_) heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
+  if (headings_matter_) {
+    heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
+    sites_ = checker.distance_field().nearby_blocked_corners();
+  }
   const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
   const std::size_t fine_n = static_cast<std::size_t>(fine_w_) * fine_h_;
   point_.resize(n);
@@ -202,6 +205,25 @@ void SearchGraph::place_in_cell(const maps::OccupancyGrid& grid, int node, int c
       const int n = free_layers(p);
       if (n > best) best = n, point_[node] = p;
     }
+}
+
+double SearchGraph::site_clearance(double x, double y) const {
+  const maps::DistanceField& field = checker_->distance_field();
+  if (sites_.empty()) return field.distance(x, y);
+  double gx, gy;
+  field.to_grid_cells(x, y, gx, gy);
+  if (!(gx >= 0.0 && gy >= 0.0 && gx <= fine_w_ && gy <= fine_h_)) return 0.0;
+  const int cw = fine_w_ + 1;
+  const int i = std::min(static_cast<int>(gx), fine_w_ - 1), j = std::min(static_cast<int>(gy), fine_h_ - 1);
+  double best = std::numeric_limits<double>::infinity();
+  for (int dj = 0; dj <= 1; ++dj)
+    for (int di = 0; di <= 1; ++di) {
+      const std::int32_t site = sites_[static_cast<std::size_t>(j + dj) * cw + i + di];
+      if (site < 0) continue;
+      const double dx = gx - site % cw, dy = gy - site / cw;
+      best = std::min(best, dx * dx + dy * dy);
+    }
+  return std::sqrt(best) * field.resolution();
 }
 
 double SearchGraph::layer_heading(int layer) const { return heading_offset_ + layer * kLayerStep; }
@@ -339,37 +361,73 @@ void AnyAngleSearch::reserve(std::size_t n_states) {
   }
   if (++generation_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
+    std::fill(disc_stamp_.begin(), disc_stamp_.end(), 0);
     generation_ = 1;
   }
 }
 
-double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
-                                   double max_length, const StopCondition& stop) {
+DiscPath AnyAngleSearch::disc_path(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
+                                   double radius, double max_length, const StopCondition& stop) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  DiscPath out;
   const int n_nodes = graph.node_count();
   reserve(static_cast<std::size_t>(n_nodes) + 2);
   const maps::DistanceField& field = graph.checker().distance_field();
-  const double r = graph.usable_clearance();
+  const double r = radius;
   const double min_step = 0.25 * field.resolution();
+  // The distance field's lower bound and interpolation are up to half a cell below the true distance
+  // where a gap's middle line misses the grid corners, which closes gaps the disc passes.
+  auto clearance = [&](double x, double y) { return graph.site_clearance(x, y); };
   auto clear = [&](const maps::Point2& a, const maps::Point2& b) {  // sphere tracing along a -> b
     const double length = std::hypot(b.x - a.x, b.y - a.y);
     for (double t = 0.0;;) {
       const double f = length > 0.0 ? std::min(1.0, t / length) : 1.0;
-      const double m = field.lower_bound(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)) - r;
+      const double x = a.x + f * (b.x - a.x), y = a.y + f * (b.y - a.y);
+      const double m = clearance(x, y) - r;
       if (m < 0.0) return false;
       if (t >= length) return true;
       t = std::min(length, t + std::max(m, min_step));
     }
   };
-  if (clear(start, goal)) return std::hypot(goal.x - start.x, goal.y - start.y);
-  // The disc's own node test: nodes the footprint cannot use at any layer may still pass the disc.
-  auto disc_fits = [&](int node) {
-    if (!graph.has_point(node)) return false;
-    const maps::Point2 p = graph.point(node);
-    return field.lower_bound(p.x, p.y) >= r;
+  if (clear(start, goal)) {
+    out.length = std::hypot(goal.x - start.x, goal.y - start.y);
+    out.points = {start, goal};
+    return out;
+  }
+  // The disc's own nodes: the point of each block with the most clearance (5 x 5 pattern, edges
+  // included: a door whose centre line is a cell edge has no cell centre the disc fits at), computed
+  // when first reached. Nodes the footprint cannot use at any layer may still pass the disc.
+  if (disc_stamp_.size() < static_cast<std::size_t>(n_nodes)) {
+    disc_stamp_.assign(n_nodes, 0);
+    disc_point_.resize(n_nodes);
+    disc_clear_.resize(n_nodes);
+  }
+  const double cos_o = std::cos(field.origin().theta), sin_o = std::sin(field.origin().theta);
+  auto disc_node = [&](int node) {
+    if (disc_stamp_[node] != generation_) {
+      disc_stamp_[node] = generation_;
+      maps::Point2 best = graph.point(node);
+      double best_clear = graph.has_point(node) ? clearance(best.x, best.y) : -1.0;
+      if (graph.has_point(node)) {
+        const int f = graph.factor();
+        const double c0 = (node % graph.cols()) * f, r0 = (node / graph.cols()) * f;
+        const double w = std::min<double>(f, field.width() - c0), hgt = std::min<double>(f, field.height() - r0);
+        for (int a = 0; a <= 4; ++a)
+          for (int b = 0; b <= 4; ++b) {
+            const double gx = (c0 + 0.25 * a * w) * field.resolution(), gy = (r0 + 0.25 * b * hgt) * field.resolution();
+            const maps::Point2 p{field.origin().x + cos_o * gx - sin_o * gy, field.origin().y + sin_o * gx + cos_o * gy};
+            const double c = clearance(p.x, p.y);
+            if (c > best_clear) best_clear = c, best = p;
+          }
+      }
+      disc_point_[node] = best;
+      disc_clear_[node] = best_clear;
+    }
+    return node;
   };
+  auto disc_fits = [&](int node) { return disc_clear_[disc_node(node)] >= r; };
   const int S = n_nodes, G = n_nodes + 1;
-  auto position = [&](int s) { return s == S ? start : s == G ? goal : graph.point(s); };
+  auto position = [&](int s) { return s == S ? start : s == G ? goal : disc_point_[s]; };
   auto touch = [&](int s) {
     if (stamp_[s] != generation_) stamp_[s] = generation_, g_[s] = static_cast<float>(kInf), parent_[s] = -1, closed_[s] = 0;
   };
@@ -411,10 +469,16 @@ double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2&
     open.pop();
     const int s = top.state;
     if (closed_[s] || top.g > g_[s] + 1e-4f) continue;
-    if (top.f >= max_length) return kInf;  // the heuristic is admissible: nothing shorter is left
+    if (top.f >= max_length) return out;  // the heuristic is admissible: nothing shorter is left
     closed_[s] = 1;
-    if (s == G) return g_[G];
-    if ((++expansions & 1023) == 0 && stop.should_stop()) return kInf;
+    if (s == G) {
+      out.length = g_[G];
+      for (int t = G; t != S; t = parent_[t]) out.points.push_back(position(t));
+      out.points.push_back(start);
+      std::reverse(out.points.begin(), out.points.end());
+      return out;
+    }
+    if ((++expansions & 1023) == 0 && stop.should_stop()) return out;
     const maps::Point2 here = position(s);
     if (s == S) {
       for (int dr = -kLinkRadius; dr <= kLinkRadius; ++dr)
@@ -422,7 +486,7 @@ double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2&
           const int c = s_col + dc, rr = s_row + dr;
           if (c < 0 || rr < 0 || c >= graph.cols() || rr >= graph.rows()) continue;
           const int t = rr * graph.cols() + c;
-          if (disc_fits(t) && clear(here, graph.point(t))) relax(s, t);
+          if (disc_fits(t) && clear(here, position(t))) relax(s, t);
         }
       continue;
     }
@@ -432,10 +496,10 @@ double AnyAngleSearch::disc_length(const SearchGraph& graph, const maps::Point2&
       if (t < 0 || !disc_fits(t)) continue;
       touch(t);
       if (closed_[t]) continue;
-      if (clear(here, graph.point(t))) relax(s, t);
+      if (clear(here, position(t))) relax(s, t);
     }
   }
-  return kInf;
+  return out;
 }
 
 SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "holoplan/maps/footprint_checker.hpp"
@@ -50,10 +51,18 @@ class SearchGraph {
   double usable_clearance() const { return r_in_; }
   /// Heading of layer 0 (radians, map frame; 0 on maps whose walls follow the grid or no direction).
   double heading_offset() const { return heading_offset_; }
+  /// true when validity comes from configuration-space bitmaps (fine maps), false when from exact
+  /// checks (cells coarse against the footprint).
+  bool uses_bitmaps() const { return bitmaps_; }
   /// false where every cell holds the footprint at every heading (then no heading opens a passage).
   bool headings_matter() const { return headings_matter_; }
   double layer_heading(int layer) const;
   int nearest_layer(double theta) const;  ///< 0 .. kLayers - 1
+  /// Distance (m) from a map point to the nearest blocked corner near its cell's corners: above the
+  /// true distance to the blocked set by a few millimetres at most (where the nearest blocked point
+  /// is on a cell edge), where the distance field's lower bound and interpolation are up to half a
+  /// cell below it. 0 outside the map. Only where headings matter (else the interpolated distance).
+  double site_clearance(double x, double y) const;
 
  private:
   void place_in_cell(const maps::OccupancyGrid& grid, int node, int col, int row);
@@ -65,6 +74,7 @@ class SearchGraph {
   bool headings_matter_ = true;
   std::vector<maps::Point2> point_;
   std::vector<std::uint8_t> usable_;
+  std::vector<std::int32_t> sites_;  // per grid corner, a nearby blocked corner (headings_matter_ only)
   int fine_w_ = 0, fine_h_ = 0;
   bool bitmaps_ = false;  // configuration-space bitmaps (fine maps) or exact cached checks
   mutable std::vector<std::uint8_t> cfree_[4];  // per fine cell: 0 unknown, 1 free, 2 blocked
@@ -90,6 +100,11 @@ struct SearchOutcome {
   long expansions = 0;
 };
 
+struct DiscPath {
+  double length = std::numeric_limits<double>::infinity();  ///< m
+  std::vector<maps::Point2> points;                          ///< start ... goal
+};
+
 /// Scratch memory for one search at a time (reused across queries). run(): Lazy Theta* from start
 /// to goal over (node, layer) states; `rotations` false keeps to the start's layer (then start and
 /// goal headings must be the same layer heading, else Exhausted at once).
@@ -97,10 +112,13 @@ class AnyAngleSearch {
  public:
   SearchOutcome run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
                     double rotation_weight, bool rotations, const StopCondition& stop);
-  /// Theta* length (m) for the footprint's inscribed disc alone, on the same nodes, with distance-
-  /// field checks only: an estimate of how short a path can be, cheap next to run(). Infinity when
-  /// the disc finds no path shorter than `max_length` (or the stop condition fires).
-  double disc_length(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
+  /// Theta* path for a disc of `radius` alone (the footprint's inscribed disc, or one a little
+  /// larger to leave the footprint room to turn), on the same nodes, with the interpolated distance
+  /// field only: cheap next to run(). An estimate of how short a path can be (not a bound: see
+  /// DiscLowerBound for one), and a track for the heading pass.
+  /// Empty (length infinity) when the disc finds no path shorter than `max_length` or the stop
+  /// condition fires.
+  DiscPath disc_path(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal, double radius,
                      double max_length, const StopCondition& stop);
 
  private:
@@ -111,6 +129,9 @@ class AnyAngleSearch {
   std::vector<std::uint8_t> closed_;
   std::vector<float> fb_g_;              // best cost over checked edges (Lazy Theta* fallback)
   std::vector<std::int32_t> fb_parent_;
+  std::vector<std::uint32_t> disc_stamp_;  // disc_path's node points, valid for one generation
+  std::vector<maps::Point2> disc_point_;
+  std::vector<double> disc_clear_;
   std::uint32_t generation_ = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,11 +20,14 @@ using Clock = std::chrono::steady_clock;
 using kinematics::Path;
 using kinematics::Pose;
 
-// On graphs up to kSecondOpinionNodes nodes, one-layer paths longer than kLayeredSearchTrigger
-// times the inscribed disc's path also get the layered search (on larger graphs both searches cost
-// more than the speed goals allow).
+// One-layer paths longer than kLayeredSearchTrigger times the inscribed disc's path also get the
+// disc's track and, on graphs up to kSecondOpinionNodes nodes, the layered search (see plan()).
 constexpr double kLayeredSearchTrigger = 1.03;
 constexpr int kSecondOpinionNodes = 100000;
+// The disc track's first try keeps this fraction of the inscribed radius more clearance.
+constexpr double kGuideMargin = 0.1;
+// Share of the time limit the one-layer searches may take.
+constexpr double kOneLayerShare = 0.6;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -66,35 +70,45 @@ Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, co
   // Candidates, best first; the first collision-free one is returned.
   HeadingPassParams hp;
   hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.02, 0.25);
+  auto total_rotation = [](const Path& p) {
+    double r = 0.0;
+    for (std::size_t i = 1; i < p.size(); ++i) r += std::fabs(p[i].theta - p[i - 1].theta);
+    return r;
+  };
   // The heading pass can only help when the path turns more than start and goal force.
-  double rotation = 0.0;
-  for (std::size_t i = 1; i < sparse.size(); ++i) rotation += std::fabs(sparse[i].theta - sparse[i - 1].theta);
+  const double rotation = total_rotation(sparse);
   const double needed = std::fabs(std::remainder(request.goal.theta - request.start.theta, 2.0 * 3.14159265358979323846));
   const bool heading_pass = rotation > needed + 1e-6;
+  HeadingPassParams hp_fewer_turns = hp;  // where it is to remove rotation
+  hp_fewer_turns.max_rotation = rotation;
   auto accept = [&](Path candidate, std::initializer_list<const char*> names) {
     pin_ends(candidate, request.start, request.goal);
     if (first_collision(candidate, checker) >= 0) return Path{};
     for (const char* n : names) stages.push_back(n);
     return candidate;
   };
+  // A heading pass that has to turn more than the path does (its headings are a 5 degree grid from
+  // the start heading, walls need not be) is no better.
+  auto accept_turns = [&](const std::optional<Path>& h, std::initializer_list<const char*> names) {
+    if (!h || total_rotation(*h) > rotation + 1e-6) return Path{};
+    return accept(densify(*h, spacing, request.output_rotation_step), names);
+  };
   Path rounded;
   if (request.smooth) {
     const double cut = 2.0 * checker.footprint().circumscribed_radius();
     rounded = round_corners(sparse, checker, cut, spacing);
     if (heading_pass) {
-      if (auto h = assign_headings(rounded, checker, request.start.theta, request.goal.theta, hp)) {
-        Path c = accept(densify(*h, spacing, request.output_rotation_step), {"smooth", "heading-pass"});
-        if (!c.empty()) return c;
-      }
+      Path c = accept_turns(assign_headings(rounded, checker, request.start.theta, request.goal.theta, hp_fewer_turns),
+                            {"smooth", "heading-pass"});
+      if (!c.empty()) return c;
     }
     Path c = accept(rounded, {"smooth"});
     if (!c.empty()) return c;
   }
   if (heading_pass) {
-    if (auto h = assign_headings(sparse, checker, request.start.theta, request.goal.theta, hp)) {
-      Path c = accept(densify(*h, spacing, request.output_rotation_step), {"heading-pass"});
-      if (!c.empty()) return c;
-    }
+    Path c = accept_turns(assign_headings(sparse, checker, request.start.theta, request.goal.theta, hp_fewer_turns),
+                          {"heading-pass"});
+    if (!c.empty()) return c;
   }
   if (Path c = accept(densify(sparse, spacing, request.output_rotation_step), {}); !c.empty()) return c;
   if (heading_pass) return {};
@@ -262,16 +276,26 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // Each attempt that succeeds leaves a post-processed candidate; the cheapest one is returned.
     Path best_path, best_waypoints;
     double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
-    auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name) -> bool {
-      detail::SearchOutcome o = ctx.search.run(ctx.graph, s, g, rw, rotations, stop);
+    // Post-processes a raw candidate and keeps it when it is the cheapest so far; false when it collides.
+    auto consider = [&](const Path& raw_candidate) {
+      Path waypoints;
+      Path dense = postprocess(ctx, request, raw_candidate, result.stages, &waypoints);
+      if (dense.empty()) return false;
+      const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
+      if (c.total < best_cost)
+        best_cost = c.total, best_length = c.translation_length, best_path = std::move(dense), best_waypoints = std::move(waypoints);
+      return true;
+    };
+    auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name,
+                       const StopCondition& until) -> bool {
+      detail::SearchOutcome o = ctx.search.run(ctx.graph, s, g, rw, rotations, until);
       result.stages.push_back(name);
       if (o.kind != detail::SearchOutcome::Kind::Found) {
-        if (rotations) {
-          search_exhausted = o.kind == detail::SearchOutcome::Kind::Exhausted;
-          tried.push_back(std::string("any-angle search with heading layers: ") +
-                          (search_exhausted ? "no path on the search graph" : "stopped") + " after " +
-                          std::to_string(o.expansions) + " expansions");
-        }
+        const bool exhausted = o.kind == detail::SearchOutcome::Kind::Exhausted;
+        if (rotations) search_exhausted = exhausted;
+        tried.push_back(std::string(rotations ? "any-angle search with heading layers: " : "one-layer search: ") +
+                        (exhausted ? "no path on the search graph" : "stopped") + " after " +
+                        std::to_string(o.expansions) + " expansions");
         return false;
       }
       Path candidate = to_path(o.waypoints);
@@ -282,33 +306,87 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       if (std::fabs(std::remainder(g.theta - request.goal.theta, 2 * 3.14159265358979323846)) > 1e-12)
         candidate.push_back({request.goal.x, request.goal.y, request.goal.theta});
       unwrap_headings(candidate);
-      Path waypoints;
-      Path dense = postprocess(ctx, request, candidate, result.stages, &waypoints);
-      if (dense.empty()) return false;
-      const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
-      if (c.total < best_cost)
-        best_cost = c.total, best_length = c.translation_length, best_path = std::move(dense), best_waypoints = std::move(waypoints);
-      return true;
+      return consider(candidate);
+    };
+    // The disc's track: headings by the heading pass (5 degree steps, turns checked between its
+    // samples), then the usual post-processing.
+    auto guided_attempt = [&](const std::vector<maps::Point2>& points, const char* name) {
+      result.stages.push_back(name);
+      Path track;
+      for (const maps::Point2& p : points) track.push_back({p.x, p.y, request.start.theta});
+      HeadingPassParams hp;
+      hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.01, 0.25);
+      hp.max_step = 0.09;
+      hp.max_repairs = 16;
+      const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
+      if (!headed) return;
+      // Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
+      Path sparse{headed->front()};
+      for (std::size_t i = 1; i + 1 < headed->size(); ++i) {
+        const Pose& a = (*headed)[i - 1];
+        const Pose& b = (*headed)[i];
+        const Pose& c = (*headed)[i + 1];
+        const bool turns = std::fabs((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x)) > 1e-9;
+        if (turns || b.theta != a.theta || c.theta != b.theta) sparse.push_back(b);
+      }
+      sparse.push_back(headed->back());
+      consider(sparse);
     };
     // The layers follow the map's walls, so the start/goal heading may lie between two layers.
     const int start_layer = ctx.graph.nearest_layer(request.start.theta);
     const int goal_layer = ctx.graph.nearest_layer(request.goal.theta);
     auto in_layer = [&](const maps::Pose2& p, int layer) { return maps::Pose2{p.x, p.y, ctx.graph.layer_heading(layer)}; };
-    bool found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false, "search:start-heading");
-    if (!found && !stop.should_stop() && goal_layer != start_layer)
-      found = attempt(in_layer(request.start, goal_layer), in_layer(request.goal, goal_layer), false, "search:goal-heading");
-    // A one-layer path much longer than the inscribed disc's shortest path may have missed a passage
-    // that needs another heading: then the layered search gets its chance too.
-    bool search_all = !found;
+    // The one-layer searches leave time for the disc track and the layered search where an
+    // exhaustive one-layer search on a large map would take all of it.
+    StopCondition first_stop = stop;
+    if (stop.deadline != Clock::time_point::max())
+      first_stop.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(kOneLayerShare * stop.remaining_s()));
+    bool found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false,
+                         "search:start-heading", first_stop);
+    if (!found && !first_stop.should_stop() && goal_layer != start_layer)
+      found = attempt(in_layer(request.start, goal_layer), in_layer(request.goal, goal_layer), false,
+                      "search:goal-heading", first_stop);
+    // A one-layer path much longer than the inscribed disc's shortest path (or none) may have missed
+    // a passage that needs another heading. The disc's own track with headings from the heading pass
+    // finds passages the footprint passes only at a heading between the layers; the layered search
+    // (all layers, turns anywhere) finds the turns the one layer cannot make. On large fine maps
+    // (bitmap graphs over kSecondOpinionNodes: the 4-million-cell factory, whose weighted-A* paths
+    // are often 10 % above the disc's) the disc track's heading pass over long paths costs more
+    // than the speed goals allow: there the layered search runs first when the one layer found
+    // nothing, and the disc track only when that found nothing either. Coarse maps (exact checks)
+    // are where the layers miss doors most.
+    const bool large_fine_map = ctx.graph.node_count() > kSecondOpinionNodes && ctx.graph.uses_bitmaps();
+    bool layered_done = false;
+    auto layered = [&] {
+      layered_done = true;
+      if (!stop.should_stop()) attempt(request.start, request.goal, true, "search:layers", stop);
+    };
+    if (!found && large_fine_map) layered();
     const double straight = std::hypot(request.goal.x - request.start.x, request.goal.y - request.start.y);
     // (A disc path is never shorter than the straight line.)
-    if (found && ctx.graph.headings_matter() && !stop.should_stop() && ctx.graph.node_count() <= kSecondOpinionNodes &&
-        best_length > kLayeredSearchTrigger * straight) {
-      const double disc = ctx.search.disc_length(ctx.graph, {request.start.x, request.start.y}, {request.goal.x, request.goal.y},
-                                                 best_length / kLayeredSearchTrigger, stop);
-      search_all = best_length > kLayeredSearchTrigger * disc;
+    if (ctx.graph.headings_matter() && !stop.should_stop() &&
+        (best_path.empty() || (!large_fine_map && best_length > kLayeredSearchTrigger * straight))) {
+      const maps::Point2 from{request.start.x, request.start.y}, to{request.goal.x, request.goal.y};
+      const double r_in = ctx.graph.usable_clearance();
+      const double shorter_than =
+          best_path.empty() ? std::numeric_limits<double>::infinity() : best_length / kLayeredSearchTrigger;
+      const detail::DiscPath disc = ctx.search.disc_path(ctx.graph, from, to, r_in, shorter_than, stop);
+      // A slightly larger disc keeps the track off the walls, where the footprint can turn; the
+      // inscribed disc's own track is the last resort (a gap about as wide as the footprint).
+      for (const double margin : {kGuideMargin * r_in, 0.0}) {
+        if (disc.points.empty() || stop.should_stop()) break;
+        const detail::DiscPath track =
+            margin > 0.0 ? ctx.search.disc_path(ctx.graph, from, to, r_in + margin, shorter_than, stop) : disc;
+        if (track.points.empty()) continue;
+        guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
+        if (best_length <= kLayeredSearchTrigger * disc.length) break;
+      }
+      if (!layered_done && (best_path.empty() || (best_length > kLayeredSearchTrigger * disc.length &&
+                                                  (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
+        layered();
     }
-    if (search_all && !stop.should_stop()) attempt(request.start, request.goal, true, "search:layers");
+    if (!layered_done && best_path.empty()) layered();
     if (!best_path.empty()) {
       result.path = std::move(best_path);
       result.waypoints = std::move(best_waypoints);

@@ -1,5 +1,6 @@
 // The default pipeline's search on maps where a grid-aligned search would fail: a corridor whose free
-// band of centre positions misses every cell centre, and corridors at a slant to the grid.
+// band of centre positions misses every cell centre, corridors at a slant to the grid, and a door
+// the footprint passes only at a heading between the search layers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -85,6 +86,50 @@ TEST(PlanSearch, LayersFollowWallsAtASlantToTheGrid) {
   EXPECT_FALSE(ctx.checker().is_free({mid.x, mid.y, 0.0}));
   EXPECT_FALSE(ctx.checker().is_free({mid.x, mid.y, M_PI / 4}));
   EXPECT_TRUE(ctx.checker().is_free({mid.x, mid.y, angle}));
+}
+
+// 12 m x 6 m at 10 cm (a coarse map: exact checks, no bitmaps), two rooms with grid-aligned walls
+// (the layers stay at grid angles) joined through a 3 m thick wall by a channel at 22.5 degrees
+// whose cells lie within 0.39 m of its centre line. A 0.5 m square fits there only within a few
+// degrees of 22.5 (it needs 0.25 (cos d + sin d) m each side at d degrees off), so at no layer
+// heading: the one-layer and layered searches find nothing, the disc's track with headings from
+// the heading pass goes through (turning to the channel and back).
+TEST(PlanSearch, DoorBetweenTheLayersIsFoundOnTheDiscTrack) {
+  maps::OccupancyGrid g;
+  g.width = 120;
+  g.height = 60;
+  g.resolution = 0.1;
+  g.cells.assign(g.cell_count(), maps::CellState::Occupied);
+  const double angle = 22.5 * M_PI / 180.0, ux = std::cos(angle), uy = std::sin(angle);
+  const maps::Point2 a{4.0, 2.3}, b{a.x + 4.0 * ux, a.y + 4.0 * uy};
+  const double half = 0.39, h = 0.5 * std::sqrt(2.0) * g.resolution;
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      const maps::Point2 c = g.cell_center(i, j);
+      const double along = (c.x - a.x) * ux + (c.y - a.y) * uy, across = -(c.x - a.x) * uy + (c.y - a.y) * ux;
+      const bool channel = along >= 0.0 && along <= 4.0 && std::fabs(across) + h <= half;
+      const bool rooms = (i >= 5 && i < 45 && j >= 5 && j < 55) || (i >= 75 && i < 115 && j >= 5 && j < 55);
+      if (channel || rooms) g.set(i, j, maps::CellState::Free);
+    }
+  const maps::Footprint f = square(0.5);
+  PlannerContext ctx(g, f);
+  const maps::Point2 mid{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+  for (double heading : {0.0, M_PI / 4, M_PI / 2}) EXPECT_FALSE(ctx.checker().is_free({mid.x, mid.y, heading}));
+  EXPECT_TRUE(ctx.checker().is_free({mid.x, mid.y, angle}));
+  PlanRequest r;
+  r.start = {2.0, 1.5, 0.0};
+  r.goal = {10.0, 4.5, 0.0};
+  r.cost.slip_ratio = 0.2;
+  const PlanResult res = plan(ctx, r, StopCondition::after(10.0));
+  ASSERT_TRUE(res.solved()) << res.message;
+  EXPECT_FALSE(used_fallback(res));
+  EXPECT_TRUE(std::any_of(res.stages.begin(), res.stages.end(), [](const std::string& s) { return s.rfind("disc-track", 0) == 0; }));
+  EXPECT_TRUE(testing::path_free_independently(res.path, g, f));
+  // Through the channel: the start to its mouth, 4 m inside, its far mouth to the goal (plus the
+  // few centimetres a square needs around the mouths' corners).
+  const double through = std::hypot(a.x - r.start.x, a.y - r.start.y) + 4.0 + std::hypot(r.goal.x - b.x, r.goal.y - b.y);
+  EXPECT_LT(res.cost.translation_length, 1.05 * through);
+  EXPECT_GT(res.cost.rotation, 2.0 * angle - 0.1);  // in and out of the channel's heading
 }
 
 }  // namespace
