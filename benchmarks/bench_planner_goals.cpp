@@ -81,6 +81,12 @@ Sample run_one(hp::PlannerContext& ctx, const std::string& planner, const hm::Po
     std::printf("  long %s (%.3f vs %.3f): --start %g,%g,%g --goal %g,%g,%g stages %s\n", planner.c_str(), out.length,
                 reference, s.x, s.y, s.theta, g.x, g.y, g.theta, st.c_str());
   }
+  if (std::getenv("HOLOPLAN_BENCH_VERBOSE") && out.cpu > 0.2) {
+    std::string st;
+    for (const auto& x : res.stages) st += x + " ";
+    std::printf("  slow %s (%.0f ms CPU): --start %g,%g,%g --goal %g,%g,%g stages %s\n", planner.c_str(), 1e3 * out.cpu, s.x,
+                s.y, s.theta, g.x, g.y, g.theta, st.c_str());
+  }
   if (out.solved && hp::first_collision(ctx, res.path) >= 0) {
     std::printf("  !! %s returned a colliding path\n", planner.c_str());
     out.solved = false;
