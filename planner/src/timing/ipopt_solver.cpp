@@ -307,6 +307,10 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
   // AMD ordering: the KKT matrix is banded (neighbouring grid points only); measured ~10% less CPU than
   // MUMPS's automatic choice on the station paths.
   app->Options()->SetIntegerValue("mumps_pivot_order", 0);
+  // Iterative refinement only when a back-solve's residual asks for it (Ipopt's default is at least
+  // one step per solve): same iterations and durations on the factory station paths, 8-14% fewer
+  // instructions in Ipopt (callgrind; wall-clock differences drown in the machine's load).
+  app->Options()->SetIntegerValue("min_refinement_steps", 0);
   app->Options()->SetStringValue("hessian_approximation", "exact");
   app->Options()->SetNumericValue("tol", settings.tolerance);
   app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time);
