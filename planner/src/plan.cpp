@@ -26,8 +26,10 @@ constexpr double kLayeredSearchTrigger = 1.03;
 constexpr int kSecondOpinionNodes = 100000;
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
 constexpr double kGuideMargin = 0.1;
-// Share of the time limit the one-layer searches may take.
-constexpr double kOneLayerShare = 0.6;
+// Shares of the time left that the one-layer searches, and on large fine maps a layered search
+// before the disc track, may take (an exhaustive search on a 300 k-node map takes ~0.7 s).
+constexpr double kOneLayerShare = 0.4;
+constexpr double kLayeredShare = 0.5;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -308,7 +310,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       unwrap_headings(candidate);
       return consider(candidate);
     };
-    // The disc's track: headings by the heading pass (5 degree steps, turns checked between its
+    // The disc's track: headings by the heading pass (2.5 degree steps, turns checked between its
     // samples), then the usual post-processing.
     auto guided_attempt = [&](const std::vector<maps::Point2>& points, const char* name) {
       result.stages.push_back(name);
@@ -316,10 +318,11 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       for (const maps::Point2& p : points) track.push_back({p.x, p.y, request.start.theta});
       HeadingPassParams hp;
       hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.01, 0.25);
+      hp.headings = 144;
       hp.max_step = 0.09;
       hp.max_repairs = 16;
       const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
-      if (!headed) return;
+      if (!headed || stop.should_stop()) return;
       // Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
       Path sparse{headed->front()};
       for (std::size_t i = 1; i + 1 < headed->size(); ++i) {
@@ -338,10 +341,14 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     auto in_layer = [&](const maps::Pose2& p, int layer) { return maps::Pose2{p.x, p.y, ctx.graph.layer_heading(layer)}; };
     // The one-layer searches leave time for the disc track and the layered search where an
     // exhaustive one-layer search on a large map would take all of it.
-    StopCondition first_stop = stop;
-    if (stop.deadline != Clock::time_point::max())
-      first_stop.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                               std::chrono::duration<double>(kOneLayerShare * stop.remaining_s()));
+    auto share_of_remaining = [&](double share) {
+      StopCondition sooner = stop;
+      if (stop.deadline != Clock::time_point::max())
+        sooner.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(share * stop.remaining_s()));
+      return sooner;
+    };
+    const StopCondition first_stop = share_of_remaining(kOneLayerShare);
     bool found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false,
                          "search:start-heading", first_stop);
     if (!found && !first_stop.should_stop() && goal_layer != start_layer)
@@ -358,11 +365,11 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // are where the layers miss doors most.
     const bool large_fine_map = ctx.graph.node_count() > kSecondOpinionNodes && ctx.graph.uses_bitmaps();
     bool layered_done = false;
-    auto layered = [&] {
+    auto layered = [&](const StopCondition& until) {
       layered_done = true;
-      if (!stop.should_stop()) attempt(request.start, request.goal, true, "search:layers", stop);
+      if (!until.should_stop()) attempt(request.start, request.goal, true, "search:layers", until);
     };
-    if (!found && large_fine_map) layered();
+    if (!found && large_fine_map) layered(share_of_remaining(kLayeredShare));
     const double straight = std::hypot(request.goal.x - request.start.x, request.goal.y - request.start.y);
     // (A disc path is never shorter than the straight line.)
     if (ctx.graph.headings_matter() && !stop.should_stop() &&
@@ -372,9 +379,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       const double shorter_than =
           best_path.empty() ? std::numeric_limits<double>::infinity() : best_length / kLayeredSearchTrigger;
       const detail::DiscPath disc = ctx.search.disc_path(ctx.graph, from, to, r_in, shorter_than, stop);
-      // A slightly larger disc keeps the track off the walls, where the footprint can turn; the
-      // inscribed disc's own track is the last resort (a gap about as wide as the footprint).
-      for (const double margin : {kGuideMargin * r_in, 0.0}) {
+      // A slightly larger disc keeps the track off the walls, where the footprint can turn (a gap
+      // only a centimetre wider than the footprint needs the smaller margin); the inscribed disc's
+      // own track is the last resort (a gap about as wide as the footprint).
+      for (const double margin : {kGuideMargin * r_in, 0.4 * kGuideMargin * r_in, 0.0}) {
         if (disc.points.empty() || stop.should_stop()) break;
         const detail::DiscPath track =
             margin > 0.0 ? ctx.search.disc_path(ctx.graph, from, to, r_in + margin, shorter_than, stop) : disc;
@@ -384,9 +392,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       }
       if (!layered_done && (best_path.empty() || (best_length > kLayeredSearchTrigger * disc.length &&
                                                   (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
-        layered();
+        layered(stop);
     }
-    if (!layered_done && best_path.empty()) layered();
+    // (A layered search stopped at its share gets the rest of the time.)
+    if (best_path.empty() && (!layered_done || !search_exhausted)) layered(stop);
     if (!best_path.empty()) {
       result.path = std::move(best_path);
       result.waypoints = std::move(best_waypoints);
