@@ -322,7 +322,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       hp.max_step = 0.09;
       hp.max_repairs = 16;
       const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
-      if (!headed || stop.should_stop()) return;
+      if (!headed || stop.should_stop()) {
+        tried.push_back(std::string(name) + (headed ? ": stopped" : ": no collision-free headings along it"));
+        return;
+      }
       // Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
       Path sparse{headed->front()};
       for (std::size_t i = 1; i + 1 < headed->size(); ++i) {
@@ -333,7 +336,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
         if (turns || b.theta != a.theta || c.theta != b.theta) sparse.push_back(b);
       }
       sparse.push_back(headed->back());
-      consider(sparse);
+      if (!consider(sparse)) tried.push_back(std::string(name) + ": not collision-free after post-processing");
     };
     // The layers follow the map's walls, so the start/goal heading may lie between two layers.
     const int start_layer = ctx.graph.nearest_layer(request.start.theta);
