@@ -15,6 +15,28 @@ namespace {
 
 using testing::square;
 
+// A blocked grid with the cells free whose whole square lies within `half` of the segment from `a`,
+// `length` long at `angle`, or for which `also_free` says so (rooms).
+template <class AlsoFree>
+maps::OccupancyGrid channel_map(int width, int height, double resolution, const maps::Point2& a, double angle,
+                                double length, double half, AlsoFree also_free) {
+  maps::OccupancyGrid g;
+  g.width = width;
+  g.height = height;
+  g.resolution = resolution;
+  g.cells.assign(g.cell_count(), maps::CellState::Occupied);
+  const double ux = std::cos(angle), uy = std::sin(angle), h = 0.5 * std::sqrt(2.0) * resolution;
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      const maps::Point2 c = g.cell_center(i, j);
+      const double along = (c.x - a.x) * ux + (c.y - a.y) * uy, across = -(c.x - a.x) * uy + (c.y - a.y) * ux;
+      // the whole cell square within `half` of the line (its centre within half - half diagonal)
+      if ((along >= 0.0 && along <= length && std::fabs(across) + h <= half) || also_free(i, j, c))
+        g.set(i, j, maps::CellState::Free);
+    }
+  return g;
+}
+
 bool used_fallback(const PlanResult& r) {
   return std::any_of(r.stages.begin(), r.stages.end(), [](const std::string& s) { return s.rfind("ompl:", 0) == 0; });
 }
@@ -52,23 +74,11 @@ TEST(PlanSearch, CorridorBetweenCellCentresIsFoundBySearch) {
 // fits); at 0 or 45 degrees it needs 0.32 or 0.33 m (it does not). The search layers must follow
 // the walls to find it without the sampling fallback, and without turning.
 TEST(PlanSearch, LayersFollowWallsAtASlantToTheGrid) {
-  maps::OccupancyGrid g;
-  g.width = 600;
-  g.height = 350;
-  g.resolution = 0.02;
-  g.cells.assign(g.cell_count(), maps::CellState::Occupied);
-  const double angle = 20.0 * M_PI / 180.0, ux = std::cos(angle), uy = std::sin(angle);
-  const maps::Point2 a{1.5, 1.5}, b{a.x + 9.0 * ux, a.y + 9.0 * uy};
-  const double half = 0.305, room = 1.2, h = 0.5 * std::sqrt(2.0) * g.resolution;
-  for (int j = 0; j < g.height; ++j)
-    for (int i = 0; i < g.width; ++i) {
-      const maps::Point2 c = g.cell_center(i, j);
-      const double along = (c.x - a.x) * ux + (c.y - a.y) * uy, across = -(c.x - a.x) * uy + (c.y - a.y) * ux;
-      // the whole cell square within `half` of the line (its centre within half - half diagonal)
-      const bool corridor = along >= 0.0 && along <= 9.0 && std::fabs(across) + h <= half;
-      const bool rooms = std::hypot(c.x - a.x, c.y - a.y) < room || std::hypot(c.x - b.x, c.y - b.y) < room;
-      if (corridor || rooms) g.set(i, j, maps::CellState::Free);
-    }
+  const double angle = 20.0 * M_PI / 180.0, room = 1.2;
+  const maps::Point2 a{1.5, 1.5}, b{a.x + 9.0 * std::cos(angle), a.y + 9.0 * std::sin(angle)};
+  const maps::OccupancyGrid g = channel_map(600, 350, 0.02, a, angle, 9.0, 0.305, [&](int, int, const maps::Point2& c) {
+    return std::hypot(c.x - a.x, c.y - a.y) < room || std::hypot(c.x - b.x, c.y - b.y) < room;
+  });
   const maps::Footprint f = square(0.5);
   PlannerContext ctx(g, f);
   PlanRequest r;
@@ -95,22 +105,11 @@ TEST(PlanSearch, LayersFollowWallsAtASlantToTheGrid) {
 // heading: the one-layer and layered searches find nothing, the disc's track with headings from
 // the heading pass goes through (turning to the channel and back).
 TEST(PlanSearch, DoorBetweenTheLayersIsFoundOnTheDiscTrack) {
-  maps::OccupancyGrid g;
-  g.width = 120;
-  g.height = 60;
-  g.resolution = 0.1;
-  g.cells.assign(g.cell_count(), maps::CellState::Occupied);
-  const double angle = 22.5 * M_PI / 180.0, ux = std::cos(angle), uy = std::sin(angle);
-  const maps::Point2 a{4.0, 2.3}, b{a.x + 4.0 * ux, a.y + 4.0 * uy};
-  const double half = 0.39, h = 0.5 * std::sqrt(2.0) * g.resolution;
-  for (int j = 0; j < g.height; ++j)
-    for (int i = 0; i < g.width; ++i) {
-      const maps::Point2 c = g.cell_center(i, j);
-      const double along = (c.x - a.x) * ux + (c.y - a.y) * uy, across = -(c.x - a.x) * uy + (c.y - a.y) * ux;
-      const bool channel = along >= 0.0 && along <= 4.0 && std::fabs(across) + h <= half;
-      const bool rooms = (i >= 5 && i < 45 && j >= 5 && j < 55) || (i >= 75 && i < 115 && j >= 5 && j < 55);
-      if (channel || rooms) g.set(i, j, maps::CellState::Free);
-    }
+  const double angle = 22.5 * M_PI / 180.0;
+  const maps::Point2 a{4.0, 2.3}, b{a.x + 4.0 * std::cos(angle), a.y + 4.0 * std::sin(angle)};
+  const maps::OccupancyGrid g = channel_map(120, 60, 0.1, a, angle, 4.0, 0.39, [](int i, int j, const maps::Point2&) {
+    return (i >= 5 && i < 45 && j >= 5 && j < 55) || (i >= 75 && i < 115 && j >= 5 && j < 55);
+  });
   const maps::Footprint f = square(0.5);
   PlannerContext ctx(g, f);
   const maps::Point2 mid{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
