@@ -286,6 +286,25 @@ TEST(TimePath, JerkLimitedTrajectoriesKeepEveryLimitIncludingJerk) {
   }
 }
 
+// A turn of a planner path (tests/planner/data/README.md) where the speed through the turn is limited by
+// jerk from the path's own curvature, with a 0.2% dip in the cruise there. The local slow-downs took the
+// dip for a cause of the jerk and flattened the cruise to it, 0.2% per round, for all 40 rounds; the
+// uniform slow-down then made the whole motion 1.52 times slower (5.16 s, +82% on the optimum).
+TEST(TimePath, JerkSlowDownsDoNotStallOnAShallowDip) {
+  const kin::Vehicle v = factory_agv();
+  const kin::Path path = planner_path("planner_conveyor_9_conveyor_4_turn.csv");
+  for (Solver solver : {Solver::Ipopt, Solver::Reachability}) {
+    SCOPED_TRACE(to_string(solver));
+    const TimingResult r = run(path, v, solver, true, true);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+    EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
+    EXPECT_LT(r.jerk_slowdowns, 20);
+    EXPECT_NEAR(r.time_scale, 1.0, 1e-6) << r.message;
+    EXPECT_LT(r.duration, 1.5 * r.optimum_duration);  // 3.85 s against 2.83 s
+  }
+}
+
 TEST(TimePath, WithoutJerkLimitsNothingChanges) {
   kin::Vehicle v = factory_agv();
   v.limits.rod_jerk.reset();

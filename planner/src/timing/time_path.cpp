@@ -436,6 +436,9 @@ TimingResult time_path(const TimingRequest& request) {
   if (jerk && resolvable) {
     ReachabilitySolver& solver = reachability;
     Pieces& solved = fine;
+    // Fine-grid points that a peak or dip rule has flattened in an earlier round, per piece.
+    std::vector<std::vector<char>> flattened(solved.grids.size());
+    for (size_t k = 0; k < solved.grids.size(); ++k) flattened[k].assign(solved.grids[k].size(), 0);
     for (int round = 0; round < kMaxJerkRounds; ++round) {
       std::vector<SampleOrigin> origins;
       std::vector<double> slow;
@@ -455,10 +458,17 @@ TimingResult time_path(const TimingRequest& request) {
       // New speed caps (sdot^2) per grid point. Where the profile under a failing sample's window has a
       // peak or a dip (which the window averages over, or a switch between accelerating and braking), the
       // cap flattens it: the vehicle cruises for about W there. Elsewhere (e.g. jerk from the path's own
-      // curvature changes at speed) the cap lowers the speed by the sample's factor.
+      // curvature changes at speed) the cap lowers the speed by the sample's factor. So does a sample
+      // whose window covers points flattened in an earlier round: flattening did not cure it, so the
+      // jerk is not the profile's shape. (Without this rule a 0.2% dip in a cruise whose jerk came from
+      // the path's curvature was flattened to the dip, 0.2% slower per round, for all 40 rounds, and the
+      // uniform slow-down then cost a factor of 1.5 on conveyor_9 -> conveyor_4.)
       std::vector<std::vector<double>> cap(solved.grids.size());
-      for (size_t k = 0; k < solved.grids.size(); ++k)
+      std::vector<std::vector<char>> flattening(solved.grids.size());
+      for (size_t k = 0; k < solved.grids.size(); ++k) {
         cap[k].assign(solved.grids[k].size(), std::numeric_limits<double>::infinity());
+        flattening[k].assign(solved.grids[k].size(), 0);
+      }
       for (size_t j = 0; j < slow.size(); ++j) {
         if (slow[j] <= 1.0 + kCheckTolerance) continue;
         const SampleOrigin& o = origins[j];
@@ -477,12 +487,15 @@ TimingResult time_path(const TimingRequest& request) {
           inner_max = std::max(inner_max, b[i]);
           inner_min = std::min(inner_min, b[i]);
         }
-        const bool peak = inner_max > edge_hi * (1.0 + kFlatTolerance) && edge_lo > 0.0;
-        const bool dip = inner_min < edge_lo * (1.0 - kFlatTolerance) && inner_min > 0.0;
+        bool flattened_before = false;
+        for (int i = lo; i <= hi && !flattened_before; ++i) flattened_before = flattened[o.piece][i] != 0;
+        const bool peak = !flattened_before && inner_max > edge_hi * (1.0 + kFlatTolerance) && edge_lo > 0.0;
+        const bool dip = !flattened_before && inner_min < edge_lo * (1.0 - kFlatTolerance) && inner_min > 0.0;
         const double factor = 1.0 / (slow[j] * slow[j] * kJerkSlowDownMargin);
         for (int i = lo; i <= hi; ++i) {
           const double level = peak ? edge_lo : dip ? inner_min : b[i] * factor;
           cap[o.piece][i] = std::min(cap[o.piece][i], level);
+          if (peak || dip) flattening[o.piece][i] = 1;
         }
       }
       bool changed = false, failed = false;
@@ -503,6 +516,8 @@ TimingResult time_path(const TimingRequest& request) {
         changed = true;
       }
       if (!changed || failed) break;
+      for (size_t k = 0; k < flattened.size(); ++k)
+        for (size_t i = 0; i < flattened[k].size(); ++i) flattened[k][i] |= flattening[k][i];
       ++result.jerk_slowdowns;
     }
   }
