@@ -101,9 +101,11 @@ double profile_duration(const std::vector<PieceProfile>& pieces) {
 namespace {
 
 // One output sample at path position s with path speed sdot and acceleration sddot (unscaled
-// time; k stretches it), and its world acceleration when asked for.
+// time; k stretches it), and its world acceleration when asked for. `inverse_jacobian` is
+// kin::inverse_jacobian(geometry), computed once per resampling: world_to_actuator(geometry, theta) is
+// inverse_jacobian * world_to_body(theta).
 void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration, const PathSpline& path,
-                   const kin::Geometry& geometry, double t, double s, double sdot, double sddot, double k) {
+                   const Eigen::Matrix3d& inverse_jacobian, double t, double s, double sdot, double sddot, double k) {
   Eigen::Vector3d q, dq, ddq;
   path.evaluate(s, q, dq, ddq);
   kin::TrajectorySample sample;
@@ -111,7 +113,8 @@ void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* wor
   sample.pose = kin::Pose{flush(q.x()), flush(q.y()), flush(q.z())};
   const Eigen::Vector3d v = (dq * (sdot / k)).unaryExpr(&flush);
   sample.velocity = kin::world_twist_from(v);
-  sample.actuators = kin::actuator_rates_from((kin::world_to_actuator(geometry, q.z()) * v).unaryExpr(&flush).eval());
+  sample.actuators =
+      kin::actuator_rates_from(((inverse_jacobian * kin::world_to_body(q.z())) * v).unaryExpr(&flush).eval());
   traj.samples.push_back(sample);
   if (world_acceleration) world_acceleration->push_back((dq * sddot + ddq * sdot * sdot) / (k * k));
 }
@@ -142,6 +145,7 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
   const double total = start.back() * k;
   kin::TimedTrajectory traj;
   const size_t steps = sample_steps(total, dt, traj, world_acceleration);
+  const Eigen::Matrix3d inverse_jacobian = kin::inverse_jacobian(geometry);
   size_t piece = 0;
   auto emit = [&](double t_out) {
     const double t = t_out / k;
@@ -154,7 +158,7 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
     const PieceProfile& p = pieces[piece];
     const double s = std::clamp((i1 - i0) / w, 0.0, p.s.back());
     const double sdot = std::max((s1 - s0) / w, 0.0), sddot = (v1 - v0) / w;
-    append_sample(traj, world_acceleration, *p.path, geometry, t_out, s, sdot, sddot, k);
+    append_sample(traj, world_acceleration, *p.path, inverse_jacobian, t_out, s, sdot, sddot, k);
     if (origins) origins->push_back(SampleOrigin{static_cast<int>(piece), s0, s1});
   };
   for (size_t sample = 0; sample < steps; ++sample) emit(sample * dt);
@@ -176,8 +180,9 @@ kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin
   if (!std::isfinite(total)) throw std::invalid_argument("resample: the profile has an interval at rest at both ends");
   kin::TimedTrajectory traj;
   const size_t steps = sample_steps(total, dt, traj, world_acceleration);
+  const Eigen::Matrix3d inverse_jacobian = kin::inverse_jacobian(geometry);
   auto emit = [&](double t, const PathSpline& path, double s, double sdot, double sddot) {
-    append_sample(traj, world_acceleration, path, geometry, t, s, sdot, sddot, k);
+    append_sample(traj, world_acceleration, path, inverse_jacobian, t, s, sdot, sddot, k);
   };
 
   size_t sample = 0;
@@ -226,6 +231,9 @@ LimitReport check_limits(const kin::TimedTrajectory& trajectory, const std::vect
   const char* accel_key[3] = {"rod_accel", "sprocket_accel", "sprocket_accel"};
   const bool motor = use_motor_model && vehicle.motor && vehicle.inertia;
   const Eigen::Matrix3d jt = kin::jacobian(g).transpose();
+  // world_to_actuator(g, theta) is inverse_jacobian(g) * world_to_body(theta) (and its derivative alike):
+  // the constant factor once, the rotation once per sample (the jerk stage checks every round).
+  const Eigen::Matrix3d ji = kin::inverse_jacobian(g);
   const size_t n = trajectory.samples.size();
   if (slow_down) slow_down->assign(n, 1.0);
   // `root`: 1 for speed-type limits, 2 for acceleration-type, 3 for jerk (how the value scales with speed).
@@ -246,9 +254,11 @@ LimitReport check_limits(const kin::TimedTrajectory& trajectory, const std::vect
     const kin::TrajectorySample& s = trajectory.samples[k];
     const double theta = s.pose.theta;
     const Eigen::Vector3d v = kin::to_vector(s.velocity);
-    const Eigen::Vector3d u = kin::world_to_actuator(g, theta) * v;
+    const Eigen::Matrix3d body = kin::world_to_body(theta);
+    const Eigen::Matrix3d a = ji * body;
+    const Eigen::Vector3d u = a * v;
     const Eigen::Vector3d& wa = world_acceleration.at(k);
-    accel[k] = kin::world_to_actuator(g, theta) * wa + kin::world_to_actuator_derivative(g, theta) * v * v.z();
+    accel[k] = a * wa + (ji * kin::world_to_body_derivative(theta)) * v * v.z();
     for (int j = 0; j < 3; ++j) {
       note(std::abs(u[j]) / speed_limit[j], r.speed, speed_key[j], s.t, k, 1);
       note(std::abs(accel[k][j]) / accel_limit[j], r.acceleration, accel_key[j], s.t, k, 2);
@@ -257,7 +267,7 @@ LimitReport check_limits(const kin::TimedTrajectory& trajectory, const std::vect
     if (motor) {
       const kin::MotorModel& m = *vehicle.motor;
       const Eigen::Vector3d mass(vehicle.inertia->mass, vehicle.inertia->mass, vehicle.inertia->yaw_inertia);
-      const Eigen::Vector3d tau = jt * mass.cwiseProduct(kin::world_to_body(theta) * wa);
+      const Eigen::Vector3d tau = jt * mass.cwiseProduct(body * wa);
       const double share[3] = {0.5, 1.0, 1.0};
       for (int j = 0; j < 3; ++j) {
         const double current = tau[j] * share[j] / (m.gear_ratio * m.gear_efficiency * m.back_emf_constant);
