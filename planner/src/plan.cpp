@@ -26,7 +26,7 @@ constexpr double kLayeredSearchTrigger = 1.03;
 constexpr int kSecondOpinionNodes = 100000;
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
 constexpr double kGuideMargin = 0.1;
-// Shares of the time left that the one-layer searches, and on large fine maps a layered search
+// Shares of the time left that the one-layer searches, and on bitmap graphs a layered search
 // before the disc track, may take (an exhaustive search on a 300 k-node map takes ~0.7 s).
 constexpr double kOneLayerShare = 0.4;
 constexpr double kLayeredShare = 0.5;
@@ -317,7 +317,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       Path track;
       for (const maps::Point2& p : points) track.push_back({p.x, p.y, request.start.theta});
       HeadingPassParams hp;
-      hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.01, 0.25);
+      hp.sample_spacing = std::clamp(0.5 * ctx.grid.resolution, 0.02, 0.25);
       hp.headings = 144;
       hp.max_step = 0.09;
       hp.max_repairs = 16;
@@ -363,20 +363,25 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // (all layers, turns anywhere) finds the turns the one layer cannot make. On large fine maps
     // (bitmap graphs over kSecondOpinionNodes: the 4-million-cell factory, whose weighted-A* paths
     // are often 10 % above the disc's) the disc track's heading pass over long paths costs more
-    // than the speed goals allow: there the layered search runs first when the one layer found
-    // nothing, and the disc track only when that found nothing either. Coarse maps (exact checks)
-    // are where the layers miss doors most.
+    // than the speed goals allow: there the disc track runs only when the one layer and the layered
+    // search found nothing. Coarse maps (exact checks) are where the layers miss doors most.
     const bool large_fine_map = ctx.graph.node_count() > kSecondOpinionNodes && ctx.graph.uses_bitmaps();
     bool layered_done = false;
     auto layered = [&](const StopCondition& until) {
       layered_done = true;
       if (!until.should_stop()) attempt(request.start, request.goal, true, "search:layers", until);
     };
-    if (!found && large_fine_map) layered(share_of_remaining(kLayeredShare));
+    // Bitmap graphs search all layers fast: after a failed one-layer search that comes first there
+    // (on coarse maps the disc track is the cheaper first try).
+    if (!found && ctx.graph.uses_bitmaps()) layered(share_of_remaining(kLayeredShare));
     const double straight = std::hypot(request.goal.x - request.start.x, request.goal.y - request.start.y);
-    // (A disc path is never shorter than the straight line.)
+    // Costs are compared with what the disc's length (never below the straight line) plus the turn
+    // between start and goal headings would cost: a path as short as the disc's that turns much more
+    // is no better.
+    const double least_turn_cost =
+        rw * std::fabs(std::remainder(request.goal.theta - request.start.theta, 2.0 * 3.14159265358979323846));
     if (ctx.graph.headings_matter() && !stop.should_stop() &&
-        (best_path.empty() || (!large_fine_map && best_length > kLayeredSearchTrigger * straight))) {
+        (best_path.empty() || (!large_fine_map && best_cost > kLayeredSearchTrigger * (straight + least_turn_cost)))) {
       const maps::Point2 from{request.start.x, request.start.y}, to{request.goal.x, request.goal.y};
       const double r_in = ctx.graph.usable_clearance();
       const double shorter_than =
@@ -391,10 +396,11 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
             margin > 0.0 ? ctx.search.disc_path(ctx.graph, from, to, r_in + margin, shorter_than, stop) : disc;
         if (track.points.empty()) continue;
         guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
-        if (best_length <= kLayeredSearchTrigger * disc.length) break;
+        if (best_cost <= kLayeredSearchTrigger * (disc.length + least_turn_cost)) break;
       }
-      if (!layered_done && (best_path.empty() || (best_length > kLayeredSearchTrigger * disc.length &&
-                                                  (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
+      const bool near_disc = best_cost <= kLayeredSearchTrigger * (disc.length + least_turn_cost);
+      if (!layered_done &&
+          (best_path.empty() || (!near_disc && (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
         layered(stop);
     }
     // (A layered search stopped at its share gets the rest of the time.)
