@@ -83,6 +83,18 @@ constexpr int kCoarseGridChecks = 7;
 constexpr int kMaxJerkRounds = 40;
 constexpr double kJerkSlowDownMargin = 1.02;  // local slow-downs aim a little below the limit
 constexpr double kFlatTolerance = 1e-3;       // a profile this close to constant counts as cruising
+// A jerk-stage round whose trajectory a uniform slow-down by at most this much would fix ends the local
+// slow-downs. The last rounds typically break an acceleration limit by 1e-4 (the window averages s(t), the
+// actuator accelerations are not linear in it): a round lowers the speed by ~1% over a window there,
+// 10-20 ms of duration on the factory pairs, the uniform slow-down costs 1e-4 of it (2-6 ms).
+constexpr double kJerkUniformFinish = 2e-4;
+
+// The uniform slow-down factor (t -> k t) that brings every enforced family of `l` within its limit:
+// speeds scale with 1/k, accelerations and currents with 1/k^2, jerks with 1/k^3.
+double uniform_slow_down(const LimitReport& l, bool jerk) {
+  return std::max({l.speed, l.slip, l.voltage, std::sqrt(l.acceleration), std::sqrt(l.current),
+                   jerk ? std::cbrt(l.jerk) : 1.0, 1.0});
+}
 
 bool has_sqrt_rows(const TimingGrid& g) {
   for (const ConstraintRow& r : g.rows)
@@ -446,7 +458,7 @@ TimingResult time_path(const TimingRequest& request) {
       result.trajectory = resample(profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
       result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, true, &slow);
       passed = result.limits.max_ratio <= 1.0 + kCheckTolerance;
-      if (passed) break;
+      if (passed || uniform_slow_down(result.limits, true) <= 1.0 + kJerkUniformFinish) break;
       if (round == 0) {
         window *= 2.0;
         // Ipopt's grid is too coarse to place slow-downs: they go on the fine grid, by reachability.
@@ -544,10 +556,7 @@ TimingResult time_path(const TimingRequest& request) {
       if (too_slow) m << " with the motion already " << request.max_slow_down << " times slower than the optimum";
       return fail(TimingStatus::LimitCheckFailed, m.str());
     }
-    const LimitReport& l = result.limits;
-    const double factor = std::max({l.speed, l.slip, l.voltage, std::sqrt(l.acceleration), std::sqrt(l.current),
-                                    jerk ? std::cbrt(l.jerk) : 1.0, 1.0});
-    scale *= factor * (1.0 + 1e-7);
+    scale *= uniform_slow_down(result.limits, jerk) * (1.0 + 1e-7);
   }
   result.time_scale = scale;
   result.jerk_window = window;
