@@ -445,7 +445,9 @@ TimingResult time_path(const TimingRequest& request) {
   // local slow-downs follow where the smoothed trajectory still breaks one: new speed caps on the fine
   // grid points that the failing samples average over, and reachability solves the piece again there.
   std::vector<Eigen::Vector3d> acceleration;
-  bool passed = false;  // the jerk stage's last resampling at time scale 1 passed the final check
+  // The jerk stage ended right after a check: result.trajectory and result.limits are the final check of
+  // the current profiles at time scale 1.
+  bool checked = false;
   if (jerk && resolvable) {
     ReachabilitySolver& solver = reachability;
     Pieces& solved = fine;
@@ -457,8 +459,9 @@ TimingResult time_path(const TimingRequest& request) {
       std::vector<double> slow;
       result.trajectory = resample(profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
       result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, true, &slow);
-      passed = result.limits.max_ratio <= 1.0 + kCheckTolerance;
-      if (passed || uniform_slow_down(result.limits, true) <= 1.0 + kJerkUniformFinish) break;
+      checked = result.limits.max_ratio <= 1.0 + kCheckTolerance ||
+                uniform_slow_down(result.limits, true) <= 1.0 + kJerkUniformFinish;
+      if (checked) break;
       if (round == 0) {
         window *= 2.0;
         // Ipopt's grid is too coarse to place slow-downs: they go on the fine grid, by reachability.
@@ -539,13 +542,14 @@ TimingResult time_path(const TimingRequest& request) {
   // Resample and check; slow down uniformly while a limit is exceeded between grid points.
   double scale = 1.0;
   for (int attempt = 0;; ++attempt) {
-    if (passed) break;  // the same samples and check as the jerk stage's last round
-    try {
-      result.trajectory = resample(profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
-    } catch (const std::exception& e) {
-      return fail(TimingStatus::Infeasible, std::string("infeasible: ") + e.what());
+    if (attempt > 0 || !checked) {
+      try {
+        result.trajectory = resample(profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
+      } catch (const std::exception& e) {
+        return fail(TimingStatus::Infeasible, std::string("infeasible: ") + e.what());
+      }
+      result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, jerk);
     }
-    result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, jerk);
     if (result.limits.max_ratio <= 1.0 + kCheckTolerance) break;
     const bool too_slow = result.trajectory.duration() > request.max_slow_down * result.optimum_duration;
     if (attempt == kMaxSlowDowns || too_slow) {
