@@ -301,7 +301,7 @@ TEST(TimePath, JerkSlowDownsDoNotStallOnAShallowDip) {
     EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
     EXPECT_LT(r.jerk_slowdowns, 20);
     EXPECT_NEAR(r.time_scale, 1.0, 1e-6) << r.message;
-    EXPECT_LT(r.duration, 1.5 * r.optimum_duration);  // 3.85 s against 2.83 s
+    EXPECT_LT(r.duration, 1.5 * r.optimum_duration);  // 3.87 s against 2.83 s
   }
 }
 

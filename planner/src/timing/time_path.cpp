@@ -476,10 +476,11 @@ TimingResult time_path(const TimingRequest& request) {
       // peak or a dip (which the window averages over, or a switch between accelerating and braking), the
       // cap flattens it: the vehicle cruises for about W there. Elsewhere (e.g. jerk from the path's own
       // curvature changes at speed) the cap lowers the speed by the sample's factor. So does a sample
-      // whose window covers points flattened in an earlier round: flattening did not cure it, so the
-      // jerk is not the profile's shape. (Without this rule a 0.2% dip in a cruise whose jerk came from
-      // the path's curvature was flattened to the dip, 0.2% slower per round, for all 40 rounds, and the
-      // uniform slow-down then cost a factor of 1.5 on conveyor_9 -> conveyor_4.)
+      // whose window covers points flattened in an earlier round (flattening did not cure it, so the
+      // jerk is not the profile's shape), and one whose peak or dip is shallower than its factor.
+      // (Without these rules a 0.2% dip in a cruise whose jerk came from the path's curvature was
+      // flattened to the dip, 0.2% slower per round, for all 40 rounds, and the uniform slow-down then
+      // cost a factor of 1.5 on conveyor_9 -> conveyor_4.)
       std::vector<std::vector<double>> cap(solved.grids.size());
       std::vector<std::vector<char>> flattening(solved.grids.size());
       for (size_t k = 0; k < solved.grids.size(); ++k) {
@@ -506,9 +507,12 @@ TimingResult time_path(const TimingRequest& request) {
         }
         bool flattened_before = false;
         for (int i = lo; i <= hi && !flattened_before; ++i) flattened_before = flattened[o.piece][i] != 0;
-        const bool peak = !flattened_before && inner_max > edge_hi * (1.0 + kFlatTolerance) && edge_lo > 0.0;
-        const bool dip = !flattened_before && inner_min < edge_lo * (1.0 - kFlatTolerance) && inner_min > 0.0;
         const double factor = 1.0 / (slow[j] * slow[j] * kJerkSlowDownMargin);
+        // A flattening that lowers no point by the sample's factor is too shallow to be the cause either.
+        const bool peak = !flattened_before && inner_max > edge_hi * (1.0 + kFlatTolerance) && edge_lo > 0.0 &&
+                          inner_max * factor >= edge_lo;
+        const bool dip = !peak && !flattened_before && inner_min < edge_lo * (1.0 - kFlatTolerance) &&
+                         inner_min > 0.0 && edge_hi * factor >= inner_min;
         for (int i = lo; i <= hi; ++i) {
           const double level = peak ? edge_lo : dip ? inner_min : b[i] * factor;
           cap[o.piece][i] = std::min(cap[o.piece][i], level);
