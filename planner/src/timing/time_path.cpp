@@ -86,7 +86,7 @@ constexpr double kFlatTolerance = 1e-3;       // a profile this close to constan
 // A jerk-stage round whose trajectory a uniform slow-down by at most this much would fix ends the local
 // slow-downs. The last rounds typically break an acceleration limit by 1e-4 (the window averages s(t), the
 // actuator accelerations are not linear in it): a round lowers the speed by ~1% over a window there,
-// 10-20 ms of duration on the factory pairs, the uniform slow-down costs 1e-4 of it (2-6 ms).
+// 6-10 ms of duration each on the factory pairs; the uniform slow-down costs 1e-4 of it (1-3 ms).
 constexpr double kJerkUniformFinish = 2e-4;
 
 // The uniform slow-down factor (t -> k t) that brings every enforced family of `l` within its limit:
