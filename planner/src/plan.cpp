@@ -317,7 +317,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       Path track;
       for (const maps::Point2& p : points) track.push_back({p.x, p.y, request.start.theta});
       HeadingPassParams hp;
-      hp.sample_spacing = std::clamp(0.5 * ctx.grid.resolution, 0.02, 0.25);
+      hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.01, 0.25);
       hp.headings = 144;
       hp.max_step = 0.09;
       hp.max_repairs = 16;
