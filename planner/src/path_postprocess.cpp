@@ -268,26 +268,17 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     ks[n - 1] = best;
     for (std::size_t i = n - 1; i > 0; --i) ks[i - 1] = ((ks[i] - back[i * K + ks[i]]) % K + K) % K;
     // The first colliding motion between samples: exclude it and solve again.
-    maps::Pose2 prev{samples[0].x, samples[0].y, start_theta};
-    double theta = start_theta;
+    Path out{{samples[0].x, samples[0].y, start_theta}};
     for (std::size_t i = 1; i < n; ++i) {
-      theta += back[i * K + ks[i]] * step;
-      const maps::Pose2 cur{samples[i].x, samples[i].y, theta};
+      const Pose& prev = out.back();
+      const Pose p{samples[i].x, samples[i].y, prev.theta + back[i * K + ks[i]] * step};
       std::uint8_t& m = motion_at(i, ks[i], back[i * K + ks[i]]);
-      if (m == 0) m = detail::fast_motion_free(checker, prev, cur) ? 1 : 2;
+      if (m == 0) m = detail::fast_motion_free(checker, {prev.x, prev.y, prev.theta}, {p.x, p.y, p.theta}) ? 1 : 2;
       if (m == 2) {
         first_changed = i;
         return Path{};
       }
-      prev = cur;
-    }
-    Path out;
-    theta = start_theta;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i > 0) theta += back[i * K + ks[i]] * step;
-      const Pose p{samples[i].x, samples[i].y, theta};
-      if (!out.empty() && std::fabs(out.back().x - p.x) < 1e-12 && std::fabs(out.back().y - p.y) < 1e-12 &&
-          std::fabs(out.back().theta - p.theta) < 1e-12)
+      if (std::fabs(prev.x - p.x) < 1e-12 && std::fabs(prev.y - p.y) < 1e-12 && std::fabs(prev.theta - p.theta) < 1e-12)
         continue;
       out.push_back(p);
     }
