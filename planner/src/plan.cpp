@@ -20,8 +20,9 @@ using Clock = std::chrono::steady_clock;
 using kinematics::Path;
 using kinematics::Pose;
 
-// One-layer paths longer than kLayeredSearchTrigger times the inscribed disc's path also get the
-// disc's track and, on graphs up to kSecondOpinionNodes nodes, the layered search (see plan()).
+// One-layer paths costing more than kLayeredSearchTrigger times the inscribed disc's path (plus the
+// start-to-goal turn) also get the disc's track and, on graphs up to kSecondOpinionNodes nodes,
+// the layered search (see plan()).
 constexpr double kLayeredSearchTrigger = 1.03;
 constexpr int kSecondOpinionNodes = 100000;
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
@@ -387,6 +388,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       const double shorter_than =
           best_path.empty() ? std::numeric_limits<double>::infinity() : best_length / kLayeredSearchTrigger;
       const detail::DiscPath disc = ctx.search.disc_path(ctx.graph, from, to, r_in, shorter_than, stop);
+      auto near_disc = [&] { return best_cost <= kLayeredSearchTrigger * (disc.length + least_turn_cost); };
       // A slightly larger disc keeps the track off the walls, where the footprint can turn (a gap
       // only a centimetre wider than the footprint needs the smaller margin); the inscribed disc's
       // own track is the last resort (a gap about as wide as the footprint).
@@ -396,11 +398,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
             margin > 0.0 ? ctx.search.disc_path(ctx.graph, from, to, r_in + margin, shorter_than, stop) : disc;
         if (track.points.empty()) continue;
         guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
-        if (best_cost <= kLayeredSearchTrigger * (disc.length + least_turn_cost)) break;
+        if (near_disc()) break;
       }
-      const bool near_disc = best_cost <= kLayeredSearchTrigger * (disc.length + least_turn_cost);
       if (!layered_done &&
-          (best_path.empty() || (!near_disc && (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
+          (best_path.empty() || (!near_disc() && (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
         layered(stop);
     }
     // (A layered search stopped at its share gets the rest of the time.)
