@@ -102,10 +102,7 @@ SearchGraph::SearchGraph(const maps::OccupancyGrid& grid, const maps::FootprintC
   // Where a cell holds the footprint at every heading (Moving AI's 1 m cells), no heading opens a
   // passage that another closes: the layers then stay at grid angles.
   headings_matter_ = checker.footprint().circumscribed_radius() > 0.5 * grid.resolution;
-  if (headings_matter_) {
-    heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
-    sites_ = checker.distance_field().nearby_blocked_corners();
-  }
+  if (headings_matter_) heading_offset_ = dominant_wall_direction(grid, checker.distance_field());
   const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
   const std::size_t fine_n = static_cast<std::size_t>(fine_w_) * fine_h_;
   point_.resize(n);
@@ -209,7 +206,9 @@ void SearchGraph::place_in_cell(const maps::OccupancyGrid& grid, int node, int c
 
 double SearchGraph::site_clearance(double x, double y) const {
   const maps::DistanceField& field = checker_->distance_field();
-  if (sites_.empty()) return field.distance(x, y);
+  if (!headings_matter_) return field.distance(x, y);
+  // Built on first use: most queries never need the disc's path (0.1 s on a 4-million-cell map).
+  if (sites_.empty()) sites_ = field.nearby_blocked_corners();
   double gx, gy;
   field.to_grid_cells(x, y, gx, gy);
   if (!(gx >= 0.0 && gy >= 0.0 && gx <= fine_w_ && gy <= fine_h_)) return 0.0;

@@ -74,7 +74,7 @@ class SearchGraph {
   bool headings_matter_ = true;
   std::vector<maps::Point2> point_;
   std::vector<std::uint8_t> usable_;
-  std::vector<std::int32_t> sites_;  // per grid corner, a nearby blocked corner (headings_matter_ only)
+  mutable std::vector<std::int32_t> sites_;  // per grid corner, a nearby blocked corner (lazily)
   int fine_w_ = 0, fine_h_ = 0;
   bool bitmaps_ = false;  // configuration-space bitmaps (fine maps) or exact cached checks
   mutable std::vector<std::uint8_t> cfree_[4];  // per fine cell: 0 unknown, 1 free, 2 blocked
