@@ -24,7 +24,9 @@ using kinematics::Pose;
 // start-to-goal turn) also get the disc's track and, on graphs up to kSecondOpinionNodes nodes,
 // the layered search (see plan()).
 constexpr double kLayeredSearchTrigger = 1.03;
-constexpr int kSecondOpinionNodes = 100000;
+// (The Nav2 warehouse's 5 cm bitmap graph has 106 k nodes and gets it: one query's path there went
+// 1.09 -> 1.01 x the disc bound. The factory's has 250 k, willow 2010's 344 k, stata's 562 k.)
+constexpr int kSecondOpinionNodes = 200000;
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
 constexpr double kGuideMargin = 0.1;
 // Shares of the time left that the one-layer searches, and on bitmap graphs a layered search
