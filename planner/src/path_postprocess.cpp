@@ -50,12 +50,14 @@ void unwrap_headings(Path& path) {
   for (std::size_t i = 1; i < path.size(); ++i) path[i].theta = path[i - 1].theta + wrap(path[i].theta - path[i - 1].theta);
 }
 
-Path shortcut(const Path& waypoints, const maps::FootprintChecker& checker, const CostParams&) {
+Path shortcut(const Path& waypoints, const maps::FootprintChecker& checker, const CostParams&,
+              const StopCondition& stop) {
   if (waypoints.size() <= 2) return waypoints;
   Path out{waypoints.front()};
   std::size_t i = 0;
   const std::size_t n = waypoints.size();
   while (i + 1 < n) {
+    if (stop.should_stop()) return {};
     std::size_t next = i + 1;
     for (std::size_t j = n - 1; j > i + 1; --j) {
       if (detail::fast_motion_free(checker, to_pose2(waypoints[i]), to_pose2(waypoints[j]))) {
@@ -69,13 +71,14 @@ Path shortcut(const Path& waypoints, const maps::FootprintChecker& checker, cons
   return out;
 }
 
-Path tighten(const Path& waypoints, const maps::FootprintChecker& checker, int passes) {
+Path tighten(const Path& waypoints, const maps::FootprintChecker& checker, int passes, const StopCondition& stop) {
   Path w = waypoints;
   if (w.size() < 3) return w;
   auto free_between = [&](const Pose& a, const Pose& b) { return detail::fast_motion_free(checker, to_pose2(a), to_pose2(b)); };
   for (int pass = 0; pass < passes; ++pass) {
     bool moved = false;
     for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+      if (i % 16 == 1 && stop.should_stop()) return {};
       const Pose& p = w[i - 1];
       const Pose& q = w[i + 1];
       const Pose c = w[i];
@@ -209,6 +212,7 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
   // Free headings per sample (computed once: the solve below may run several times).
   std::vector<std::uint8_t> free(n * K);
   for (std::size_t i = 0; i < n; ++i) {
+    if ((i & 63) == 0 && params.stop && params.stop->should_stop()) return std::nullopt;
     std::uint8_t* f = free.data() + i * K;
     const maps::Point2& p = samples[i];
     if (checker.distance_field().lower_bound(p.x, p.y) > rc) {
@@ -286,6 +290,7 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     return out;
   };
   for (int round = 0; round <= params.max_repairs; ++round) {
+    if (params.stop && params.stop->should_stop()) return std::nullopt;
     std::optional<Path> out = solve();
     if (!out) return std::nullopt;
     if (!out->empty()) return out;

@@ -66,15 +66,18 @@ namespace detail {
 // Shortcut, corner rounding, heading pass, densify; each later step only kept when the result
 // stays collision-free. Returns the dense path (empty when even the input is not free).
 Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, const Path& waypoints,
-                 std::vector<std::string>& stages, Path* sparse_out) {
+                 std::vector<std::string>& stages, Path* sparse_out, const StopCondition* abandon) {
   const maps::FootprintChecker& checker = ctx.checker;
-  Path sparse = tighten(shortcut(waypoints, checker, request.cost), checker, 2);
+  const StopCondition& stop = abandon ? *abandon : StopCondition::never();
+  Path sparse = tighten(shortcut(waypoints, checker, request.cost, stop), checker, 2, stop);
+  if (sparse.empty()) return {};
   stages.push_back("shortcut");
   if (sparse_out) *sparse_out = sparse;
   const double spacing = request.output_spacing;
   // Candidates, best first; the first collision-free one is returned.
   HeadingPassParams hp;
   hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.02, 0.25);
+  hp.stop = abandon;
   auto total_rotation = [](const Path& p) {
     double r = 0.0;
     for (std::size_t i = 1; i < p.size(); ++i) r += std::fabs(p[i].theta - p[i - 1].theta);
@@ -87,6 +90,7 @@ Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, co
   HeadingPassParams hp_fewer_turns = hp;  // where it is to remove rotation
   hp_fewer_turns.max_rotation = rotation;
   auto accept = [&](Path candidate, std::initializer_list<const char*> names) {
+    if (abandon && abandon->should_stop()) return Path{};
     pin_ends(candidate, request.start, request.goal);
     if (first_collision(candidate, checker) >= 0) return Path{};
     for (const char* n : names) stages.push_back(n);
@@ -282,9 +286,12 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     Path best_path, best_waypoints;
     double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
     // Post-processes a raw candidate and keeps it when it is the cheapest so far; false when it collides.
+    // Once there is a candidate, later ones are dropped when the time is up (post-processing a long
+    // disc track takes ~0.15 s on willow's 10 cm map and would overrun the limit).
     auto consider = [&](const Path& raw_candidate) {
       Path waypoints;
-      Path dense = postprocess(ctx, request, raw_candidate, result.stages, &waypoints);
+      const bool droppable = !best_path.empty();
+      Path dense = postprocess(ctx, request, raw_candidate, result.stages, &waypoints, droppable ? &stop : nullptr);
       if (dense.empty()) return false;
       const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
       if (c.total < best_cost)
@@ -324,6 +331,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       hp.headings = 144;
       hp.max_step = 0.09;
       hp.max_repairs = 16;
+      hp.stop = &stop;
       const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
       if (!headed || stop.should_stop()) {
         tried.push_back(std::string(name) + (headed ? ": stopped" : ": no collision-free headings along it"));
@@ -339,7 +347,8 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
         if (turns || b.theta != a.theta || c.theta != b.theta) sparse.push_back(b);
       }
       sparse.push_back(headed->back());
-      if (!consider(sparse)) tried.push_back(std::string(name) + ": not collision-free after post-processing");
+      if (!consider(sparse))
+        tried.push_back(std::string(name) + (stop.should_stop() ? ": stopped" : ": not collision-free after post-processing"));
     };
     // The layers follow the map's walls, so the start/goal heading may lie between two layers.
     const int start_layer = ctx.graph.nearest_layer(request.start.theta);

@@ -75,6 +75,26 @@ TEST(Postprocess, ShortcutDropsWaypointsAndStaysFree) {
   EXPECT_EQ(shortcut(q, checker, CostParams{}).size(), 4u);
 }
 
+// A candidate's post-processing gives up when the planner's time is up (plan() then keeps the
+// candidate it has): each step says so with an empty answer; without a stop it runs as before.
+TEST(Postprocess, ShortcutTightenAndHeadingPassGiveUpWhenStopped) {
+  const maps::OccupancyGrid grid = testing::wall_map();
+  const maps::FootprintChecker checker(grid, testing::small_footprint());
+  const kinematics::Path p = {{2, 2, 0}, {3, 2.5, 0}, {4, 2, 0}, {5, 2.5, 0}, {6, 2, 0}};
+  const StopCondition stopped = StopCondition::after(0.0);
+  ASSERT_TRUE(stopped.should_stop());
+  EXPECT_TRUE(shortcut(p, checker, CostParams{}, stopped).empty());
+  EXPECT_TRUE(tighten(p, checker, 2, stopped).empty());
+  HeadingPassParams hp;
+  hp.stop = &stopped;
+  EXPECT_FALSE(assign_headings(p, checker, 0.0, 0.0, hp).has_value());
+  const StopCondition later = StopCondition::after(60.0);
+  hp.stop = &later;
+  EXPECT_EQ(shortcut(p, checker, CostParams{}, later).size(), 2u);
+  EXPECT_EQ(tighten(p, checker, 2, later).size(), p.size());
+  EXPECT_TRUE(assign_headings(p, checker, 0.0, 0.0, hp).has_value());
+}
+
 // Regression: arc samples further apart than the output spacing were split in two by densify, so the
 // direction of travel kinked at every other pose along an arc (curvature spikes the timing had to
 // crawl through). Each step along a rounded corner now turns a little, none is straight.

@@ -9,6 +9,7 @@
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/planner/objective.hpp"
+#include "holoplan/planner/stop_condition.hpp"
 
 namespace holoplan::maps {
 class FootprintChecker;
@@ -24,14 +25,16 @@ kinematics::Path densify(const kinematics::Path& path, double spacing, double ro
 void unwrap_headings(kinematics::Path& path);
 
 /// Greedy shortcut: from each kept waypoint, jump to the farthest later waypoint reachable by one
-/// straight collision-free motion (headings interpolated). Never lengthens the path's cost.
+/// straight collision-free motion (headings interpolated). Never lengthens the path's cost. Returns
+/// an empty path when `stop` fires first.
 kinematics::Path shortcut(const kinematics::Path& waypoints, const maps::FootprintChecker& checker,
-                          const CostParams& cost);
+                          const CostParams& cost, const StopCondition& stop = StopCondition::never());
 
 /// String pulling: moves each interior waypoint straight towards the chord of its neighbours as far
 /// as both adjacent motions stay free (bisection), for up to `passes` sweeps. Keeps headings and the
-/// end points; never lengthens the path.
-kinematics::Path tighten(const kinematics::Path& waypoints, const maps::FootprintChecker& checker, int passes = 4);
+/// end points; never lengthens the path. Returns an empty path when `stop` fires first.
+kinematics::Path tighten(const kinematics::Path& waypoints, const maps::FootprintChecker& checker, int passes = 4,
+                         const StopCondition& stop = StopCondition::never());
 
 struct HeadingPassParams {
   int headings = 72;             ///< discrete headings on the circle (aligned with the start heading)
@@ -39,6 +42,7 @@ struct HeadingPassParams {
   double max_step = 0.27;        ///< rad, largest heading change between two samples
   int max_repairs = 0;           ///< re-solves without a turn found to collide between two samples
   double max_rotation = std::numeric_limits<double>::infinity();  ///< rad; nothing when more is needed
+  const StopCondition* stop = nullptr;  ///< nothing when it fires first (not owned)
 };
 
 /// The heading pass: keeps the x-y track of `path` and chooses headings that make every sample's

@@ -12,8 +12,6 @@
 /// graph with heading layers, a heading pass and corner smoothing, with OMPL repair as fallback; the
 /// OMPL planners are available by name (planner_registry.hpp).
 
-#include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -24,28 +22,13 @@
 #include "holoplan/maps/footprint.hpp"
 #include "holoplan/maps/occupancy_grid.hpp"
 #include "holoplan/planner/objective.hpp"
+#include "holoplan/planner/stop_condition.hpp"
 
 namespace holoplan::maps {
 class FootprintChecker;
 }
 
 namespace holoplan::planner {
-
-/// When to give up: a deadline and/or an external cancel flag (both optional).
-struct StopCondition {
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  const std::atomic<bool>* cancel = nullptr;  ///< stop when it becomes true (not owned)
-
-  /// Stops `seconds` from now.
-  static StopCondition after(double seconds);
-  /// Never stops by itself.
-  static StopCondition never() { return {}; }
-  bool should_stop() const {
-    return (cancel && cancel->load(std::memory_order_relaxed)) || std::chrono::steady_clock::now() >= deadline;
-  }
-  /// Seconds left (large when there is no deadline, 0 when past it).
-  double remaining_s() const;
-};
 
 enum class PlanStatus {
   Solved,           ///< result.path is a collision-free path from start to goal
