@@ -502,7 +502,8 @@ DiscPath AnyAngleSearch::disc_path(const SearchGraph& graph, const maps::Point2&
 }
 
 SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
-                                  double rotation_weight, bool rotations, const StopCondition& stop) {
+                                  double rotation_weight, bool rotations, const StopCondition& stop,
+                                  double heuristic_weight) {
   SearchOutcome out;
   const int n_nodes = graph.node_count();
   const int S = n_nodes, G = n_nodes + 1;
@@ -542,8 +543,7 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
     const maps::Point2 p = position(node_of(a)), q = position(node_of(b));
     return std::hypot(p.x - q.x, p.y - q.y);
   };
-  // Weighted A* on large graphs (bounded suboptimality 1.5, recovered mostly by the shortcut).
-  const double eps = n_nodes > 100000 ? 1.5 : 1.0;
+  const double eps = std::max(heuristic_weight, 1.0);
   auto h = [&](int s) {
     const maps::Point2 p = position(node_of(s));
     return eps * std::hypot(p.x - goal.x, p.y - goal.y) + rw * circular_distance(heading(node_of(s), layer_of(s)), goal.theta);

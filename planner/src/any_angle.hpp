@@ -107,11 +107,13 @@ struct DiscPath {
 
 /// Scratch memory for one search at a time (reused across queries). run(): Lazy Theta* from start
 /// to goal over (node, layer) states; `rotations` false keeps to the start's layer (then start and
-/// goal headings must be the same layer heading, else Exhausted at once).
+/// goal headings must be the same layer heading, else Exhausted at once). `heuristic_weight` > 1
+/// makes it weighted A* (paths at most that factor above the search's optimum, found faster).
 class AnyAngleSearch {
  public:
   SearchOutcome run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
-                    double rotation_weight, bool rotations, const StopCondition& stop);
+                    double rotation_weight, bool rotations, const StopCondition& stop,
+                    double heuristic_weight = 1.0);
   /// Theta* path for a disc of `radius` alone (the footprint's inscribed disc, or one a little
   /// larger to leave the footprint room to turn), on the same nodes, with the interpolated distance
   /// field only: cheap next to run(). An estimate of how short a path can be (not a bound: see

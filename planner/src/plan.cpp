@@ -24,9 +24,15 @@ using kinematics::Pose;
 // start-to-goal turn) also get the disc's track and, on graphs up to kSecondOpinionNodes nodes,
 // the layered search (see plan()).
 constexpr double kLayeredSearchTrigger = 1.03;
-// (The Nav2 warehouse's 5 cm bitmap graph has 106 k nodes and gets it: one query's path there went
-// 1.09 -> 1.01 x the disc bound. The factory's has 250 k, willow 2010's 344 k, stata's 562 k.)
+// Large fine maps (bitmap graphs over kSecondOpinionNodes nodes) are where speed comes first: the
+// searches there are weighted A* (kLargeMapHeuristicWeight; the shortcut recovers most of it) and
+// the second opinion runs only when nothing was found. The factory's graph has 250 k nodes, willow
+// 2010's 344 k, stata's 562 k; the Nav2 warehouse's 106 k (one of its paths went 1.09 -> 1.01 x the
+// disc bound with the second opinion). Optimal A* on the factory leaves 2 of 100 queries unsolved
+// in 1 s and triples the p95; on the 10 cm willow map (307 k nodes, exact checks) it finds the
+// shorter route of a 56 m query (1.062 -> 1.048 x the bound).
 constexpr int kSecondOpinionNodes = 200000;
+constexpr double kLargeMapHeuristicWeight = 1.5;
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
 constexpr double kGuideMargin = 0.1;
 // Shares of the time left that the one-layer searches, and on bitmap graphs a layered search
@@ -282,6 +288,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     //    one nearest the goal heading; the heading pass places the turns. 2. All layers, when 1
     //    failed or (small graphs) its path is much longer than the disc's. 3. OMPL RRTConnect.
     const double rw = request.cost.rotation_weight();
+    const bool large_fine_map = ctx.graph.node_count() > kSecondOpinionNodes && ctx.graph.uses_bitmaps();
     // Each attempt that succeeds leaves a post-processed candidate; the cheapest one is returned.
     Path best_path, best_waypoints;
     double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
@@ -300,7 +307,8 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     };
     auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name,
                        const StopCondition& until) -> bool {
-      detail::SearchOutcome o = ctx.search.run(ctx.graph, s, g, rw, rotations, until);
+      detail::SearchOutcome o =
+          ctx.search.run(ctx.graph, s, g, rw, rotations, until, large_fine_map ? kLargeMapHeuristicWeight : 1.0);
       result.stages.push_back(name);
       if (o.kind != detail::SearchOutcome::Kind::Found) {
         const bool exhausted = o.kind == detail::SearchOutcome::Kind::Exhausted;
@@ -377,7 +385,6 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // are often 10 % above the disc's) the disc track's heading pass over long paths costs more
     // than the speed goals allow: there the disc track runs only when the one layer and the layered
     // search found nothing. Coarse maps (exact checks) are where the layers miss doors most.
-    const bool large_fine_map = ctx.graph.node_count() > kSecondOpinionNodes && ctx.graph.uses_bitmaps();
     bool layered_done = false;
     auto layered = [&](const StopCondition& until) {
       layered_done = true;
