@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "any_angle.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
@@ -107,6 +108,81 @@ Path tighten(const Path& waypoints, const maps::FootprintChecker& checker, int p
     if (!moved) break;
   }
   return w;
+}
+
+Path refine_corners(const Path& waypoints, const maps::FootprintChecker& checker, int rounds, double step,
+                    const StopCondition& stop) {
+  auto length = [](const Path& w) {
+    double l = 0.0;
+    for (std::size_t i = 1; i < w.size(); ++i) l += std::hypot(w[i].x - w[i - 1].x, w[i].y - w[i - 1].y);
+    return l;
+  };
+  auto free_between = [&](const Pose& a, const Pose& b) { return detail::fast_motion_free(checker, to_pose2(a), to_pose2(b)); };
+  Path best = waypoints;
+  double best_length = length(best);
+  bool stopped = false;
+  for (int round = 0; round < rounds && !stopped && best.size() >= 3; ++round) {
+    Path w{best.front()};
+    for (std::size_t i = 1; i < best.size(); ++i) {
+      const Pose& a = best[i - 1];
+      const Pose& b = best[i];
+      w.push_back({0.5 * (a.x + b.x), 0.5 * (a.y + b.y), 0.5 * (a.theta + b.theta)});
+      w.push_back(b);
+    }
+    w = tighten(w, checker, 4, stop);
+    if (w.empty()) break;
+    // Pattern search per point (8 directions, steps halved down to kMinStep): a corner on a wall's
+    // face moves along the face, which the move towards the chord (into the wall) cannot do.
+    constexpr double kMinStep = 0.005;  // m
+    // Every move keeps both of the point's motions free, so the path is valid whenever this stops.
+    for (std::size_t i = 1; i + 1 < w.size() && !stopped; ++i) {
+      stopped = stop.should_stop();
+      const Pose& p = w[i - 1];
+      const Pose& q = w[i + 1];
+      Pose& c = w[i];
+      auto around = [&](const Pose& x) { return std::hypot(x.x - p.x, x.y - p.y) + std::hypot(q.x - x.x, q.y - x.y); };
+      for (double h = step; h >= kMinStep; h *= 0.5) {
+        for (int moves = 0; moves < 20; ++moves) {
+          // The shortening moves, best first; the first free one is taken (most checks are saved).
+          std::pair<double, Pose> tries[8];
+          int n_tries = 0;
+          const double now = around(c) - 1e-7;
+          for (int d = 0; d < 8; ++d) {
+            const Pose t{c.x + h * std::cos(d * kPi / 4), c.y + h * std::sin(d * kPi / 4), c.theta};
+            const double l = around(t);
+            if (l < now) tries[n_tries++] = {l, t};
+          }
+          int taken = -1;
+          for (int k = 0; k < n_tries && taken < 0; ++k) {
+            int next = k;  // selection sort as it goes: usually one or two tries are checked
+            for (int j = k + 1; j < n_tries; ++j)
+              if (tries[j].first < tries[next].first) next = j;
+            std::swap(tries[k], tries[next]);
+            if (free_between(p, tries[k].second) && free_between(tries[k].second, q)) taken = k;
+          }
+          if (taken < 0) break;
+          c = tries[taken].second;
+        }
+      }
+    }
+    // Drop points in line with their neighbours (where the motion past them is free).
+    Path out{w.front()};
+    for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+      const Pose& a = out.back();
+      const Pose& b = w[i];
+      const Pose& c = w[i + 1];
+      const double cross = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+      const double l = std::hypot(c.x - a.x, c.y - a.y);
+      if (l > 0.0 && std::fabs(cross) / l < 1e-6 && free_between(a, c)) continue;
+      out.push_back(b);
+    }
+    out.push_back(w.back());
+    const double l = length(out);
+    if (l > best_length - 1e-6) break;
+    best = std::move(out);
+    best_length = l;
+  }
+  return best;
 }
 
 Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker, double max_cut, double spacing) {

@@ -75,6 +75,29 @@ TEST(Postprocess, ShortcutDropsWaypointsAndStaysFree) {
   EXPECT_EQ(shortcut(q, checker, CostParams{}).size(), 4u);
 }
 
+// Past the lower jamb of wall_map's door (x 9.9-10.2, up to y 7.0) from the left, just above the
+// jamb's height, down to the right: for the 0.8 x 0.5 m footprint the taut path turns at the jamb's
+// top right corner, (10.6, 7.25) for the footprint's centre. tighten() moves the corner straight
+// towards the chord until a motion touches the jamb, which leaves it up the line from the goal
+// through that point; refine_corners() slides it down to the point.
+TEST(Postprocess, RefineCornersSlidesACornerToTheObstacleCorner) {
+  const maps::OccupancyGrid grid = testing::wall_map();
+  const maps::FootprintChecker checker(grid, testing::small_footprint());
+  const kinematics::Path path = {{5, 7.3, 0}, {10.4, 7.5, 0}, {15, 2, 0}};
+  ASSERT_EQ(first_collision(densify(path, 0.03, 0.05), checker), -1);
+  auto length = [](const kinematics::Path& p) { return evaluate_path(p, CostParams{}).translation_length; };
+  const double taut = std::hypot(5.6, 0.05) + std::hypot(4.4, 5.25);
+  const kinematics::Path tight = tighten(path, checker, 8);
+  const kinematics::Path r = refine_corners(path, checker, 2, 0.05);
+  EXPECT_GT(length(tight), taut + 0.01);
+  EXPECT_LT(length(r), taut + 0.005);  // 5 mm steps at the end: 3 mm over
+  EXPECT_EQ(r.front().x, 5.0);
+  EXPECT_EQ(r.back().x, 15.0);
+  EXPECT_TRUE(testing::path_free_independently(densify(r, 0.03, 0.05), grid, testing::small_footprint()));
+  // A stop that has fired leaves the path as it is.
+  EXPECT_EQ(length(refine_corners(path, checker, 2, 0.05, StopCondition::after(0.0))), length(path));
+}
+
 // A candidate's post-processing gives up when the planner's time is up (plan() then keeps the
 // candidate it has): each step says so with an empty answer; without a stop it runs as before.
 TEST(Postprocess, ShortcutTightenAndHeadingPassGiveUpWhenStopped) {

@@ -36,6 +36,15 @@ kinematics::Path shortcut(const kinematics::Path& waypoints, const maps::Footpri
 kinematics::Path tighten(const kinematics::Path& waypoints, const maps::FootprintChecker& checker, int passes = 4,
                          const StopCondition& stop = StopCondition::never());
 
+/// Corner refinement, for up to `rounds` rounds while the path gets shorter: splits every segment
+/// at its midpoint, tightens, moves each point by a pattern search (8 directions, steps from `step`
+/// m halved down to 2 mm) while that shortens its two segments and keeps them free, and drops the
+/// points left in line with their neighbours. Frees the corners that tighten() leaves on a wall's
+/// face (one corner where the taut path has two, at the ends of the face). Keeps headings and the
+/// end points; never lengthens the path; when `stop` fires, returns what it has by then.
+kinematics::Path refine_corners(const kinematics::Path& waypoints, const maps::FootprintChecker& checker, int rounds,
+                                double step, const StopCondition& stop = StopCondition::never());
+
 struct HeadingPassParams {
   int headings = 72;             ///< discrete headings on the circle (aligned with the start heading)
   double sample_spacing = 0.05;  ///< m between the samples headings are chosen at
