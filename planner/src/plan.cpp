@@ -34,9 +34,10 @@ constexpr double kLayeredSearchTrigger = 1.03;
 constexpr int kSecondOpinionNodes = 200000;
 constexpr double kLargeMapHeuristicWeight = 1.5;
 // Rounds of refine_corners on the winner (a second gains ~0.03 % on the willow queries), for at most
-// this share of the time plan() has taken so far.
+// this share of the time plan() has taken so far, and at most kRefineMaxTime.
 constexpr int kRefineRounds = 2;
-constexpr double kRefineShare = 0.25;
+constexpr double kRefineShare = 0.5;
+constexpr double kRefineMaxTime = 0.1;  // s
 constexpr double kRefineGain = 1e-3;  // m; less is not worth post-processing the path again
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
 constexpr double kGuideMargin = 0.1;
@@ -447,7 +448,8 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       StopCondition refine_until = stop;
       refine_until.deadline = std::min(
           stop.deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                            std::chrono::duration<double>(kRefineShare * seconds_since(t0))));
+                                            std::chrono::duration<double>(std::min(
+                                                kRefineShare * seconds_since(t0), kRefineMaxTime))));
       std::vector<std::string> stages;
       Path waypoints;
       Path dense = postprocess(ctx, request, best_waypoints, stages, &waypoints, &stop, &refine_until);
