@@ -356,10 +356,12 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       hp.headings = 144;
       hp.max_step = 0.09;
       hp.max_repairs = 16;
-      hp.stop = &stop;
+      // Like post-processing, the heading pass gives up at the time limit only when there is a path.
+      const bool droppable = !best_path.empty();
+      hp.stop = droppable ? &stop : nullptr;
       const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
-      if (!headed || stop.should_stop()) {
-        tried.push_back(std::string(name) + (headed ? ": stopped" : ": no collision-free headings along it"));
+      if (!headed || (droppable && stop.should_stop())) {
+        tried.push_back(std::string(name) + (droppable && stop.should_stop() ? ": stopped" : ": no collision-free headings along it"));
         return;
       }
       // Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
