@@ -24,6 +24,8 @@
 #include "holoplan/planner/plan.hpp"
 #include "holoplan/planner/planner_registry.hpp"
 
+#include "aligned_footprint_path.hpp"
+
 namespace hp = holoplan::planner;
 namespace hm = holoplan::maps;
 
@@ -208,6 +210,13 @@ void ros(const Options& o) {
       const hp::LowerBound lb = bound.query(s, e);
       if (!lb.connected || lb.length < 5.0) continue;
       mine.push_back(run_one(ctx, "holoplan", s, e, v.geometry.slip_ratio(), o.time_limit, lb.length));
+      // Above the goal: is it the footprint (no path at the grid's heading is short enough) or us?
+      if (mine.back().solved && mine.back().length > 1.05 * lb.length) {
+        const double aligned = holoplan::benchmarks::aligned_footprint_path(g, hp::vehicle_footprint(v), {s.x, s.y}, {e.x, e.y});
+        std::printf("  above 1.05 x lb: %.3f m = %.4f x lb, --start %g,%g,0 --goal %g,%g,0; the footprint at the grid's "
+                    "heading needs %.3f m = %.4f x lb\n",
+                    mine.back().length, mine.back().length / lb.length, s.x, s.y, e.x, e.y, aligned, aligned / lb.length);
+      }
       if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, e, v.geometry.slip_ratio(), o.time_limit, lb.length));
     }
     const std::string label = map.substr(0, map.find('/'));
