@@ -309,9 +309,9 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // Each attempt that succeeds leaves a post-processed candidate; the cheapest one is returned.
     Path best_path, best_waypoints;
     double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
-    // Post-processes a raw candidate and keeps it when it is the cheapest so far; false when it collides.
-    // Once there is a candidate, later ones are dropped when the time is up (post-processing a long
-    // disc track takes ~0.15 s on willow's 10 cm map and would overrun the limit).
+    // Post-processes a raw candidate and keeps it when it is the cheapest so far; false when it collides
+    // or is dropped: once there is a candidate, later ones are dropped when the time is up
+    // (post-processing a long disc track takes ~0.15 s on willow's 10 cm map and overran the limit).
     auto consider = [&](const Path& raw_candidate) {
       Path waypoints;
       const bool droppable = !best_path.empty();
@@ -400,10 +400,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // a passage that needs another heading. The disc's own track with headings from the heading pass
     // finds passages the footprint passes only at a heading between the layers; the layered search
     // (all layers, turns anywhere) finds the turns the one layer cannot make. On large fine maps
-    // (bitmap graphs over kSecondOpinionNodes: the 4-million-cell factory, whose weighted-A* paths
-    // are often 10 % above the disc's) the disc track's heading pass over long paths costs more
-    // than the speed goals allow: there the disc track runs only when the one layer and the layered
-    // search found nothing. Coarse maps (exact checks) are where the layers miss doors most.
+    // (the factory: weighted-A* paths often 10 % above the disc's) the disc track's heading pass over
+    // long paths costs more than the speed goals allow: there the disc track runs only when the one
+    // layer and the layered search found nothing. Coarse maps (exact checks) are where the layers
+    // miss doors most.
     bool layered_done = false;
     auto layered = [&](const StopCondition& until) {
       layered_done = true;

@@ -38,7 +38,7 @@ kinematics::Path tighten(const kinematics::Path& waypoints, const maps::Footprin
 
 /// Corner refinement, for up to `rounds` rounds while the path gets shorter: splits every segment
 /// at its midpoint, tightens, moves each point by a pattern search (8 directions, steps from `step`
-/// m halved down to 2 mm) while that shortens its two segments and keeps them free, and drops the
+/// m halved down to 5 mm) while that shortens its two segments and keeps them free, and drops the
 /// points left in line with their neighbours. Frees the corners that tighten() leaves on a wall's
 /// face (one corner where the taut path has two, at the ends of the face). Keeps headings and the
 /// end points; never lengthens the path; when `stop` fires, returns what it has by then.
