@@ -213,9 +213,12 @@ void ros(const Options& o) {
       // Above the goal: is it the footprint (no path at the grid's heading is short enough) or us?
       if (mine.back().solved && mine.back().length > 1.05 * lb.length) {
         const double aligned = holoplan::benchmarks::aligned_footprint_path(g, hp::vehicle_footprint(v), {s.x, s.y}, {e.x, e.y});
-        std::printf("  above 1.05 x lb: %.3f m = %.4f x lb, --start %g,%g,0 --goal %g,%g,0; the footprint at the grid's "
-                    "heading needs %.3f m = %.4f x lb\n",
-                    mine.back().length, mine.back().length / lb.length, s.x, s.y, e.x, e.y, aligned, aligned / lb.length);
+        std::printf("  above 1.05 x lb: %.3f m = %.4f x lb, --start %g,%g,0 --goal %g,%g,0; ", mine.back().length,
+                    mine.back().length / lb.length, s.x, s.y, e.x, e.y);
+        if (std::isnan(aligned))
+          std::printf("no reference for the footprint at the grid's heading (its sides are not whole cells)\n");
+        else
+          std::printf("the footprint at the grid's heading needs %.3f m = %.4f x lb\n", aligned, aligned / lb.length);
       }
       if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, e, v.geometry.slip_ratio(), o.time_limit, lb.length));
     }

@@ -46,14 +46,12 @@ OmplOutcome solve_ompl(const PlannerContext::Impl& context, const std::string& n
 OmplOutcome solve_baseline(PlannerContext::Impl& context, const maps::Pose2& start, const maps::Pose2& goal,
                            std::uint32_t seed, const StopCondition& stop);
 
-/// The common post-processing of plan(): shortcut, corner refinement (optional: until `refine_until`
-/// fires), corner rounding, heading pass, densify, each kept only when the result stays
-/// collision-free; empty when even the input collides, or when `abandon` (optional: for a candidate
-/// that need not be finished) fires first.
+/// The common post-processing of plan(): shortcut, corner rounding, heading pass, densify, each
+/// kept only when the result stays collision-free; empty when even the input collides, or when
+/// `abandon` (optional: for a candidate that need not be finished) fires first.
 kinematics::Path postprocess(const PlannerContext::Impl& context, const PlanRequest& request,
                              const kinematics::Path& waypoints, std::vector<std::string>& stages,
-                             kinematics::Path* sparse_out, const StopCondition* abandon = nullptr,
-                             const StopCondition* refine_until = nullptr);
+                             kinematics::Path* sparse_out, const StopCondition* abandon = nullptr);
 
 /// OMPL's console output on or off (process-wide).
 void set_ompl_verbose(bool verbose);

@@ -33,12 +33,6 @@ constexpr double kLayeredSearchTrigger = 1.03;
 // shorter route of a 56 m query (1.062 -> 1.048 x the bound).
 constexpr int kSecondOpinionNodes = 200000;
 constexpr double kLargeMapHeuristicWeight = 1.5;
-// Rounds of refine_corners on the winner (a second gains ~0.03 % on the willow queries), for at most
-// this share of the time plan() has taken so far, and at most kRefineMaxTime.
-constexpr int kRefineRounds = 2;
-constexpr double kRefineShare = 0.5;
-constexpr double kRefineMaxTime = 0.1;  // s
-constexpr double kRefineGain = 1e-3;  // m; less is not worth post-processing the path again
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
 constexpr double kGuideMargin = 0.1;
 // Shares of the time left that the one-layer searches, and on bitmap graphs a layered search
@@ -75,26 +69,15 @@ void pin_ends(Path& path, const maps::Pose2& start, const maps::Pose2& goal) {
 
 namespace detail {
 
-// Shortcut (or, for the winner's waypoints, corner refinement), corner rounding, heading pass,
-// densify; each later step only kept when the result stays collision-free. Returns the dense path
-// (empty when even the input is not free).
+// Shortcut, corner rounding, heading pass, densify; each later step only kept when the result
+// stays collision-free. Returns the dense path (empty when even the input is not free).
 Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, const Path& waypoints,
-                 std::vector<std::string>& stages, Path* sparse_out, const StopCondition* abandon,
-                 const StopCondition* refine_until) {
+                 std::vector<std::string>& stages, Path* sparse_out, const StopCondition* abandon) {
   const maps::FootprintChecker& checker = ctx.checker;
   const StopCondition& stop = abandon ? *abandon : StopCondition::never();
-  Path sparse;
-  if (refine_until) {
-    sparse = refine_corners(waypoints, checker, kRefineRounds, 0.5 * ctx.grid.resolution, *refine_until);
-    if (evaluate_path(sparse, request.cost).translation_length >
-        evaluate_path(waypoints, request.cost).translation_length - kRefineGain)
-      return {};  // nothing worth post-processing again
-    stages.push_back("refine");
-  } else {
-    sparse = tighten(shortcut(waypoints, checker, request.cost, stop), checker, 2, stop);
-    if (sparse.empty()) return {};
-    stages.push_back("shortcut");
-  }
+  Path sparse = tighten(shortcut(waypoints, checker, request.cost, stop), checker, 2, stop);
+  if (sparse.empty()) return {};
+  stages.push_back("shortcut");
   if (sparse_out) *sparse_out = sparse;
   const double spacing = request.output_spacing;
   // Candidates, best first; the first collision-free one is returned.
@@ -443,26 +426,6 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     }
     // (A layered search stopped at its share gets the rest of the time.)
     if (best_path.empty() && (!layered_done || !search_exhausted)) layered(stop);
-    // The winner's corners refined, for a share of the time spent so far, except on large fine maps
-    // (speed first). Once, not per candidate: on every candidate and without a time limit it took
-    // the factory's median from 17 to 77 ms.
-    if (!best_path.empty() && !large_fine_map && !stop.should_stop()) {
-      StopCondition refine_until = stop;
-      refine_until.deadline = std::min(
-          stop.deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                            std::chrono::duration<double>(std::min(
-                                                kRefineShare * seconds_since(t0), kRefineMaxTime))));
-      std::vector<std::string> stages;
-      Path waypoints;
-      Path dense = postprocess(ctx, request, best_waypoints, stages, &waypoints, &stop, &refine_until);
-      if (!dense.empty()) {
-        const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
-        if (c.total < best_cost) {
-          best_cost = c.total, best_path = std::move(dense), best_waypoints = std::move(waypoints);
-          result.stages.insert(result.stages.end(), stages.begin(), stages.end());
-        }
-      }
-    }
     if (!best_path.empty()) {
       result.path = std::move(best_path);
       result.waypoints = std::move(best_waypoints);

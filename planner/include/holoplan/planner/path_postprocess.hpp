@@ -42,6 +42,9 @@ kinematics::Path tighten(const kinematics::Path& waypoints, const maps::Footprin
 /// points left in line with their neighbours. Frees the corners that tighten() leaves on a wall's
 /// face (one corner where the taut path has two, at the ends of the face). Keeps headings and the
 /// end points; never lengthens the path; when `stop` fires, returns what it has by then.
+/// Not part of plan(): its corners touch the obstacles, which leaves round_corners() no room, and
+/// the sharper corners cost more time than the length saves (the demo's dock_1 -> dock_4: 0.09 %
+/// shorter, 11.5 % longer to drive; conveyor_9 -> lathe_2: Ipopt no longer converged).
 kinematics::Path refine_corners(const kinematics::Path& waypoints, const maps::FootprintChecker& checker, int rounds,
                                 double step, const StopCondition& stop = StopCondition::never());
 
