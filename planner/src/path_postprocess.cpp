@@ -112,11 +112,7 @@ Path tighten(const Path& waypoints, const maps::FootprintChecker& checker, int p
 
 Path refine_corners(const Path& waypoints, const maps::FootprintChecker& checker, int rounds, double step,
                     const StopCondition& stop) {
-  auto length = [](const Path& w) {
-    double l = 0.0;
-    for (std::size_t i = 1; i < w.size(); ++i) l += std::hypot(w[i].x - w[i - 1].x, w[i].y - w[i - 1].y);
-    return l;
-  };
+  auto length = [](const Path& w) { return evaluate_path(w, CostParams{}).translation_length; };
   auto free_between = [&](const Pose& a, const Pose& b) { return detail::fast_motion_free(checker, to_pose2(a), to_pose2(b)); };
   Path best = waypoints;
   double best_length = length(best);
