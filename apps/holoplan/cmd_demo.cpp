@@ -99,19 +99,14 @@ void run_demo(const DemoOptions& o) {
   planner::TimingRequest timing_request;
   timing_request.path = plan.path;
   timing_request.vehicle = vehicle;
-  const planner::TimingResult timing = planner::time_path(timing_request);
+  // The spline through the path may deviate from it slightly: every sample of the trajectory is
+  // re-checked, with rest points where it collides.
+  const planner::TimingResult timing = planner::time_path_collision_free(
+      timing_request, [&context](const kinematics::Path& poses) { return planner::first_collision(context, poses); });
   if (!timing.ok()) {
     fs::remove_all(staging);
     throw CliError(kExitTimingFailed, std::string("timing failed (") + planner::to_string(timing.status) + "): " +
                                           timing.message);
-  }
-  // The spline through the path may deviate from it slightly: re-check every sample of the trajectory.
-  kinematics::Path timed_poses;
-  for (const auto& s : timing.trajectory.samples) timed_poses.push_back(s.pose);
-  if (const long hit = planner::first_collision(context, timed_poses); hit >= 0) {
-    fs::remove_all(staging);
-    throw CliError(kExitTimingFailed, "the timed trajectory collides at t = " +
-                                          std::to_string(timing.trajectory.samples[hit].t) + " s");
   }
   kinematics::write_trajectory_csv(file("trajectory.csv"), timing.trajectory);
   kinematics::write_trajectory_json(file("trajectory.json"), timing.trajectory, vehicle);

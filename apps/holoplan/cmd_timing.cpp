@@ -52,21 +52,14 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   }
   if (format != "csv" && format != "json") throw CliError(kExitBadInput, "--format: '" + format + "' (csv or json)");
 
-  const planner::TimingResult r = planner::time_path(req);
+  // With a map: where the spline through the path leaves the free space, rest points make it straight.
+  const planner::TimingResult r = planner::time_path_collision_free(req, collides);
   switch (r.status) {
     case planner::TimingStatus::Ok: break;
     case planner::TimingStatus::InvalidRequest: throw CliError(kExitBadInput, "timing: " + r.message);
     case planner::TimingStatus::Infeasible:
     case planner::TimingStatus::LimitCheckFailed:
       throw CliError(kExitTimingFailed, "timing failed: " + r.message);
-  }
-  if (collides) {
-    kin::Path poses;
-    for (const auto& sample : r.trajectory.samples) poses.push_back(sample.pose);
-    if (const long hit = collides(poses); hit >= 0)
-      throw CliError(kExitTimingFailed, "the timed trajectory collides with the map at t = " +
-                                            std::to_string(r.trajectory.samples[hit].t) + " s (sample " +
-                                            std::to_string(hit) + "); nothing written");
   }
   try {
     if (format == "json")
@@ -103,6 +96,7 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
                         {"optimum_duration", r.optimum_duration},
                         {"time_scale", r.time_scale},
                         {"rest_stops", r.rest_stops},
+                        {"collision_rest_poses", r.collision_rest_poses.size()},
                         {"path_length", r.path_length},
                         {"max_deviation_m", r.max_deviation},
                         {"samples", r.trajectory.samples.size()},

@@ -6,10 +6,10 @@
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/planner/timing.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <functional>
 #include <string>
 
 namespace holoplan::cli {
@@ -31,7 +31,7 @@ struct TimingCliOptions {
 void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required);
 
 /// Index of the first pose (or motion between poses) in collision, -1 when all are free.
-using CollisionCheck = std::function<long(const kinematics::Path&)>;
+using CollisionCheck = planner::FirstCollision;
 
 /// Times `path` for `vehicle`, writes o.out atomically, and returns the summary (duration,
 /// timing_time_s, solver, grid_points, max_limit_ratio, limiting, reachability_time_s, ipopt_time_s,

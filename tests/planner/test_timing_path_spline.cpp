@@ -95,6 +95,21 @@ TEST(PathGeometry, SharpCornersSplitThePathIntoPiecesThatMeetAtRest) {
   EXPECT_GT(one.max_deviation, 0.01);
 }
 
+TEST(PathGeometry, RestPosesSplitTheSplineAndStraightenTheSegmentBetweenThem) {
+  const kin::Path path = {{0, 0, 0}, {0.5, 0, 0}, {1.0, 0.05, 0}, {1.5, 0, 0}, {2.0, 0, 0}};
+  const PathGeometry one = build_path_geometry(path, options());
+  ASSERT_EQ(one.pieces.size(), 1u);  // the kinks are below the corner angle
+  EXPECT_GT(one.max_deviation, 1e-3);
+  PathGeometryOptions o = options();
+  o.rest_poses = {1, 2, 3};
+  const PathGeometry split = build_path_geometry(path, o);
+  ASSERT_EQ(split.pieces.size(), 4u);
+  EXPECT_EQ(split.piece_first_pose, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_LT(split.max_deviation, 1e-12);  // every piece is a straight segment
+  o.rest_poses = {2, 1};
+  EXPECT_THROW(build_path_geometry(path, o), std::invalid_argument);
+}
+
 TEST(PathGeometry, SpinThenSlideIsACorner) {
   const PathGeometry g = build_path_geometry({{0, 0, 0}, {0, 0, 1.0}, {1, 0, 1.0}}, options());
   EXPECT_EQ(g.pieces.size(), 2u);

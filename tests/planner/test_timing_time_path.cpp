@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -183,6 +184,66 @@ TEST(TimePath, SharpCornerStopsTheVehicle) {
   const TimingResult a = run({{0, 0, 0}, {1, 0, 0}}, factory_agv(), Solver::Reachability);
   const TimingResult b = run({{1, 0, 0}, {1, 1, 0}}, factory_agv(), Solver::Reachability);
   EXPECT_NEAR(r.duration, a.duration + b.duration, 0.01 + 1e-3 * r.duration);
+}
+
+// Distance in x-y from a pose to the polyline's segment i.
+double off_segment(const kin::Path& path, std::size_t i, const kin::Pose& q) {
+  const double dx = path[i + 1].x - path[i].x, dy = path[i + 1].y - path[i].y;
+  const double t = std::clamp(((q.x - path[i].x) * dx + (q.y - path[i].y) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+  return std::hypot(path[i].x + t * dx - q.x, path[i].y + t * dy - q.y);
+}
+
+TEST(TimePath, WhereTheSplineCollidesRestPointsStraightenThePath) {
+  // Gentle kinks (one spline piece) that the spline rounds; an "obstacle" at x in [0.95, 1.05] that
+  // the polyline just touches, so any sample off the polyline there collides.
+  const kin::Path path = {{0, 0, 0}, {0.5, 0, 0}, {1.0, 0.05, 0}, {1.5, 0, 0}, {2.0, 0, 0}};
+  auto collides = [&](const kin::Path& poses) -> long {
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const kin::Pose& q = poses[k];
+      if (q.x < 0.95 || q.x > 1.05) continue;
+      if (std::min(off_segment(path, 1, q), off_segment(path, 2, q)) > 1e-9) return static_cast<long>(k);
+    }
+    return -1;
+  };
+  TimingRequest req;
+  req.path = path;
+  req.vehicle = factory_agv();
+  req.enforce_jerk = false;
+  const TimingResult plain = time_path(req);
+  ASSERT_TRUE(plain.ok()) << plain.message;
+  kin::Path plain_poses;
+  for (const auto& s : plain.trajectory.samples) plain_poses.push_back(s.pose);
+  ASSERT_GE(collides(plain_poses), 0);  // the case is real
+
+  const TimingResult r = time_path_collision_free(req, collides);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_FALSE(r.collision_rest_poses.empty());
+  EXPECT_GE(r.rest_stops, static_cast<int>(r.collision_rest_poses.size()));
+  kin::Path poses;
+  for (const auto& s : r.trajectory.samples) poses.push_back(s.pose);
+  EXPECT_EQ(collides(poses), -1);
+  EXPECT_GT(r.duration, plain.duration);  // it stops on the way
+  // The vehicle is at rest at every added rest pose.
+  for (const int i : r.collision_rest_poses) {
+    double slowest = 1e9;
+    for (const auto& s : r.trajectory.samples)
+      if (std::hypot(s.pose.x - path[i].x, s.pose.y - path[i].y) < 0.005)
+        slowest = std::min(slowest, std::hypot(s.velocity.x_dot, s.velocity.y_dot));
+    EXPECT_LT(slowest, 0.05) << "pose " << i;
+  }
+
+  // Collisions that rest points cannot remove: a failure that says where.
+  auto always = [](const kin::Path& p) { return p.size() > 3 ? 3L : -1L; };  // the path itself too
+  const TimingResult bad = time_path_collision_free(req, always);
+  EXPECT_EQ(bad.status, TimingStatus::LimitCheckFailed);
+  EXPECT_NE(bad.message.find("collides with the map at t = "), std::string::npos) << bad.message;
+  EXPECT_NE(bad.message.find("the path itself, at pose 3"), std::string::npos) << bad.message;
+  EXPECT_TRUE(bad.trajectory.samples.empty());
+  // Sample 10 lies on the first segment, which one rest point (pose 1) makes straight already.
+  auto samples_only = [](const kin::Path& p) { return p.size() > 10 ? 10L : -1L; };
+  const TimingResult stuck = time_path_collision_free(req, samples_only);
+  EXPECT_EQ(stuck.status, TimingStatus::LimitCheckFailed);
+  EXPECT_NE(stuck.message.find("on a straight path segment (poses 0 to 1)"), std::string::npos) << stuck.message;
 }
 
 TEST(TimePath, BoundarySpeeds) {

@@ -94,6 +94,10 @@ std::string PathGeometryOptions::validate() const {
   if (!(corner_angle > 0.0 && corner_angle <= kPi))
     return "corner_angle must be in (0, pi], got " + std::to_string(corner_angle);
   if (!(repeat_tolerance >= 0.0)) return "repeat_tolerance must be >= 0";
+  for (size_t i = 0; i < rest_poses.size(); ++i)
+    if (rest_poses[i] < 0 || (i > 0 && rest_poses[i] <= rest_poses[i - 1]))
+      return "rest_poses must be ascending pose indices, got " + std::to_string(rest_poses[i]) + " at position " +
+             std::to_string(i);
   return {};
 }
 
@@ -129,12 +133,15 @@ PathGeometry build_path_geometry(const kin::Path& path, const PathGeometryOption
   std::vector<kin::Pose> piece{path[0]};
   g.piece_first_pose.push_back(0);
   const double cos_corner = std::cos(options.corner_angle);
+  auto rest = options.rest_poses.begin();
   for (size_t i = 1; i < path.size(); ++i) {
     piece.push_back(path[i]);
     if (i + 1 < path.size()) {
       const Eigen::Vector3d d0 = chord(path[i - 1], path[i], w).normalized();
       const Eigen::Vector3d d1 = chord(path[i], path[i + 1], w).normalized();
-      if (d0.dot(d1) < cos_corner) {
+      while (rest != options.rest_poses.end() && *rest < static_cast<int>(i)) ++rest;
+      const bool forced = rest != options.rest_poses.end() && *rest == static_cast<int>(i);
+      if (forced || d0.dot(d1) < cos_corner) {
         g.pieces.emplace_back(piece, w);
         piece.assign(1, path[i]);
         g.piece_first_pose.push_back(static_cast<int>(i));

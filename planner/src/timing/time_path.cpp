@@ -219,6 +219,7 @@ TimingResult time_path(const TimingRequest& request) {
   PathGeometryOptions geometry_options;
   geometry_options.rotation_weight = vehicle.geometry.slip_ratio();
   geometry_options.corner_angle = request.corner_angle;
+  geometry_options.rest_poses = request.rest_poses;
   PathGeometry geometry;
   try {
     geometry = build_path_geometry(request.path, geometry_options);
@@ -590,6 +591,78 @@ TimingResult time_path(const TimingRequest& request) {
   result.status = TimingStatus::Ok;
   result.total_time_s = seconds_since(t_start);
   return result;
+}
+
+namespace {
+
+// The path segment (index of its first pose) nearest to the pose halfway between a and b, with
+// headings weighted by w (m/rad) as in the path metric.
+int nearest_segment(const kin::Path& path, const kin::Pose& a, const kin::Pose& b, double w) {
+  const Eigen::Vector3d m(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), 0.5 * w * (a.theta + b.theta));
+  int best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector3d p(path[i].x, path[i].y, w * path[i].theta);
+    const Eigen::Vector3d d = Eigen::Vector3d(path[i + 1].x, path[i + 1].y, w * path[i + 1].theta) - p;
+    const double l2 = d.squaredNorm();
+    const double t = l2 > 0.0 ? std::clamp((m - p).dot(d) / l2, 0.0, 1.0) : 0.0;
+    const double d2 = (p + t * d - m).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TimingResult time_path_collision_free(const TimingRequest& request, const FirstCollision& first_collision,
+                                      int max_rounds) {
+  TimingRequest r = request;
+  std::vector<int> added;
+  double total_time_s = 0.0;
+  for (int round = 0;; ++round) {
+    TimingResult result = time_path(r);
+    total_time_s += result.total_time_s;
+    result.total_time_s = total_time_s;
+    result.collision_rest_poses = added;
+    if (!result.ok() || !first_collision) return result;
+    kin::Path poses;
+    poses.reserve(result.trajectory.samples.size());
+    for (const auto& sample : result.trajectory.samples) poses.push_back(sample.pose);
+    const long hit = first_collision(poses);
+    if (hit < 0) return result;
+    auto fail = [&](const std::string& why) {
+      std::ostringstream m;
+      m << "the timed trajectory collides with the map at t = " << result.trajectory.samples[hit].t << " s (sample "
+        << hit << ")" << why;
+      result.status = TimingStatus::LimitCheckFailed;
+      result.message = m.str();
+      result.trajectory = {};
+      return result;
+    };
+    if (round == 0) {
+      // Rest points only bring the trajectory back onto the path: no use when the path itself collides.
+      if (const long on_path = first_collision(r.path); on_path >= 0)
+        return fail("; so does the path itself, at pose " + std::to_string(on_path) + " (data row " +
+                    std::to_string(on_path + 1) + ")");
+    }
+    if (round >= max_rounds) return fail(", still after " + std::to_string(max_rounds) + " rounds of rest points");
+    const int segment = nearest_segment(r.path, poses[hit > 0 ? hit - 1 : 0], poses[hit], r.vehicle.geometry.slip_ratio());
+    bool changed = false;
+    for (const int pose : {segment, segment + 1}) {
+      if (pose <= 0 || pose + 1 >= static_cast<int>(r.path.size())) continue;
+      const auto at = std::lower_bound(r.rest_poses.begin(), r.rest_poses.end(), pose);
+      if (at != r.rest_poses.end() && *at == pose) continue;
+      r.rest_poses.insert(at, pose);
+      added.push_back(pose);
+      changed = true;
+    }
+    // Both ends at rest: the trajectory is the polyline there, so the collision is the path's own.
+    if (!changed) return fail(", on a straight path segment (poses " + std::to_string(segment) + " to " +
+                              std::to_string(segment + 1) + ")");
+  }
 }
 
 }  // namespace holoplan::planner

@@ -37,7 +37,9 @@
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/planner/timing/profile.hpp"
 
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace holoplan::planner {
 
@@ -68,6 +70,8 @@ struct TimingRequest {
   double end_speed = 0.0;    ///< sdot at the last pose, path metres/s (0: stop at rest)
   int grid_points = 0;       ///< total grid points; 0 = automatic (Ipopt 200, reachability 1000)
   double corner_angle = 0.7853981633974483;  ///< rad: a sharper turn at a pose is a rest stop
+  /// Indices of path poses where the vehicle also comes to rest, ascending (the ends are ignored).
+  std::vector<int> rest_poses;
   bool use_motor_model = true;      ///< use vehicle.motor and vehicle.inertia when present
   double ipopt_max_time = 5.0;      ///< s, Ipopt's max_cpu_time per solve (a safety net)
   int ipopt_max_iterations = 200;   ///< Ipopt's max_iter per solve
@@ -101,7 +105,9 @@ struct TimingResult {
   double optimum_duration = 0.0;       ///< s, the solver's profile before any smoothing or slow-down
   double jerk_window = 0.0;            ///< s, the moving-average window (0: jerk not enforced)
   int jerk_slowdowns = 0;              ///< rounds of local slow-down for the jerk-limited trajectory
-  int rest_stops = 0;                  ///< sharp corners where the vehicle stops
+  int rest_stops = 0;                  ///< sharp corners and rest_poses where the vehicle stops
+  /// Rest poses added by time_path_collision_free() where the spline left the free space.
+  std::vector<int> collision_rest_poses;
   double path_length = 0.0;            ///< path metres
   double max_deviation = 0.0;          ///< m, spline vs polyline (x-y)
   double max_heading_deviation = 0.0;  ///< rad
@@ -112,5 +118,17 @@ struct TimingResult {
 
 /// Times the path. Never throws for bad input (status InvalidRequest); see the file comment.
 TimingResult time_path(const TimingRequest& request);
+
+/// Index of the first pose whose motion from the one before collides, or -1 (e.g. planner::first_collision).
+using FirstCollision = std::function<long(const kinematics::Path&)>;
+
+/// time_path(), then the trajectory's poses are checked with `first_collision`. The spline through
+/// the path leaves the path's polyline slightly (max_deviation), which collides where the path
+/// touches an obstacle. There the path segment nearest the collision is made straight, with a rest
+/// at both of its poses (added to rest_poses), and the path is timed again, for up to `max_rounds`
+/// rounds. Status LimitCheckFailed when it still collides, or when the path itself does, with the
+/// time of the collision (and the path's pose).
+TimingResult time_path_collision_free(const TimingRequest& request, const FirstCollision& first_collision,
+                                      int max_rounds = 16);
 
 }  // namespace holoplan::planner

@@ -47,6 +47,8 @@ struct PathGeometryOptions {
   double corner_angle = 0.7853981633974483;  ///< rad: a turn of the chord direction above this splits the path
   /// Poses closer than this (path metres) count as repeated.
   double repeat_tolerance = 1e-9;
+  /// Indices of further poses where the path is split (rest points), ascending; the ends are ignored.
+  std::vector<int> rest_poses;
   std::string validate() const;
 };
 
