@@ -3,7 +3,7 @@
 //   ros      : path length vs the inscribed-disc lower bound on the recorded ROS maps
 //   factory  : time per station-to-station query on a 4-million-cell generated factory floor
 // each side by side with the hand-written OMPL baseline (--baseline).
-//   bench_planner_goals [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S]
+//   bench_planner_goals [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -36,6 +36,7 @@ struct Options {
   int per_map = 50;
   bool baseline = false;
   double time_limit = 1.0;
+  double slip_weight = 1.0;  // the objective's w (0: rotation is free)
 };
 
 struct Sample {
@@ -57,15 +58,16 @@ double quantile(std::vector<double> v, double q) {
 }
 
 Sample run_one(hp::PlannerContext& ctx, const std::string& planner, const hm::Pose2& s, const hm::Pose2& g,
-               double slip_ratio, double time_limit, double reference) {
+               double slip_ratio, const Options& o, double reference) {
   hp::PlanRequest r;
   r.start = s;
   r.goal = g;
   r.planner = planner;
   r.cost.slip_ratio = slip_ratio;
+  r.cost.slip_weight = o.slip_weight;
   timespec c0, c1;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
-  const hp::PlanResult res = hp::plan(ctx, r, hp::StopCondition::after(time_limit));
+  const hp::PlanResult res = hp::plan(ctx, r, hp::StopCondition::after(o.time_limit));
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
   Sample out;
   out.cpu = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
@@ -157,8 +159,8 @@ void movingai(const Options& o, std::vector<Sample>& all, std::vector<Sample>& a
     for (int k = 0; k < n; ++k) {
       const hm::ScenarioQuery& q = qs[(static_cast<std::size_t>(k) * qs.size()) / n];
       const hm::Pose2 s{q.start.x, q.start.y, 0.0}, g{q.goal.x, q.goal.y, 0.0};
-      mine.push_back(run_one(ctx, "holoplan", s, g, v.geometry.slip_ratio(), o.time_limit, q.optimal_length));
-      if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, g, v.geometry.slip_ratio(), o.time_limit, q.optimal_length));
+      mine.push_back(run_one(ctx, "holoplan", s, g, v.geometry.slip_ratio(), o, q.optimal_length));
+      if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, g, v.geometry.slip_ratio(), o, q.optimal_length));
     }
     const std::string label = map.substr(map.find('/') + 1);
     print_row(label.c_str(), mine, true);
@@ -209,7 +211,7 @@ void ros(const Options& o) {
       if (!ctx.checker().is_free(s) || !ctx.checker().is_free(e)) continue;
       const hp::LowerBound lb = bound.query(s, e);
       if (!lb.connected || lb.length < 5.0) continue;
-      mine.push_back(run_one(ctx, "holoplan", s, e, v.geometry.slip_ratio(), o.time_limit, lb.length));
+      mine.push_back(run_one(ctx, "holoplan", s, e, v.geometry.slip_ratio(), o, lb.length));
       // Above the goal: is it the footprint (no path at the grid's heading is short enough) or us?
       if (mine.back().solved && mine.back().length > 1.05 * lb.length) {
         const double aligned = holoplan::benchmarks::aligned_footprint_path(g, hp::vehicle_footprint(v), {s.x, s.y}, {e.x, e.y});
@@ -220,7 +222,7 @@ void ros(const Options& o) {
         else
           std::printf("the footprint at the grid's heading needs %.3f m = %.4f x lb\n", aligned, aligned / lb.length);
       }
-      if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, e, v.geometry.slip_ratio(), o.time_limit, lb.length));
+      if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, e, v.geometry.slip_ratio(), o, lb.length));
     }
     const std::string label = map.substr(0, map.find('/'));
     print_row(label.c_str(), mine, true);
@@ -259,9 +261,9 @@ void factory(const Options& o) {
   for (int k = 0; k < 2 * o.per_map; ++k) {
     std::size_t a = pick(rng), b = pick(rng);
     if (a == b) continue;
-    mine.push_back(run_one(ctx, "holoplan", f.stations[a].pose, f.stations[b].pose, v.geometry.slip_ratio(), o.time_limit, 0));
+    mine.push_back(run_one(ctx, "holoplan", f.stations[a].pose, f.stations[b].pose, v.geometry.slip_ratio(), o, 0));
     if (o.baseline)
-      base.push_back(run_one(ctx, "ompl-baseline", f.stations[a].pose, f.stations[b].pose, v.geometry.slip_ratio(), o.time_limit, 0));
+      base.push_back(run_one(ctx, "ompl-baseline", f.stations[a].pose, f.stations[b].pose, v.geometry.slip_ratio(), o, 0));
   }
   print_row("factory holoplan", mine, false);
   if (o.baseline) {
@@ -284,8 +286,9 @@ int main(int argc, char** argv) {
     else if (a == "--per-map") o.per_map = std::stoi(next());
     else if (a == "--baseline") o.baseline = true;
     else if (a == "--time-limit") o.time_limit = std::stod(next());
+    else if (a == "--slip-weight") o.slip_weight = std::stod(next());
     else {
-      std::fprintf(stderr, "usage: %s [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W]\n", argv[0]);
       return 2;
     }
   }
