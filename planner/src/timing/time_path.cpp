@@ -650,14 +650,22 @@ TimingResult time_path_collision_free(const TimingRequest& request, const FirstC
     }
     if (round >= max_rounds) return fail(", still after " + std::to_string(max_rounds) + " rounds of rest points");
     const int segment = nearest_segment(r.path, poses[hit > 0 ? hit - 1 : 0], poses[hit], r.vehicle.geometry.slip_ratio());
+    // One rest per round, at the segment's end nearer to the collision: usually enough (the spline
+    // is cut where the heading's rate jumps), and each rest costs drive time. The other end follows
+    // if the same segment collides again.
+    const kin::Pose& q = poses[hit];
+    const double to_first = std::hypot(q.x - r.path[segment].x, q.y - r.path[segment].y);
+    const double to_second = std::hypot(q.x - r.path[segment + 1].x, q.y - r.path[segment + 1].y);
+    const int ends[2] = {to_first <= to_second ? segment : segment + 1, to_first <= to_second ? segment + 1 : segment};
     bool changed = false;
-    for (const int pose : {segment, segment + 1}) {
+    for (const int pose : ends) {
       if (pose <= 0 || pose + 1 >= static_cast<int>(r.path.size())) continue;
       const auto at = std::lower_bound(r.rest_poses.begin(), r.rest_poses.end(), pose);
       if (at != r.rest_poses.end() && *at == pose) continue;
       r.rest_poses.insert(at, pose);
       added.push_back(pose);
       changed = true;
+      break;
     }
     // Both ends at rest: the trajectory is the polyline there, so the collision is the path's own.
     if (!changed) return fail(", on a straight path segment (poses " + std::to_string(segment) + " to " +

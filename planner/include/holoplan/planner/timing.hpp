@@ -124,10 +124,10 @@ using FirstCollision = std::function<long(const kinematics::Path&)>;
 
 /// time_path(), then the trajectory's poses are checked with `first_collision`. The spline through
 /// the path leaves the path's polyline slightly (max_deviation), which collides where the path
-/// touches an obstacle. There the path segment nearest the collision is made straight, with a rest
-/// at both of its poses (added to rest_poses), and the path is timed again, for up to `max_rounds`
-/// rounds. Status LimitCheckFailed when it still collides, or when the path itself does, with the
-/// time of the collision (and the path's pose).
+/// touches an obstacle. There the vehicle rests at the nearer end of the path segment nearest the
+/// collision (added to rest_poses; at both ends, the segment is straight) and the path is timed
+/// again, for up to `max_rounds` rounds. Status LimitCheckFailed when it still collides, or when the
+/// path itself does, with the time of the collision (and the path's pose).
 TimingResult time_path_collision_free(const TimingRequest& request, const FirstCollision& first_collision,
                                       int max_rounds = 16);
 
