@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -82,10 +83,14 @@ CsvTable read_csv(const std::string& path) {
   return table;
 }
 
-std::string format_number(double v) {
+// As printf's "%.9g" (std::to_chars with a precision is specified so), several times faster than
+// glibc's snprintf: a 40 s trajectory's CSV took about as long to format as to time.
+// Appends v and then `end` (',' or '\n').
+void append_number(std::string& out, double v, char end) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", v);
-  return buffer;
+  char* last = std::to_chars(buffer, buffer + sizeof buffer - 1, v, std::chars_format::general, 9).ptr;
+  *last++ = end;
+  out.append(buffer, last);
 }
 
 }  // namespace
@@ -120,7 +125,9 @@ Path read_path_csv(const std::string& path) {
 void write_path_csv(const std::string& path, const Path& poses) {
   std::string out = "x,y,theta\n";
   for (const Pose& p : poses) {
-    out += format_number(p.x) + "," + format_number(p.y) + "," + format_number(p.theta) + "\n";
+    append_number(out, p.x, ',');
+    append_number(out, p.y, ',');
+    append_number(out, p.theta, '\n');
   }
   write_file_atomically(path, out);
 }
@@ -156,8 +163,7 @@ void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajec
     const double v[10] = {s.t,          s.pose.x,           s.pose.y,           s.pose.theta,
                           s.velocity.x_dot, s.velocity.y_dot, s.velocity.theta_dot, s.actuators.phi_dot,
                           s.actuators.psi_f_dot, s.actuators.psi_r_dot};
-    for (int i = 0; i < 10; ++i) out += (i ? "," : "") + format_number(v[i]);
-    out += "\n";
+    for (int i = 0; i < 10; ++i) append_number(out, v[i], i < 9 ? ',' : '\n');
   }
   write_file_atomically(path, out);
 }

@@ -6,8 +6,12 @@
 
 #include <gtest/gtest.h>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
 
 namespace holoplan::kinematics {
 namespace {
@@ -93,6 +97,24 @@ TEST(TrajectoryIo, SubnormalValuesAreNumbers) {
   const TimedTrajectory t = read_trajectory_csv(path);
   EXPECT_GT(t.samples[0].velocity.theta_dot, 0.0);
   EXPECT_LT(t.samples[0].velocity.theta_dot, 1e-300);
+}
+
+TEST(TrajectoryIo, NumbersAreWrittenAsPrintfsNineSignificantDigits) {
+  const std::vector<double> values = {0.0, -0.0, 0.1, -2.5, 1.0 / 3.0, 123456789012.0, 1e-10, 4.9e-324,
+                                      6.283185307179586, 1e300};
+  Path poses;
+  std::string expected = "x,y,theta\n";
+  for (double v : values) {
+    poses.push_back({v, -v, 2.0 * v});
+    char line[128];
+    std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g\n", v, -v, 2.0 * v);
+    expected += line;
+  }
+  const std::string path = ::testing::TempDir() + "digits.csv";
+  write_path_csv(path, poses);
+  std::ifstream in(path);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(written, expected);
 }
 
 TEST(TrajectoryIo, FailedWriteLeavesNothingBehind) {
