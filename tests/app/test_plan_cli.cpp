@@ -50,6 +50,22 @@ TEST(PlanCli, StationsToPathCsvAndJson) {
   EXPECT_EQ(r.err.find("Info:"), std::string::npos) << "OMPL log lines stay off";
 }
 
+TEST(PlanCli, OutTimesThePathWhereItsSplineWouldTouchAWall) {
+  // conveyor_1 -> conveyor_6 turns next to a wall: the spline through the path left the free space
+  // there (exit 4 until 2026-12-17); now the vehicle rests where it would, and the trajectory is written.
+  const std::string traj = ::testing::TempDir() + "plan_cli_c1_c6.csv";
+  const CliRun r = run_cli(factory_args() + " --from conveyor_1 --to conveyor_6 --json --out " + traj);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto timing = nlohmann::json::parse(r.out)["timing"];
+  EXPECT_TRUE(timing["trajectory_collision_free"].get<bool>());
+  EXPECT_GE(timing["collision_rest_poses"].get<int>(), 1)
+      << "the planner's path no longer touches there: pick another pair for this test";
+  std::ifstream in(traj);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,x,y,theta,", 0), 0u) << header;
+}
+
 TEST(PlanCli, PosesWithAnOmplPlanner) {
   const std::string csv = ::testing::TempDir() + "plan_cli_rrt.csv";
   const CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 10.5,8.5,0 --planner RRTConnect --seed 3 --path-out " + csv);
