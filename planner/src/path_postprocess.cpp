@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "any_angle.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
@@ -368,6 +369,45 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     if (!out->empty()) return out;
   }
   return std::nullopt;
+}
+
+Path smooth_headings(const Path& path, const maps::FootprintChecker& checker, int half_window, int rounds) {
+  const int n = static_cast<int>(path.size());
+  if (n < 3 || half_window < 1) return path;
+  // Moving average with a window symmetric about each pose (so the ends keep their headings).
+  std::vector<double> prefix(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + path[i].theta;
+  std::vector<double> smoothed(n);
+  for (int i = 0; i < n; ++i) {
+    const int w = std::min({half_window, i, n - 1 - i});
+    smoothed[i] = (prefix[i + w + 1] - prefix[i - w]) / (2 * w + 1);
+  }
+  std::vector<double> share(n, 1.0);  // of the smoothed heading, against the original
+  share.front() = share.back() = 0.0;  // exact ends (the prefix sums round)
+  Path out = path;
+  std::vector<char> changed(n, 1);
+  for (int round = 0; round <= rounds; ++round) {
+    for (int i = 0; i < n; ++i)
+      if (changed[i]) out[i].theta = path[i].theta + share[i] * (smoothed[i] - path[i].theta);
+    std::vector<int> hits;  // motions (i - 1, i) that collide; only those next to a changed pose
+    for (int i = 1; i < n; ++i)
+      if ((changed[i - 1] || changed[i]) && !detail::fast_motion_free(checker, to_pose2(out[i - 1]), to_pose2(out[i])))
+        hits.push_back(i);
+    if (hits.empty()) return out;
+    if (round == rounds) break;
+    std::fill(changed.begin(), changed.end(), 0);
+    for (const int h : hits) {
+      for (int j = std::max(0, h - 1 - 2 * half_window); j <= std::min(n - 1, h + 2 * half_window); ++j) {
+        const int away = j < h ? h - 1 - j : j - h;  // poses between j and the motion
+        const double s = std::clamp(static_cast<double>(away - half_window) / half_window, 0.0, 1.0);
+        if (s < share[j]) {
+          share[j] = s;
+          changed[j] = 1;
+        }
+      }
+    }
+  }
+  return path;
 }
 
 long first_collision(const Path& path, const maps::FootprintChecker& checker) {

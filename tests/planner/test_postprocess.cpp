@@ -1,6 +1,7 @@
 // Post-processing: densify, unwrap, shortcut and the heading pass keep validity and do what they say.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -61,6 +62,66 @@ TEST(Postprocess, HeadingPassTurnsOnlyWhereForcedAndEndsAtTheGoalHeading) {
   for (std::size_t i = 1; i < h->size(); ++i) rot += std::fabs((*h)[i].theta - (*h)[i - 1].theta);
   EXPECT_NEAR(rot, 1.5707963, 1e-6);  // the one quarter turn, no more
   EXPECT_NEAR(h->back().theta, 0.0, 1e-12);
+}
+
+TEST(Postprocess, SmoothHeadingsRoundsTheTurnsAndKeepsTheOriginalWhereSmoothingCollides) {
+  // A corridor 5 cm wider than the 0.8 x 0.5 footprint (it turns 0.06 rad at most inside), then open
+  // floor: drive through at heading 0, turn in place a quarter turn as soon as the footprint can,
+  // drive on at pi/2.
+  maps::OccupancyGrid g;
+  g.width = 120, g.height = 60, g.resolution = 0.05;
+  g.cells.assign(g.cell_count(), maps::CellState::Free);
+  for (int i = 40; i < 80; ++i)
+    for (int j = 0; j < 60; ++j)
+      if (j < 16 || j >= 27) g.set(i, j, maps::CellState::Occupied);
+  const maps::FootprintChecker checker(g, testing::small_footprint());
+  const double y = 1.075;
+  kinematics::Path spin;
+  double x_turn = 1.0;
+  for (;; x_turn += 0.03) {
+    spin = densify({{x_turn, y, 0.0}, {x_turn, y, 1.5707963}}, 0.03, 0.05);
+    if (x_turn > 4.0 && first_collision(spin, checker) == -1) break;
+    ASSERT_LT(x_turn, 5.0);
+  }
+  kinematics::Path path = densify({{1.0, y, 0.0}, {x_turn, y, 0.0}}, 0.03, 0.05);
+  path.insert(path.end(), spin.begin() + 1, spin.end());
+  const kinematics::Path on = densify({{x_turn, y, 1.5707963}, {5.5, y, 1.5707963}}, 0.03, 0.05);
+  path.insert(path.end(), on.begin() + 1, on.end());
+  ASSERT_EQ(first_collision(path, checker), -1);
+  auto rotation = [](const kinematics::Path& p) {
+    double r = 0.0;
+    for (std::size_t i = 1; i < p.size(); ++i) r += std::fabs(p[i].theta - p[i - 1].theta);
+    return r;
+  };
+  // Largest change of the turn rate (rad per pose) between neighbouring motions, from pose `first` on.
+  auto rate_jump = [](const kinematics::Path& p, std::size_t first) {
+    double worst = 0.0;
+    for (std::size_t i = std::max<std::size_t>(first, 1); i + 1 < p.size(); ++i)
+      worst = std::max(worst, std::fabs((p[i + 1].theta - p[i].theta) - (p[i].theta - p[i - 1].theta)));
+    return worst;
+  };
+  // The plain moving average starts the turn inside the corridor, which collides: with no rounds to
+  // repair it the input comes back.
+  const kinematics::Path plain = smooth_headings(path, checker, 12, 0);
+  for (std::size_t i = 0; i < path.size(); ++i) ASSERT_EQ(plain[i].theta, path[i].theta) << i;
+
+  const kinematics::Path smoothed = smooth_headings(path, checker, 12);
+  ASSERT_EQ(smoothed.size(), path.size());
+  EXPECT_EQ(first_collision(smoothed, checker), -1);
+  EXPECT_TRUE(testing::path_free_independently(smoothed, g, testing::small_footprint()));
+  EXPECT_EQ(smoothed.front().theta, path.front().theta);
+  EXPECT_EQ(smoothed.back().theta, path.back().theta);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    ASSERT_EQ(smoothed[i].x, path[i].x);
+    ASSERT_EQ(smoothed[i].y, path[i].y);
+  }
+  EXPECT_LE(rotation(smoothed), rotation(path) + 1e-9);
+  // The start of the turn, at the corridor, stays as it was; its end, out on the floor, is rounded.
+  std::size_t turn_start = 0;
+  while (path[turn_start + 1].theta == 0.0) ++turn_start;
+  EXPECT_EQ(smoothed[turn_start].theta, 0.0);
+  const std::size_t turn_middle = turn_start + 16;  // of 32 steps
+  EXPECT_LT(rate_jump(smoothed, turn_middle), 0.2 * rate_jump(path, turn_middle));
 }
 
 TEST(Postprocess, ShortcutDropsWaypointsAndStaysFree) {

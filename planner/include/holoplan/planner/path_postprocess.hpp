@@ -73,6 +73,15 @@ std::optional<kinematics::Path> assign_headings(const kinematics::Path& path, co
 kinematics::Path round_corners(const kinematics::Path& waypoints, const maps::FootprintChecker& checker,
                                double max_cut, double spacing);
 
+/// Smooths the headings of a dense path: each heading becomes the mean over the `half_window` poses
+/// on either side (fewer near the ends, which stay exact). Where a smoothed motion collides, the
+/// headings within half_window poses of it are the original ones again, blending back to the smoothed
+/// ones over the next half_window poses; up to `rounds` times, then the input is returned. Keeps x-y.
+/// Why: the heading pass turns at constant rates that jump from pose to pose, and the timing's spline
+/// through such jumps is slow (acceleration and jerk limits) and leaves the checked path.
+kinematics::Path smooth_headings(const kinematics::Path& path, const maps::FootprintChecker& checker, int half_window,
+                                 int rounds = 8);
+
 /// Index of the first pose of `path` that collides or whose motion from the previous pose collides
 /// (swept check, unwrapped headings); -1 when all free.
 long first_collision(const kinematics::Path& path, const maps::FootprintChecker& checker);

@@ -53,7 +53,7 @@ struct PlanRequest {
   CostParams cost;                   ///< slip_ratio must be set from the vehicle (l_t / 2)
   double output_spacing = 0.03;      ///< m between consecutive output poses (at most)
   double output_rotation_step = 0.05;  ///< rad between consecutive output poses (at most)
-  bool smooth = true;                ///< round corners (validity kept) in the post-processing
+  bool smooth = true;                ///< round corners and smooth headings (validity kept) in the post-processing
   /// For optimising OMPL planners: stop at the first solution (false: use the whole time limit).
   bool first_solution_only = false;
 
