@@ -92,6 +92,19 @@ TEST(TimePath, IpoptMatchesReachabilityWithinHalfAPercent) {
   }
 }
 
+TEST(TimePath, WhenIpoptsLargestGridIsTooCoarseTheFineGridsProfileIsReturned) {
+  const kin::Path path = planner_path("planner_dock_3_mill_3.csv");
+  const TimingResult r = run(path, factory_agv(), Solver::Reachability);
+  const TimingResult i = run(path, factory_agv(), Solver::Ipopt);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_TRUE(i.ok()) << i.message;
+  EXPECT_EQ(i.solver.rfind("reachability (the Ipopt grid, 600 points at most, was ", 0), 0u) << i.solver;
+  EXPECT_EQ(i.ipopt_iterations, 0);  // not run: it could not have got within 0.5 %
+  EXPECT_LE(i.duration, 1.005 * r.duration);
+  EXPECT_LE(i.max_limit_ratio, 1.0 + 1e-6);
+  expect_samples_within_limits(i.trajectory, factory_agv());
+}
+
 TEST(TimePath, MotorModelIpoptMatchesReachabilityAndKeepsTheMotorLimits) {
   const kin::Vehicle v = factory_agv();
   for (const Case& c : cases()) {

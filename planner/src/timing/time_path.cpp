@@ -66,6 +66,7 @@ constexpr int kMinIpoptPoints = 150;
 constexpr int kMaxIpoptPoints = 600;
 constexpr double kIpoptGridGap = 0.003;  // accepted excess of Ipopt's duration over the fine grid's
 constexpr double kIpoptGridAim = 0.9;    // the grid size aims at this fraction of kIpoptGridGap
+constexpr double kIpoptWorstGap = 0.005;  // beyond this excess over the fine grid its profile is returned
 constexpr int kDefaultIpoptPoints = 200;  // trapezoid baselines' check grid
 constexpr int kDefaultReachabilityPoints = 1000;
 constexpr double kCheckTolerance = 1e-6;
@@ -300,6 +301,7 @@ TimingResult time_path(const TimingRequest& request) {
       bool warm = false;
       int last_points = 0;
       double last_gap = 0.0;
+      double sized_gap = 0.0;  // of the last grid
       for (int points = request.grid_points > 0 ? request.grid_points : kMinIpoptPoints;;) {
         coarse = Pieces{};
         for (size_t k = 0; k < splines.size(); ++k) {
@@ -314,6 +316,7 @@ TimingResult time_path(const TimingRequest& request) {
         double duration = 0.0;
         for (size_t k = 0; k < splines.size(); ++k) duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
         const double gap = std::max(duration / result.reachability_duration - 1.0, 1e-9);
+        sized_gap = gap;
         if (request.grid_points > 0 || points >= kMaxIpoptPoints || gap <= kIpoptGridGap) break;
         // The gap falls like points^-p (p = 1 for a first-order discretisation, measured 1 to 2 on planner
         // paths): aim a little below the accepted gap, with p fitted to the last two grids once there are two.
@@ -325,8 +328,13 @@ TimingResult time_path(const TimingRequest& request) {
         last_gap = gap;
         points = std::clamp(static_cast<int>(std::ceil(want)), points + points / 4, kMaxIpoptPoints);
       }
+      // Ipopt ends within ~0.05 % of its warm start's duration: if the largest grid is still further
+      // than kIpoptWorstGap from the fine grid's optimum, Ipopt cannot get there and the fine grid's
+      // profile is the answer (dock_3 -> mill_3 with smoothed headings: +1.04 % at 600 points, where
+      // 284 Ipopt iterations took 1.7 s and ended 1.045 % above).
+      const bool too_coarse = warm && request.grid_points == 0 && sized_gap > kIpoptWorstGap;
       int iterations = 0;
-      if (warm) {
+      if (warm && !too_coarse) {
         std::vector<const TimingGrid*> grids;
         for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
         o = solve_with_ipopt(grids, coarse.b, settings);
@@ -392,7 +400,18 @@ TimingResult time_path(const TimingRequest& request) {
       if (!warm) o.status = "no warm start: " + why;
       result.ipopt_time_s = seconds_since(t1);
       result.ipopt_iterations = iterations;
+      double excess = sized_gap;  // of Ipopt's profile over the fine grid's, when it ran
       if (o.ok) {
+        double coarse_duration = 0.0;
+        for (size_t k = 0; k < splines.size(); ++k) coarse_duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
+        excess = coarse_duration / result.reachability_duration - 1.0;
+      }
+      if (too_coarse || (o.ok && request.grid_points == 0 && excess > kIpoptWorstGap)) {
+        std::ostringstream why;
+        why << "reachability (the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
+            << " % slower than the fine grid)";
+        result.solver = why.str();
+      } else if (o.ok) {
         int coarse_total = 0;
         for (size_t k = 0; k < splines.size(); ++k) {
           profiles[k] = PieceProfile{splines[k], coarse.grids[k].s, coarse.b[k]};
