@@ -252,8 +252,8 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
   auto finish = [&](PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    result.planning_time_s = seconds_since(t0);
-    if (status == PlanStatus::Solved && request.smooth) {
+    // Not once the time is up: the time limit comes first.
+    if (status == PlanStatus::Solved && request.smooth && !stop.should_stop()) {
       const int half_window = std::max(1, static_cast<int>(std::lround(kHeadingSmoothing / request.output_spacing)));
       Path smoothed = smooth_headings(result.path, ctx.checker, half_window);
       for (std::size_t i = 0; i < smoothed.size(); ++i) {
@@ -263,6 +263,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       }
       result.path = std::move(smoothed);
     }
+    result.planning_time_s = seconds_since(t0);
     if (status == PlanStatus::Solved) result.cost = evaluate_path(result.path, request.cost, &ctx.checker);
     return result;
   };
