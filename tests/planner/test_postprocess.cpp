@@ -44,14 +44,21 @@ TEST(Postprocess, HeadingPassRemovesNeedlessRotation) {
   EXPECT_EQ(first_collision(*h, checker), -1);
 }
 
-TEST(Postprocess, HeadingPassTurnsOnlyWhereForcedAndEndsAtTheGoalHeading) {
-  // A 0.7 m wide corridor along x: a 0.8 x 0.5 footprint only fits near heading 0 or pi inside.
+// 6 m x 3 m at 5 cm, open except for a corridor along x over columns [first_col, last_col) whose
+// free rows are [first_row, last_row).
+maps::OccupancyGrid corridor_map(int first_col, int last_col, int first_row, int last_row) {
   maps::OccupancyGrid g;
   g.width = 120, g.height = 60, g.resolution = 0.05;
   g.cells.assign(g.cell_count(), maps::CellState::Free);
-  for (int i = 40; i < 120; ++i)
-    for (int j = 0; j < 60; ++j)
-      if (j < 16 || j >= 30) g.set(i, j, maps::CellState::Occupied);
+  for (int i = first_col; i < last_col; ++i)
+    for (int j = 0; j < g.height; ++j)
+      if (j < first_row || j >= last_row) g.set(i, j, maps::CellState::Occupied);
+  return g;
+}
+
+TEST(Postprocess, HeadingPassTurnsOnlyWhereForcedAndEndsAtTheGoalHeading) {
+  // A 0.7 m wide corridor along x: a 0.8 x 0.5 footprint only fits near heading 0 or pi inside.
+  const maps::OccupancyGrid g = corridor_map(40, 120, 16, 30);
   const maps::FootprintChecker checker(g, testing::small_footprint());
   // Start in the open part at heading pi/2, drive into the corridor, end at heading 0.
   const kinematics::Path p = {{1.0, 1.15, 1.5707963}, {5.5, 1.15, 0.0}};
@@ -68,12 +75,7 @@ TEST(Postprocess, SmoothHeadingsRoundsTheTurnsAndKeepsTheOriginalWhereSmoothingC
   // A corridor 5 cm wider than the 0.8 x 0.5 footprint (it turns 0.06 rad at most inside), then open
   // floor: drive through at heading 0, turn in place a quarter turn as soon as the footprint can,
   // drive on at pi/2.
-  maps::OccupancyGrid g;
-  g.width = 120, g.height = 60, g.resolution = 0.05;
-  g.cells.assign(g.cell_count(), maps::CellState::Free);
-  for (int i = 40; i < 80; ++i)
-    for (int j = 0; j < 60; ++j)
-      if (j < 16 || j >= 27) g.set(i, j, maps::CellState::Occupied);
+  const maps::OccupancyGrid g = corridor_map(40, 80, 16, 27);
   const maps::FootprintChecker checker(g, testing::small_footprint());
   const double y = 1.075;
   kinematics::Path spin;
