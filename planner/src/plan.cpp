@@ -34,7 +34,8 @@ constexpr double kLayeredSearchTrigger = 1.03;
 constexpr int kSecondOpinionNodes = 200000;
 constexpr double kLargeMapHeuristicWeight = 1.5;
 // Half window (m along the dense path) of the final heading smoothing. On the bundled factory's 60
-// random station pairs +-18 cm took the jerk-limited drive time down by 7.7 % on average.
+// random station pairs +-18 cm took the drive time down by 6.1 % on average (+-9 cm and +-27 cm
+// did no better; docs/planner.md, step 7).
 constexpr double kHeadingSmoothing = 0.18;
 // The disc track's first try keeps this fraction of the inscribed radius more clearance.
 constexpr double kGuideMargin = 0.1;
@@ -256,11 +257,9 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     if (status == PlanStatus::Solved && request.smooth && !stop.should_stop()) {
       const int half_window = std::max(1, static_cast<int>(std::lround(kHeadingSmoothing / request.output_spacing)));
       Path smoothed = smooth_headings(result.path, ctx.checker, half_window);
-      for (std::size_t i = 0; i < smoothed.size(); ++i) {
-        if (smoothed[i].theta == result.path[i].theta) continue;
+      if (!std::equal(smoothed.begin(), smoothed.end(), result.path.begin(),
+                      [](const Pose& a, const Pose& b) { return a.theta == b.theta; }))
         result.stages.push_back("smooth-headings");
-        break;
-      }
       result.path = std::move(smoothed);
     }
     result.planning_time_s = seconds_since(t0);

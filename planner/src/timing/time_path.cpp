@@ -139,6 +139,13 @@ struct Pieces {
   std::vector<std::vector<double>> b;
 };
 
+// Duration (s) of the grid profiles of all pieces.
+double pieces_duration(const Pieces& pieces) {
+  double t = 0.0;
+  for (size_t k = 0; k < pieces.grids.size(); ++k) t += profile_duration(pieces.grids[k].s, pieces.b[k]);
+  return t;
+}
+
 // Grids for every piece; total points shared out by length.
 Pieces make_grids(const std::vector<const PathSpline*>& splines, int total_points,
                   const std::vector<std::unique_ptr<PathConstraint>>& constraints, double start_speed,
@@ -313,9 +320,7 @@ TimingResult time_path(const TimingRequest& request) {
         coarse.b.resize(splines.size());
         warm = solve_reachability(reachability, coarse, splines, constraints, why, kCoarseGridChecks);
         if (!warm) break;
-        double duration = 0.0;
-        for (size_t k = 0; k < splines.size(); ++k) duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
-        const double gap = std::max(duration / result.reachability_duration - 1.0, 1e-9);
+        const double gap = std::max(pieces_duration(coarse) / result.reachability_duration - 1.0, 1e-9);
         sized_gap = gap;
         if (request.grid_points > 0 || points >= kMaxIpoptPoints || gap <= kIpoptGridGap) break;
         // The gap falls like points^-p (p = 1 for a first-order discretisation, measured 1 to 2 on planner
@@ -350,13 +355,8 @@ TimingResult time_path(const TimingRequest& request) {
             TimingGrid& g = capped.grids[k];
             for (int i = 1; i + 1 < g.size(); ++i) g.max_b[i] = std::min(g.max_b[i], o.b[k][i]);
           }
-          double warm_duration = 0.0, capped_duration = 0.0;
           const bool repaired = solve_reachability(reachability, capped, splines, constraints, why, kCoarseGridChecks);
-          for (size_t k = 0; repaired && k < splines.size(); ++k) {
-            warm_duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
-            capped_duration += profile_duration(capped.grids[k].s, capped.b[k]);
-          }
-          if (repaired && capped_duration < warm_duration) {
+          if (repaired && pieces_duration(capped) < pieces_duration(coarse)) {
             coarse = std::move(capped);
             o.b = coarse.b;
           } else {
@@ -400,12 +400,8 @@ TimingResult time_path(const TimingRequest& request) {
       if (!warm) o.status = "no warm start: " + why;
       result.ipopt_time_s = seconds_since(t1);
       result.ipopt_iterations = iterations;
-      double excess = sized_gap;  // of Ipopt's profile over the fine grid's, when it ran
-      if (o.ok) {
-        double coarse_duration = 0.0;
-        for (size_t k = 0; k < splines.size(); ++k) coarse_duration += profile_duration(coarse.grids[k].s, coarse.b[k]);
-        excess = coarse_duration / result.reachability_duration - 1.0;
-      }
+      // Of Ipopt's profile over the fine grid's when it ran, else of the largest grid's warm start.
+      const double excess = o.ok ? pieces_duration(coarse) / result.reachability_duration - 1.0 : sized_gap;
       if (too_coarse || (o.ok && request.grid_points == 0 && excess > kIpoptWorstGap)) {
         std::ostringstream why;
         why << "reachability (the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
