@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <ctime>
 #include <random>
 #include <string>
@@ -30,6 +31,8 @@ namespace hp = holoplan::planner;
 namespace hm = holoplan::maps;
 
 namespace {
+
+constexpr double kFineBoundAbove = 1.03;
 
 struct Options {
   std::string set = "all";
@@ -196,6 +199,10 @@ void ros(const Options& o) {
     const hm::LoadedMap m = hm::load_map(dir + map, lo);
     hp::PlannerContext ctx(m.grid, hp::vehicle_footprint(v));
     const hp::DiscLowerBound bound(ctx);
+    // Where a path is more than kFineBoundAbove x the ~2 cm bound, the ~1 cm one (10 x slower to
+    // build and query) decides: both are lower bounds, so the larger one is used.
+    std::unique_ptr<hp::DiscLowerBound> fine_bound;
+    const int fine_subdivision = std::clamp(static_cast<int>(std::lround(m.grid.resolution / 0.01)), 1, 10);
     std::mt19937_64 rng(7);
     std::vector<Sample> mine, base;
     int tries = 0;
@@ -211,18 +218,27 @@ void ros(const Options& o) {
       if (!ctx.checker().is_free(s) || !ctx.checker().is_free(e)) continue;
       const hp::LowerBound lb = bound.query(s, e);
       if (!lb.connected || lb.length < 5.0) continue;
+      auto tighten_bound = [&](Sample& sample) {
+        if (!sample.solved || sample.length <= kFineBoundAbove * lb.length) return;
+        if (!fine_bound) fine_bound = std::make_unique<hp::DiscLowerBound>(ctx, fine_subdivision);
+        sample.reference = std::max(lb.length, fine_bound->query(s, e).length);
+      };
       mine.push_back(run_one(ctx, "holoplan", s, e, v.geometry.slip_ratio(), o, lb.length));
+      tighten_bound(mine.back());
       // Above the goal: is it the footprint (no path at the grid's heading is short enough) or us?
-      if (mine.back().solved && mine.back().length > 1.05 * lb.length) {
+      if (mine.back().solved && mine.back().length > 1.05 * mine.back().reference) {
         const double aligned = holoplan::benchmarks::aligned_footprint_path(g, hp::vehicle_footprint(v), {s.x, s.y}, {e.x, e.y});
         std::printf("  above 1.05 x lb: %.3f m = %.4f x lb, --start %g,%g,0 --goal %g,%g,0; ", mine.back().length,
-                    mine.back().length / lb.length, s.x, s.y, e.x, e.y);
+                    mine.back().length / mine.back().reference, s.x, s.y, e.x, e.y);
         if (std::isnan(aligned))
           std::printf("no reference for the footprint at the grid's heading (its sides are not whole cells)\n");
         else
-          std::printf("the footprint at the grid's heading needs %.3f m = %.4f x lb\n", aligned, aligned / lb.length);
+          std::printf("the footprint at the grid's heading needs %.3f m = %.4f x lb\n", aligned, aligned / mine.back().reference);
       }
-      if (o.baseline) base.push_back(run_one(ctx, "ompl-baseline", s, e, v.geometry.slip_ratio(), o, lb.length));
+      if (o.baseline) {
+        base.push_back(run_one(ctx, "ompl-baseline", s, e, v.geometry.slip_ratio(), o, lb.length));
+        tighten_bound(base.back());
+      }
     }
     const std::string label = map.substr(0, map.find('/'));
     print_row(label.c_str(), mine, true);

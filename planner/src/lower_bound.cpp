@@ -14,10 +14,22 @@
 namespace holoplan::planner {
 namespace {
 
-// Moves in the first octant, by angle: consecutive ones are Farey neighbours (determinant 1), so every
-// integer vector between two of them is a non-negative integer combination of the two.
-constexpr std::array<std::array<int, 2>, 12> kOctant = {
-    {{1, 0}, {6, 1}, {5, 1}, {4, 1}, {3, 1}, {5, 2}, {2, 1}, {5, 3}, {3, 2}, {4, 3}, {5, 4}, {1, 1}}};
+// Moves in the first octant by angle: the Farey sequence of order kLatticeOrder, (q, p) for p/q in
+// [0, 1]. Consecutive ones are Farey neighbours (determinant 1), so every integer vector between two
+// of them is a non-negative integer combination of the two.
+constexpr int kLatticeOrder = 10;
+
+std::vector<std::array<int, 2>> octant_moves() {
+  std::vector<std::array<int, 2>> out = {{1, 0}};
+  int a = 0, b = 1, c = 1, d = kLatticeOrder;  // a/b, c/d: the last two fractions
+  while (c <= d) {
+    out.push_back({d, c});
+    const int k = (kLatticeOrder + b) / d;
+    const int e = k * c - a, f = k * d - b;
+    a = c, b = d, c = e, d = f;
+  }
+  return out;
+}
 
 struct Move {
   int di = 0, dj = 0;  // corner offset
@@ -63,7 +75,7 @@ const std::vector<Move>& lattice_moves() {
       m.cells = crossed_cells(di, dj);
       out.push_back(std::move(m));
     };
-    for (const auto& [a, b] : kOctant)
+    for (const auto& [a, b] : octant_moves())
       for (int sa : {1, -1})
         for (int sb : {1, -1}) {
           add(sa * a, sb * b);
@@ -78,52 +90,57 @@ const std::vector<Move>& lattice_moves() {
 }  // namespace
 
 double DiscLowerBound::lattice_excess() {
+  const std::vector<std::array<int, 2>> moves = octant_moves();
   double widest = 0.0;
-  for (std::size_t k = 0; k + 1 < kOctant.size(); ++k)
-    widest = std::max(widest, std::atan2(kOctant[k + 1][1], kOctant[k + 1][0]) - std::atan2(kOctant[k][1], kOctant[k][0]));
+  for (std::size_t k = 0; k + 1 < moves.size(); ++k)
+    widest = std::max(widest, std::atan2(moves[k + 1][1], moves[k + 1][0]) - std::atan2(moves[k][1], moves[k][0]));
   return 1.0 / std::cos(0.5 * widest);
 }
 
 DiscLowerBound::DiscLowerBound(const PlannerContext& context, int subdivision) : field_(&context.checker().distance_field()) {
   const maps::DistanceField& field = *field_;
   const int w = field.width(), h = field.height(), cw = w + 1;
-  k_ = subdivision > 0 ? subdivision : std::clamp(static_cast<int>(field.resolution() / 0.02), 1, 5);
+  k_ = subdivision > 0 ? subdivision : std::clamp(static_cast<int>(std::lround(field.resolution() / 0.02)), 1, 5);
   sub_w_ = w * k_;
   sub_h_ = h * k_;
   const int scw = sub_w_ + 1;
   // In map-cell units, with a hair of slack so rounding never drops a cell that meets F.
   const double r = context.footprint().inscribed_radius() / field.resolution() - 1e-6;
   const std::vector<std::int32_t> site = field.nearby_blocked_corners();
-  // A blocked point near each sub-corner: the nearest of the sites of the map corners around it.
-  std::vector<std::array<double, 2>> sub_site(static_cast<std::size_t>(scw) * (sub_h_ + 1), {NAN, NAN});
-  for (int J = 0; J <= sub_h_; ++J) {
+  // A blocked point near each sub-corner of row J: the nearest of the sites of the map corners around
+  // it. Two rows at a time (a whole map of them is gigabytes at 1 cm).
+  auto sites_of_row = [&](int J, std::vector<std::array<double, 2>>& row) {
+    row.assign(scw, {NAN, NAN});
     for (int I = 0; I <= sub_w_; ++I) {
       const double x = static_cast<double>(I) / k_, y = static_cast<double>(J) / k_;
       double best = std::numeric_limits<double>::infinity();
-      std::array<double, 2> out = {NAN, NAN};
       for (int dj = 0; dj <= 1; ++dj)
         for (int di = 0; di <= 1; ++di) {
           const int ci = std::min(w, I / k_ + di), cj = std::min(h, J / k_ + dj);
           const std::int32_t q = site[static_cast<std::size_t>(cj) * cw + ci];
           if (q < 0) continue;
           const double sx = q % cw, sy = q / cw, d = std::hypot(sx - x, sy - y);
-          if (d < best) best = d, out = {sx, sy};
+          if (d < best) best = d, row[I] = {sx, sy};
         }
-      sub_site[static_cast<std::size_t>(J) * scw + I] = out;
     }
-  }
+  };
   std::vector<std::uint8_t> meets(static_cast<std::size_t>(sub_w_) * sub_h_, 0);
+  std::vector<std::array<double, 2>> below, above;
+  sites_of_row(0, above);
   for (int J = 0; J < sub_h_; ++J) {
+    std::swap(below, above);
+    sites_of_row(J + 1, above);
     for (int I = 0; I < sub_w_; ++I) {
-      const std::size_t c[4] = {static_cast<std::size_t>(J) * scw + I, static_cast<std::size_t>(J) * scw + I + 1,
-                                static_cast<std::size_t>(J + 1) * scw + I, static_cast<std::size_t>(J + 1) * scw + I + 1};
+      const std::array<double, 2> corner_xy[4] = {{static_cast<double>(I) / k_, static_cast<double>(J) / k_},
+                                                  {static_cast<double>(I + 1) / k_, static_cast<double>(J) / k_},
+                                                  {static_cast<double>(I) / k_, static_cast<double>(J + 1) / k_},
+                                                  {static_cast<double>(I + 1) / k_, static_cast<double>(J + 1) / k_}};
+      const std::array<double, 2> corner_site[4] = {below[I], below[I + 1], above[I], above[I + 1]};
       double bound = std::numeric_limits<double>::infinity();
-      for (const std::size_t q : c) {
-        const auto [sx, sy] = sub_site[q];
+      for (const auto& [sx, sy] : corner_site) {
         if (std::isnan(sx)) continue;
         double far = 0.0;  // the distance to one blocked point is convex: it peaks at a corner
-        for (const std::size_t e : c)
-          far = std::max(far, std::hypot(static_cast<double>(e % scw) / k_ - sx, static_cast<double>(e / scw) / k_ - sy));
+        for (const auto& [ex, ey] : corner_xy) far = std::max(far, std::hypot(ex - sx, ey - sy));
         bound = std::min(bound, far);
       }
       meets[static_cast<std::size_t>(J) * sub_w_ + I] = bound >= r;

@@ -38,7 +38,8 @@ TEST(DiscLowerBound, AroundABlockItIsBelowAndCloseToTheClosedForm) {
   const double d = std::hypot(2.0, 1.0);
   const double exact = 2.0 * (std::sqrt(d * d - r * r) + r * (std::atan2(1.0, 2.0) + std::asin(r / d))) + 2.0;
   // The proof's slack is two lattice steps around each corner: finer lattices are tighter.
-  for (const auto& [subdivision, tightness] : {std::pair{1, 0.97}, std::pair{2, 0.98}, std::pair{4, 0.99}}) {
+  for (const auto& [subdivision, tightness] :
+       {std::pair{1, 0.97}, std::pair{2, 0.985}, std::pair{4, 0.99}, std::pair{5, 0.993}}) {
     const LowerBound b = DiscLowerBound(ctx, subdivision).query({2, 5, 0}, {8, 5, 0});
     ASSERT_TRUE(b.connected);
     EXPECT_LE(b.length, exact) << "subdivision " << subdivision;
@@ -46,7 +47,7 @@ TEST(DiscLowerBound, AroundABlockItIsBelowAndCloseToTheClosedForm) {
     EXPECT_GT(b.length, 6.0);  // more than the straight line through the block
   }
   EXPECT_GT(DiscLowerBound::lattice_excess(), 1.0);
-  EXPECT_LT(DiscLowerBound::lattice_excess(), 1.004);
+  EXPECT_LT(DiscLowerBound::lattice_excess(), 1.0013);  // 1 / cos(atan(1/10) / 2)
 }
 
 TEST(DiscLowerBound, StraightLineIsTheBoundInTheOpen) {

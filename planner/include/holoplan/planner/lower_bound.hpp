@@ -27,17 +27,17 @@ struct LowerBound {
 /// The centre of a valid footprint path keeps the inscribed radius r from every blocked square, so it
 /// lies in F = {p : d(p) >= r}, inside the union U of the cells that meet F; the shortest path in U
 /// is a polygon through grid corners. Each of its segments is matched by a path on a lattice of grid
-/// corners whose moves are the primitive vectors of Farey neighbours up to (6,1) in each octant: that
-/// path is at most kLatticeExcess longer and stays within one cell of the segment, so it only
+/// corners whose moves are the Farey sequence of order 10 in each octant ((1,0), (10,1), ..., (1,1)):
+/// that path is at most lattice_excess() longer and stays within one cell of the segment, so it only
 /// crosses cells within two cells of U, which is what a move is checked against. Hence
-///   length >= lattice length / kLatticeExcess - (start and goal distances to their corners).
+///   length >= lattice length / lattice_excess() - (start and goal distances to their corners).
 /// Whether a cell meets F is decided conservatively: max over the cell of d <= max over its corners of
 /// the distance to one blocked point (a convex function peaks at a vertex), for the blocked points
 /// nearest to each corner. The per-map part is built once; queries are A* on the corner lattice.
 class DiscLowerBound {
  public:
-  /// `subdivision` lattice steps per map cell (0: about 3 cm steps, 1 to 4); finer is tighter (the
-  /// slack of the proof is two steps) and slower, about subdivision^2.
+  /// `subdivision` lattice steps per map cell (0: about 2 cm steps, 1 to 5 per cell); finer is tighter
+  /// (the slack of the proof is two steps) and slower, about subdivision^2.
   explicit DiscLowerBound(const PlannerContext& context, int subdivision = 0);
   LowerBound query(const maps::Pose2& start, const maps::Pose2& goal) const;
 
