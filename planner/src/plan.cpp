@@ -43,6 +43,7 @@ constexpr double kGuideMargin = 0.1;
 // before the disc track, may take (an exhaustive search on a 300 k-node map takes ~0.7 s).
 constexpr double kOneLayerShare = 0.4;
 constexpr double kLayeredShare = 0.5;
+constexpr double kMarginTrackShare = 0.5;  // the searches for a disc larger than the inscribed one
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -427,8 +428,13 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       // own track is the last resort (a gap about as wide as the footprint).
       for (const double margin : {kGuideMargin * r_in, 0.4 * kGuideMargin * r_in, 0.0}) {
         if (disc.points.empty() || stop.should_stop()) break;
+        // A larger disc detours round the gaps it no longer passes, which can take several times the
+        // inscribed disc's search (0.46 s against 0.12 s on a 41 m willow full query): it gets half
+        // of the time left, so the smaller margin's and the inscribed disc's tracks still have a turn.
         const detail::DiscPath track =
-            margin > 0.0 ? ctx.search.disc_path(ctx.graph, from, to, r_in + margin, shorter_than, stop) : disc;
+            margin > 0.0 ? ctx.search.disc_path(ctx.graph, from, to, r_in + margin, shorter_than,
+                                                share_of_remaining(kMarginTrackShare))
+                         : disc;
         if (track.points.empty()) continue;
         guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
         if (near_disc()) break;
