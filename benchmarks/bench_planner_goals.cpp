@@ -4,6 +4,7 @@
 //   factory  : time per station-to-station query on a 4-million-cell generated factory floor
 // each side by side with the hand-written OMPL baseline (--baseline).
 //   bench_planner_goals [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W]
+//                       [--only MAP (maps whose file name contains MAP)]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -37,6 +38,7 @@ constexpr double kFineBoundAbove = 1.03;
 struct Options {
   std::string set = "all";
   int per_map = 50;
+  std::string only;  // maps whose file name contains this (Moving AI and ROS sets)
   bool baseline = false;
   double time_limit = 1.0;
   double slip_weight = 1.0;  // the objective's w (0: rotation is free)
@@ -154,6 +156,7 @@ void movingai(const Options& o, std::vector<Sample>& all, std::vector<Sample>& a
   std::printf("\n## Moving AI (1 m/cell, 0.5 m x 0.5 m footprint, headings 0; L/opt = length / published optimum)\n\n");
   print_header("opt");
   for (const auto& [map, scen] : sets) {
+    if (map.find(o.only) == std::string::npos) continue;
     const hm::OccupancyGrid grid = hm::load_movingai_map(dir + map, 1.0);
     const std::vector<hm::ScenarioQuery> qs = hm::load_movingai_scen(dir + scen, 1.0);
     hp::PlannerContext ctx(grid, hp::vehicle_footprint(v));
@@ -194,6 +197,7 @@ void ros(const Options& o) {
   print_header("lb");
   std::vector<Sample> all, all_base;
   for (const auto& [map, res] : maps) {
+    if (map.find(o.only) == std::string::npos) continue;
     hm::MapLoadOptions lo;
     lo.resolution = res;
     const hm::LoadedMap m = hm::load_map(dir + map, lo);
@@ -303,8 +307,9 @@ int main(int argc, char** argv) {
     else if (a == "--baseline") o.baseline = true;
     else if (a == "--time-limit") o.time_limit = std::stod(next());
     else if (a == "--slip-weight") o.slip_weight = std::stod(next());
+    else if (a == "--only") o.only = next();
     else {
-      std::fprintf(stderr, "usage: %s [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W] [--only MAP]\n", argv[0]);
       return 2;
     }
   }
