@@ -37,8 +37,10 @@ constexpr double kLargeMapHeuristicWeight = 1.5;
 // random station pairs +-18 cm took the drive time down by 6.1 % on average (+-9 cm and +-27 cm
 // did no better; docs/planner.md, step 7).
 constexpr double kHeadingSmoothing = 0.18;
-// The disc track's first try keeps this fraction of the inscribed radius more clearance.
+// The disc track's first try keeps this fraction of the inscribed radius more clearance; a track
+// whose path is at most kTrackAsShortAsDisc x the disc's length ends the tries.
 constexpr double kGuideMargin = 0.1;
+constexpr double kTrackAsShortAsDisc = 1.01;
 // Shares of the time left that the one-layer searches, and on bitmap graphs a layered search
 // before the disc track, may take (an exhaustive search on a 300 k-node map takes ~0.7 s).
 constexpr double kOneLayerShare = 0.4;
@@ -309,15 +311,16 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // Post-processes a raw candidate and keeps it when it is the cheapest so far; false when it collides
     // or is dropped: once there is a candidate, later ones are dropped when the time is up
     // (post-processing a long disc track takes ~0.15 s on willow's 10 cm map and overran the limit).
+    // Returns the candidate's length (infinity when it was not kept).
     auto consider = [&](const Path& raw_candidate) {
       Path waypoints;
       const bool droppable = !best_path.empty();
       Path dense = postprocess(ctx, request, raw_candidate, result.stages, &waypoints, droppable ? &stop : nullptr);
-      if (dense.empty()) return false;
+      if (dense.empty()) return std::numeric_limits<double>::infinity();
       const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
       if (c.total < best_cost)
         best_cost = c.total, best_length = c.translation_length, best_path = std::move(dense), best_waypoints = std::move(waypoints);
-      return true;
+      return c.translation_length;
     };
     auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name,
                        const StopCondition& until) -> bool {
@@ -340,11 +343,12 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       if (std::fabs(std::remainder(g.theta - request.goal.theta, 2 * 3.14159265358979323846)) > 1e-12)
         candidate.push_back({request.goal.x, request.goal.y, request.goal.theta});
       unwrap_headings(candidate);
-      return consider(candidate);
+      return std::isfinite(consider(candidate));
     };
     // The disc's track: headings by the heading pass (2.5 degree steps, turns checked between its
-    // samples), then the usual post-processing.
+    // samples), then the usual post-processing. Returns the candidate's length (infinity: none).
     auto guided_attempt = [&](const std::vector<maps::Point2>& points, const char* name) {
+      constexpr double kNone = std::numeric_limits<double>::infinity();
       result.stages.push_back(name);
       Path track;
       for (const maps::Point2& p : points) track.push_back({p.x, p.y, request.start.theta});
@@ -359,7 +363,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
       if (!headed || (droppable && stop.should_stop())) {
         tried.push_back(std::string(name) + (droppable && stop.should_stop() ? ": stopped" : ": no collision-free headings along it"));
-        return;
+        return kNone;
       }
       // Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
       Path sparse{headed->front()};
@@ -371,8 +375,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
         if (turns || b.theta != a.theta || c.theta != b.theta) sparse.push_back(b);
       }
       sparse.push_back(headed->back());
-      if (!consider(sparse))
+      const double length = consider(sparse);
+      if (!std::isfinite(length))
         tried.push_back(std::string(name) + (stop.should_stop() ? ": stopped" : ": not collision-free after post-processing"));
+      return length;
     };
     // The layers follow the map's walls, so the start/goal heading may lie between two layers.
     const int start_layer = ctx.graph.nearest_layer(request.start.theta);
@@ -436,8 +442,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
                                                 share_of_remaining(kMarginTrackShare))
                          : disc;
         if (track.points.empty()) continue;
-        guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
-        if (near_disc()) break;
+        const double length = guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
+        // A track about as short as the disc's leaves the smaller margins only the turns to improve,
+        // for a post-processing each (0.25 s for press_2 -> weld_2 on the bundled factory, 0.2 % cheaper).
+        if (near_disc() || length <= kTrackAsShortAsDisc * disc.length) break;
       }
       if (!layered_done &&
           (best_path.empty() || (!near_disc() && (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
