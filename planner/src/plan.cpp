@@ -308,10 +308,10 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // Each attempt that succeeds leaves a post-processed candidate; the cheapest one is returned.
     Path best_path, best_waypoints;
     double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
-    // Post-processes a raw candidate and keeps it when it is the cheapest so far; false when it collides
-    // or is dropped: once there is a candidate, later ones are dropped when the time is up
-    // (post-processing a long disc track takes ~0.15 s on willow's 10 cm map and overran the limit).
-    // Returns the candidate's length (infinity when it was not kept).
+    // Post-processes a raw candidate, keeps it when it is the cheapest so far and returns its length;
+    // infinity when it collides or is dropped: once there is a candidate, later ones are dropped when
+    // the time is up (post-processing a long disc track takes ~0.15 s on willow's 10 cm map and
+    // overran the limit).
     auto consider = [&](const Path& raw_candidate) {
       Path waypoints;
       const bool droppable = !best_path.empty();

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <string>
 
+#include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/maps/map_loader.hpp"
+#include "holoplan/maps/stations.hpp"
 #include "holoplan/planner/plan.hpp"
 #include "planner_test_maps.hpp"
 
@@ -129,6 +132,27 @@ TEST(PlanSearch, DoorBetweenTheLayersIsFoundOnTheDiscTrack) {
   const double through = std::hypot(a.x - r.start.x, a.y - r.start.y) + 4.0 + std::hypot(r.goal.x - b.x, r.goal.y - b.y);
   EXPECT_LT(res.cost.translation_length, 1.05 * through);
   EXPECT_GT(res.cost.rotation, 2.0 * angle - 0.1);  // in and out of the channel's heading
+}
+
+// On the bundled factory, press_2 -> weld_2 needs ~9 rad of turning, so no one-layer path is near the
+// disc's cost and the disc tracks run. Its first track (10 % margin) is as short as the disc's path:
+// the smaller margins, a post-processing each (~0.25 s here), could only improve its turns, and are
+// not tried (they took the plan to the 1 s limit).
+TEST(PlanSearch, DiscTrackTriesEndAtATrackAsShortAsTheDiscs) {
+  const std::string dir = std::string(HOLOPLAN_SOURCE_DIR) + "/data/factory/";
+  const maps::LoadedMap m = maps::load_map(dir + "factory.yaml");
+  const std::vector<maps::Station> stations = maps::load_stations(dir + "stations.yaml");
+  const kinematics::Vehicle v = kinematics::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml");
+  PlannerContext ctx(m.grid, vehicle_footprint(v));
+  PlanRequest r;
+  r.start = maps::find_station(stations, "press_2")->pose;
+  r.goal = maps::find_station(stations, "weld_2")->pose;
+  r.cost.slip_ratio = v.geometry.slip_ratio();
+  const PlanResult res = plan(ctx, r, StopCondition::after(10.0));
+  ASSERT_TRUE(res.solved()) << res.message;
+  EXPECT_EQ(std::count_if(res.stages.begin(), res.stages.end(), [](const std::string& s) { return s.rfind("disc-track", 0) == 0; }),
+            1);
+  EXPECT_TRUE(testing::path_free_independently(res.path, m.grid, vehicle_footprint(v)));
 }
 
 }  // namespace
