@@ -308,15 +308,16 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // Each attempt that succeeds leaves a post-processed candidate; the cheapest one is returned.
     Path best_path, best_waypoints;
     double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
+    constexpr double kNoCandidate = std::numeric_limits<double>::infinity();  // length of a candidate not kept
     // Post-processes a raw candidate, keeps it when it is the cheapest so far and returns its length;
-    // infinity when it collides or is dropped: once there is a candidate, later ones are dropped when
+    // kNoCandidate when it collides or is dropped: once there is a candidate, later ones are dropped when
     // the time is up (post-processing a long disc track takes ~0.15 s on willow's 10 cm map and
     // overran the limit).
     auto consider = [&](const Path& raw_candidate) {
       Path waypoints;
       const bool droppable = !best_path.empty();
       Path dense = postprocess(ctx, request, raw_candidate, result.stages, &waypoints, droppable ? &stop : nullptr);
-      if (dense.empty()) return std::numeric_limits<double>::infinity();
+      if (dense.empty()) return kNoCandidate;
       const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
       if (c.total < best_cost)
         best_cost = c.total, best_length = c.translation_length, best_path = std::move(dense), best_waypoints = std::move(waypoints);
@@ -346,9 +347,8 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       return std::isfinite(consider(candidate));
     };
     // The disc's track: headings by the heading pass (2.5 degree steps, turns checked between its
-    // samples), then the usual post-processing. Returns the candidate's length (infinity: none).
+    // samples), then the usual post-processing. Returns the candidate's length (or kNoCandidate).
     auto guided_attempt = [&](const std::vector<maps::Point2>& points, const char* name) {
-      constexpr double kNone = std::numeric_limits<double>::infinity();
       result.stages.push_back(name);
       Path track;
       for (const maps::Point2& p : points) track.push_back({p.x, p.y, request.start.theta});
@@ -363,7 +363,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
       if (!headed || (droppable && stop.should_stop())) {
         tried.push_back(std::string(name) + (droppable && stop.should_stop() ? ": stopped" : ": no collision-free headings along it"));
-        return kNone;
+        return kNoCandidate;
       }
       // Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
       Path sparse{headed->front()};

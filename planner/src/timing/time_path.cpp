@@ -403,10 +403,10 @@ TimingResult time_path(const TimingRequest& request) {
       // Of Ipopt's profile over the fine grid's when it ran, else of the largest grid's warm start.
       const double excess = o.ok ? pieces_duration(coarse) / result.reachability_duration - 1.0 : sized_gap;
       if (too_coarse || (o.ok && request.grid_points == 0 && excess > kIpoptWorstGap)) {
-        std::ostringstream why;
-        why << "reachability (the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
-            << " % slower than the fine grid)";
-        result.solver = why.str();
+        std::ostringstream solver;
+        solver << "reachability (the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
+               << " % slower than the fine grid)";
+        result.solver = solver.str();
       } else if (o.ok) {
         int coarse_total = 0;
         for (size_t k = 0; k < splines.size(); ++k) {
