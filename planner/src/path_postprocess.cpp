@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -188,59 +189,121 @@ Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker,
   // Per interior waypoint: the arc from `in` (on the incoming segment) to `out` (on the outgoing one).
   struct Corner {
     bool rounded = false;
+    double cut = 0.0;  // m along each leg
     Pose in, out;
     Path arc;  // samples strictly after `in` up to and including `out`
   };
-  std::vector<Corner> corners(n);
   auto point_on = [](const Pose& a, const Pose& b, double t) {
     return Pose{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)};
   };
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    const Pose& p = waypoints[i - 1];
-    const Pose& c = waypoints[i];
-    const Pose& q = waypoints[i + 1];
+  auto free_between = [&](const Pose& a, const Pose& b) { return detail::fast_motion_free(checker, to_pose2(a), to_pose2(b)); };
+  // The arc at c between p and q with the given cut, if it is free; an unrounded corner where the
+  // path goes straight on; nothing where the cut does not fit the legs or the arc collides.
+  auto make_corner = [&](const Pose& p, const Pose& c, const Pose& q, double cut) -> std::optional<Corner> {
     const double l_in = std::hypot(c.x - p.x, c.y - p.y), l_out = std::hypot(q.x - c.x, q.y - c.y);
-    if (l_in < 1e-9 || l_out < 1e-9) continue;
+    if (l_in < 1e-9 || l_out < 1e-9) return Corner{};
     const double cross = (c.x - p.x) * (q.y - c.y) - (c.y - p.y) * (q.x - c.x);
     const double dot = (c.x - p.x) * (q.x - c.x) + (c.y - p.y) * (q.y - c.y);
-    if (std::fabs(std::atan2(cross, dot)) < 1e-3) continue;  // straight on
+    if (std::fabs(std::atan2(cross, dot)) < 1e-3) return Corner{};  // straight on
     // Half of each neighbouring segment at most, so arcs never overlap.
+    if (cut > 0.5 * l_in + 1e-12 || cut > 0.5 * l_out + 1e-12) return std::nullopt;
+    const Pose in = point_on(c, p, cut / l_in);
+    const Pose out = point_on(c, q, cut / l_out);
+    // Uniform steps in t are at most 2 cut / m long (the curve's speed is below twice its legs);
+    // pieces within `spacing` and 0.05 rad leave densify nothing to split, which would otherwise
+    // alternate straight pairs and kinks along the arc (curvature spikes for the timing).
+    const double turn = std::fabs(out.theta - in.theta);
+    const int m = std::max(2, static_cast<int>(std::ceil(std::max(2.0 * cut / spacing, turn / 0.05) + 1e-9)));
+    Corner corner{true, cut, in, out, {}};
+    Pose prev = in;
+    for (int k = 1; k <= m; ++k) {
+      const double t = static_cast<double>(k) / m;
+      const double u = 1.0 - t;
+      const Pose s{u * u * in.x + 2 * t * u * c.x + t * t * out.x, u * u * in.y + 2 * t * u * c.y + t * t * out.y,
+                   in.theta + t * (out.theta - in.theta)};
+      if (!free_between(prev, s)) return std::nullopt;
+      prev = s;
+      corner.arc.push_back(s);
+    }
+    return corner;
+  };
+  Path v = waypoints;  // the corners' vertices
+  std::vector<Corner> corners(n);
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double l_in = std::hypot(v[i].x - v[i - 1].x, v[i].y - v[i - 1].y);
+    const double l_out = std::hypot(v[i + 1].x - v[i].x, v[i + 1].y - v[i].y);
     double cut = std::min({max_cut, 0.5 * l_in, 0.5 * l_out});
     for (int attempt = 0; attempt < 4 && cut > 1e-3; ++attempt, cut *= 0.5) {
-      const Pose in = point_on(c, p, cut / l_in);
-      const Pose out = point_on(c, q, cut / l_out);
-      // Uniform steps in t are at most 2 cut / m long (the curve's speed is below twice its legs);
-      // pieces within `spacing` and 0.05 rad leave densify nothing to split, which would otherwise
-      // alternate straight pairs and kinks along the arc (curvature spikes for the timing).
-      const double turn = std::fabs(out.theta - in.theta);
-      const int m = std::max(2, static_cast<int>(std::ceil(std::max(2.0 * cut / spacing, turn / 0.05) + 1e-9)));
-      Path arc;
-      bool free = true;
-      maps::Pose2 prev = to_pose2(in);
-      for (int k = 1; k <= m && free; ++k) {
-        const double t = static_cast<double>(k) / m;
-        const double u = 1.0 - t;
-        Pose s{u * u * in.x + 2 * t * u * c.x + t * t * out.x, u * u * in.y + 2 * t * u * c.y + t * t * out.y,
-               in.theta + t * (out.theta - in.theta)};
-        const maps::Pose2 cur = to_pose2(s);
-        free = detail::fast_motion_free(checker, prev, cur);
-        prev = cur;
-        arc.push_back(s);
-      }
-      if (free) {
-        corners[i] = {true, in, out, std::move(arc)};
+      if (auto corner = make_corner(v[i - 1], v[i], v[i + 1], cut)) {
+        corners[i] = std::move(*corner);
         break;
       }
     }
   }
+  // tighten() stops each vertex where its straight legs would touch an obstacle, but an arc cuts
+  // the vertex off: move each rounded vertex on towards its neighbours' chord (same cut) as far as
+  // its own arc, its neighbours' arcs and the legs between them stay free. One pass, in order: a
+  // corner that moves turns its legs, which can leave the next corner less room.
+  std::vector<Corner> trial(3), best(3);  // corners i - 1, i, i + 1 for a vertex tried at corner i
+  auto try_vertex = [&](std::size_t i, const Pose& vertex) {
+    v[i] = vertex;
+    for (std::size_t j : {i, i - 1, i + 1}) {  // its own arc first: the one most likely to collide
+      Corner& t = trial[j - (i - 1)];
+      t = corners[j];
+      if (j == 0 || j + 1 == n || !corners[j].rounded) continue;
+      std::optional<Corner> moved = make_corner(v[j - 1], v[j], v[j + 1], corners[j].cut);
+      if (!moved || (j == i && !moved->rounded)) return false;
+      t = std::move(*moved);
+    }
+    auto end_of = [&](int k) { return trial[k].rounded ? trial[k].out : v[i - 1 + k]; };
+    auto start_of = [&](int k) { return trial[k].rounded ? trial[k].in : v[i - 1 + k]; };
+    return free_between(end_of(0), start_of(1)) && free_between(end_of(1), start_of(2));
+  };
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    if (!corners[i].rounded) continue;
+    const Pose& p = v[i - 1];
+    const Pose& q = v[i + 1];
+    const Pose c = v[i];
+    const double dx = q.x - p.x, dy = q.y - p.y, l2 = dx * dx + dy * dy;
+    if (l2 < 1e-18) continue;
+    const double t = std::clamp(((c.x - p.x) * dx + (c.y - p.y) * dy) / l2, 0.0, 1.0);
+    // Moves of up to half the cut: the arc bulges at most that far inside its vertex, which bounds
+    // the room it can have left.
+    const double reach = std::hypot(p.x + t * dx - c.x, p.y + t * dy - c.y);
+    if (reach < 1e-4) continue;
+    const double scale = std::min(1.0, 0.5 * corners[i].cut / reach);
+    auto at = [&](double m) {
+      return Pose{c.x + m * scale * (p.x + t * dx - c.x), c.y + m * scale * (p.y + t * dy - c.y), c.theta};
+    };
+    // Most corners cannot move at all, which one try tells; the others bisect to ~3 % of the cut.
+    constexpr double kFirst = 1.0 / 32;
+    double lo = 0.0;
+    if (try_vertex(i, at(kFirst))) {
+      lo = kFirst;
+      best = trial;
+      double hi = 1.0;
+      for (int k = 0; k < 4; ++k) {
+        const double m = 0.5 * (lo + hi);
+        if (try_vertex(i, at(m))) {
+          lo = m;
+          best = trial;
+        } else {
+          hi = m;
+        }
+      }
+    }
+    v[i] = lo > 0.0 ? at(lo) : c;
+    if (lo > 0.0)
+      for (std::size_t j = i - 1; j <= i + 1; ++j) corners[j] = std::move(best[j - (i - 1)]);
+  }
   Path sparse;  // straight pieces as waypoints, arcs as their samples
-  sparse.push_back(waypoints.front());
+  sparse.push_back(v.front());
   for (std::size_t i = 1; i < n; ++i) {
     if (i + 1 < n && corners[i].rounded) {
       sparse.push_back(corners[i].in);
       for (const Pose& s : corners[i].arc) sparse.push_back(s);
     } else {
-      sparse.push_back(waypoints[i]);
+      sparse.push_back(v[i]);
     }
   }
   return densify(sparse, spacing, 0.05);

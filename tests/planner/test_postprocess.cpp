@@ -161,6 +161,24 @@ TEST(Postprocess, RefineCornersSlidesACornerToTheObstacleCorner) {
   EXPECT_EQ(length(refine_corners(path, checker, 2, 0.05, StopCondition::after(0.0))), length(path));
 }
 
+// Through wall_map's door from below left to below right: the 0.8 x 0.5 m footprint's centre keeps
+// 0.4 m (x) and 0.25 m (y) off the jambs, so the taut path turns at (9.5, 7.25) and (10.6, 7.25).
+// Corners left 8-9 cm up and out of those (tighten() leaves them where a straight leg touches)
+// are rounded with arcs inside them, with room to spare: round_corners() moves each rounded corner
+// on towards its neighbours' chord until its arc touches, so the result comes close to the taut path.
+TEST(Postprocess, RoundedCornersMoveInUntilTheArcsTouch) {
+  const maps::OccupancyGrid grid = testing::wall_map();
+  const maps::FootprintChecker checker(grid, testing::small_footprint());
+  auto length = [](const kinematics::Path& p) { return evaluate_path(p, CostParams{}).translation_length; };
+  const double taut = std::hypot(1.5, 2.25) + 1.1 + std::hypot(1.4, 2.25);
+  const kinematics::Path path = {{8, 5, 0}, {9.42, 7.34, 0}, {10.68, 7.34, 0}, {12, 5, 0}};
+  const kinematics::Path rounded = round_corners(path, checker, 0.5, 0.03);
+  EXPECT_EQ(first_collision(rounded, checker), -1);
+  EXPECT_TRUE(testing::path_free_independently(rounded, grid, testing::small_footprint()));
+  EXPECT_GT(length(rounded), taut);
+  EXPECT_LT(length(rounded), taut + 0.05);  // 3.6 cm; 14.2 cm without the moves
+}
+
 // A candidate's post-processing gives up when the planner's time is up (plan() then keeps the
 // candidate it has): each step says so with an empty answer; without a stop it runs as before.
 TEST(Postprocess, ShortcutTightenAndHeadingPassGiveUpWhenStopped) {

@@ -68,8 +68,10 @@ std::optional<kinematics::Path> assign_headings(const kinematics::Path& path, co
                                                 const HeadingPassParams& params = {});
 
 /// Rounds the corners of a waypoint path with quadratic Bezier arcs (cut distance up to
-/// `max_cut` m each side, halved until the arc is free at its poses' headings, or the corner kept).
-/// Returns a dense path (samples <= `spacing` apart on the arcs).
+/// `max_cut` m each side, halved until the arc is free at its poses' headings, or the corner kept),
+/// then moves each rounded corner towards its neighbours' chord while the arcs and legs stay free
+/// (the arc, not the corner, is what has to clear the obstacle). Returns a dense path (samples
+/// <= `spacing` apart on the arcs).
 kinematics::Path round_corners(const kinematics::Path& waypoints, const maps::FootprintChecker& checker,
                                double max_cut, double spacing);
 
