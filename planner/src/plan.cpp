@@ -323,16 +323,17 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
         best_cost = c.total, best_length = c.translation_length, best_path = std::move(dense), best_waypoints = std::move(waypoints);
       return c.translation_length;
     };
+    const double heuristic_weight = large_fine_map ? kLargeMapHeuristicWeight : 1.0;
     auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name,
-                       const StopCondition& until) -> bool {
-      detail::SearchOutcome o =
-          ctx.search.run(ctx.graph, s, g, rw, rotations, until, large_fine_map ? kLargeMapHeuristicWeight : 1.0);
+                       const StopCondition& until, double weight) -> bool {
+      detail::SearchOutcome o = ctx.search.run(ctx.graph, s, g, rw, rotations, until, weight);
       result.stages.push_back(name);
       if (o.kind != detail::SearchOutcome::Kind::Found) {
         const bool exhausted = o.kind == detail::SearchOutcome::Kind::Exhausted;
         if (rotations) search_exhausted = exhausted;
-        tried.push_back(std::string(rotations ? "any-angle search with heading layers: " : "one-layer search: ") +
-                        (exhausted ? "no path on the search graph" : "stopped") + " after " +
+        std::string what = rotations ? "any-angle search with heading layers" : "one-layer search";
+        if (weight > 1.0) what += " (weighted A*)";
+        tried.push_back(what + ": " + (exhausted ? "no path on the search graph" : "stopped") + " after " +
                         std::to_string(o.expansions) + " expansions");
         return false;
       }
@@ -395,10 +396,17 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     };
     const StopCondition first_stop = share_of_remaining(kOneLayerShare);
     bool found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false,
-                         "search:start-heading", first_stop);
+                         "search:start-heading", first_stop, heuristic_weight);
     if (!found && !first_stop.should_stop() && goal_layer != start_layer)
       found = attempt(in_layer(request.start, goal_layer), in_layer(request.goal, goal_layer), false,
-                      "search:goal-heading", first_stop);
+                      "search:goal-heading", first_stop, heuristic_weight);
+    // An optimal one-layer search on a bitmap graph that its share stopped (a 60 m query on the 3 cm
+    // Nav2 warehouse needs ~0.45 s of the 1 s) tries again as weighted A*, which is several times
+    // faster: otherwise the layered search, larger still, gets what is left and finds nothing.
+    if (!found && first_stop.should_stop() && heuristic_weight == 1.0 && ctx.graph.uses_bitmaps() &&
+        !stop.should_stop())
+      found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false,
+                      "search:start-heading-weighted", share_of_remaining(kOneLayerShare), kLargeMapHeuristicWeight);
     // A one-layer path much longer than the inscribed disc's shortest path (or none) may have missed
     // a passage that needs another heading. The disc's own track with headings from the heading pass
     // finds passages the footprint passes only at a heading between the layers; the layered search
@@ -410,7 +418,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     bool layered_done = false;
     auto layered = [&](const StopCondition& until) {
       layered_done = true;
-      if (!until.should_stop()) attempt(request.start, request.goal, true, "search:layers", until);
+      if (!until.should_stop()) attempt(request.start, request.goal, true, "search:layers", until, heuristic_weight);
     };
     // Bitmap graphs search all layers fast: after a failed one-layer search that comes first there
     // (on coarse maps the disc track is the cheaper first try).
