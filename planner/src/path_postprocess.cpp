@@ -26,6 +26,15 @@ double wrap(double a) {
   return w;
 }
 
+// The point of the chord p-q closest to c (heading c's): where tighten() and round_corners() move
+// a corner towards. Nothing when p and q coincide.
+std::optional<Pose> closest_on_chord(const Pose& p, const Pose& c, const Pose& q) {
+  const double dx = q.x - p.x, dy = q.y - p.y, l2 = dx * dx + dy * dy;
+  if (l2 < 1e-18) return std::nullopt;
+  const double t = std::clamp(((c.x - p.x) * dx + (c.y - p.y) * dy) / l2, 0.0, 1.0);
+  return Pose{p.x + t * dx, p.y + t * dy, c.theta};
+}
+
 }  // namespace
 
 Path densify(const Path& path, double spacing, double rotation_step) {
@@ -85,11 +94,10 @@ Path tighten(const Path& waypoints, const maps::FootprintChecker& checker, int p
       const Pose& p = w[i - 1];
       const Pose& q = w[i + 1];
       const Pose c = w[i];
-      // Target: the closest point to c on the chord p-q (the corner moves straight towards it).
-      const double dx = q.x - p.x, dy = q.y - p.y, l2 = dx * dx + dy * dy;
-      if (l2 < 1e-18) continue;
-      const double t = std::clamp(((c.x - p.x) * dx + (c.y - p.y) * dy) / l2, 0.0, 1.0);
-      const double tx = p.x + t * dx, ty = p.y + t * dy;
+      // The corner moves straight towards the chord.
+      const std::optional<Pose> target = closest_on_chord(p, c, q);
+      if (!target) continue;
+      const double tx = target->x, ty = target->y;
       if (std::hypot(tx - c.x, ty - c.y) < 1e-4) continue;
       double lo = 0.0, hi = 1.0;
       for (int k = 0; k < 5; ++k) {  // largest free fraction of the move, by bisection
@@ -264,16 +272,15 @@ Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker,
     const Pose& p = v[i - 1];
     const Pose& q = v[i + 1];
     const Pose c = v[i];
-    const double dx = q.x - p.x, dy = q.y - p.y, l2 = dx * dx + dy * dy;
-    if (l2 < 1e-18) continue;
-    const double t = std::clamp(((c.x - p.x) * dx + (c.y - p.y) * dy) / l2, 0.0, 1.0);
+    const std::optional<Pose> target = closest_on_chord(p, c, q);
+    if (!target) continue;
     // Moves of up to half the cut: the arc bulges at most that far inside its vertex, which bounds
     // the room it can have left.
-    const double reach = std::hypot(p.x + t * dx - c.x, p.y + t * dy - c.y);
+    const double reach = std::hypot(target->x - c.x, target->y - c.y);
     if (reach < 1e-4) continue;
     const double scale = std::min(1.0, 0.5 * corners[i].cut / reach);
     auto at = [&](double m) {
-      return Pose{c.x + m * scale * (p.x + t * dx - c.x), c.y + m * scale * (p.y + t * dy - c.y), c.theta};
+      return Pose{c.x + m * scale * (target->x - c.x), c.y + m * scale * (target->y - c.y), c.theta};
     };
     // Most corners cannot move at all, which one try tells; the others bisect to ~3 % of the cut.
     constexpr double kFirst = 1.0 / 32;
