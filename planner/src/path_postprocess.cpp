@@ -299,9 +299,12 @@ Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker,
         }
       }
     }
-    v[i] = lo > 0.0 ? at(lo) : c;
-    if (lo > 0.0)
+    if (lo > 0.0) {
+      v[i] = at(lo);
       for (std::size_t j = i - 1; j <= i + 1; ++j) corners[j] = std::move(best[j - (i - 1)]);
+    } else {
+      v[i] = c;  // try_vertex left the last try there
+    }
   }
   Path sparse;  // straight pieces as waypoints, arcs as their samples
   sparse.push_back(v.front());

@@ -403,8 +403,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
     // An optimal one-layer search on a bitmap graph that its share stopped (a 60 m query on the 3 cm
     // Nav2 warehouse needs ~0.45 s of the 1 s) tries again as weighted A*, which is several times
     // faster: otherwise the layered search, larger still, gets what is left and finds nothing.
-    if (!found && first_stop.should_stop() && heuristic_weight == 1.0 && ctx.graph.uses_bitmaps() &&
-        !stop.should_stop())
+    if (!found && first_stop.should_stop() && !large_fine_map && ctx.graph.uses_bitmaps() && !stop.should_stop())
       found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false,
                       "search:start-heading-weighted", share_of_remaining(kOneLayerShare), kLargeMapHeuristicWeight);
     // A one-layer path much longer than the inscribed disc's shortest path (or none) may have missed
