@@ -12,6 +12,7 @@ holoplan_add_module(planner SOURCES
   src/planner_registry.cpp
   src/any_angle.cpp
   src/path_postprocess.cpp
+  src/pinch_passage.cpp
   src/plan.cpp
   src/ompl_planning.cpp
   src/lower_bound.cpp

@@ -9,12 +9,15 @@
 #include <vector>
 
 #include "any_angle.hpp"
+#include "pinch_passage.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 
 namespace holoplan::planner {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr std::size_t kMaxPinches = 4;  // stretches with a fine search, per heading pass
+constexpr std::size_t kPinchTries = 4;  // candidate headings per stretch (willow full's gap: the first)
 using kinematics::Path;
 using kinematics::Pose;
 
@@ -371,6 +374,26 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     }
   }
   if (!free[0]) return std::nullopt;
+  // Where the solve below dies (no heading reaches a sample), a gap may be about as wide as the
+  // footprint: a stretch round its narrowest sample is then passed by a fine search (pinch_shift),
+  // as one step of the solve from the stretch's first sample a to its last b.
+  struct Stretch {
+    std::size_t a, b;                 // the samples it starts and ends at: within, the fine search decides
+    std::size_t a0, b0;               // the stretch before it is widened to free headings
+    detail::Gap gap;
+    std::vector<int> candidates;      // grid headings to pass it at, in order
+    std::size_t tried = 0;            // candidates tried
+    std::vector<maps::Point2> track;  // a, the line through the gap for the candidate tried, b
+    std::vector<int> centres;         // the grid headings the fine search turns about
+    detail::PinchPassage passage;
+  };
+  std::vector<Stretch> stretches;
+  std::vector<int> stretch_at(n, -1);  // for samples a+1 .. b: the stretch they belong to
+  detail::PinchGrid pinch;
+  pinch.start_theta = start_theta;
+  pinch.headings = K;
+  pinch.max_shift = params.pinch_shift;
+  constexpr std::int8_t kViaPinch = std::numeric_limits<std::int8_t>::min();  // back[]: the stretch's passage
   // Motions between samples, per (sample, heading there, turn): 0 unchecked, 1 free, 2 collides
   // (excluded when solving again).
   const int turns = 2 * max_d + 1;
@@ -385,6 +408,17 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     for (std::size_t i = first_changed; i < n; ++i) {
       const double* prev_cost = cost.data() + (i - 1) * K;
       double* next = cost.data() + i * K;
+      if (stretch_at[i] >= 0) {
+        std::fill(next, next + K, inf);
+        Stretch& st = stretches[stretch_at[i]];
+        if (i < st.b) continue;
+        const std::vector<double> entry(cost.begin() + st.a * K, cost.begin() + (st.a + 1) * K);
+        if (detail::find_pinch_passage(checker, st.track, entry, st.centres, pinch, params.stop, st.passage)) {
+          next[st.passage.exit_heading] = entry[st.passage.entry_heading] + st.passage.rotation;
+          back[i * K + st.passage.exit_heading] = kViaPinch;
+        }
+        continue;
+      }
       for (int k = 0; k < K; ++k) {
         next[k] = inf;
         if (!free[i * K + k]) continue;
@@ -414,12 +448,28 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     }
     // Repairs only add rotation: past the caller's limit there is nothing left to gain.
     if (best < 0 || !std::isfinite(best_cost) || best_cost > params.max_rotation + 1e-9) return std::nullopt;
-    std::vector<int> ks(n);
+    std::vector<int> ks(n, -1);  // -1: inside a stretch
     ks[n - 1] = best;
-    for (std::size_t i = n - 1; i > 0; --i) ks[i - 1] = ((ks[i] - back[i * K + ks[i]]) % K + K) % K;
+    for (std::size_t i = n - 1; i > 0;) {
+      const int d = back[i * K + ks[i]];
+      if (d == kViaPinch) {
+        const Stretch& st = stretches[stretch_at[i]];
+        ks[st.a] = st.passage.entry_heading;
+        i = st.a;
+      } else {
+        ks[i - 1] = ((ks[i] - d) % K + K) % K;
+        --i;
+      }
+    }
     // The first colliding motion between samples: exclude it and solve again.
     Path out{{samples[0].x, samples[0].y, start_theta}};
     for (std::size_t i = 1; i < n; ++i) {
+      if (ks[i] < 0) continue;
+      if (back[i * K + ks[i]] == kViaPinch) {  // its motions are checked
+        const double entry_theta = out.back().theta;
+        for (const Pose& q : stretches[stretch_at[i]].passage.poses) out.push_back({q.x, q.y, entry_theta + q.theta});
+        continue;
+      }
       const Pose& prev = out.back();
       const Pose p{samples[i].x, samples[i].y, prev.theta + back[i * K + ks[i]] * step};
       std::uint8_t& m = motion_at(i, ks[i], back[i * K + ks[i]]);
@@ -435,10 +485,93 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     out.back().theta += wrap(goal_theta - out.back().theta);
     return out;
   };
+  auto track_point = [&](std::size_t i, int dir, double distance) {  // the sample `distance` m away
+    double walked = 0.0;
+    while (walked < distance && i > 0 && i + 1 < n) {
+      const std::size_t j = i + dir;
+      walked += std::hypot(samples[j].x - samples[i].x, samples[j].y - samples[i].y);
+      i = j;
+    }
+    return i;
+  };
+  // The stretch's next candidate heading: the line through the gap along the footprint's side nearest
+  // the track's direction there (a rectangle passes a gap about as wide as itself only moving along
+  // its sides). False when all are tried.
+  auto aim = [&](Stretch& st) {
+    if (st.tried == st.candidates.size()) return false;
+    const int centre = st.candidates[st.tried++];
+    // The ends move out to samples where a heading within a grid step of the candidate is free.
+    auto near_centre_free = [&](std::size_t i) {
+      for (const int c : {centre, centre + K / 2})
+        for (int d = -1; d <= 1; ++d)
+          if (free[i * K + ((c + d) % K + K) % K]) return true;
+      return false;
+    };
+    const int index = stretch_at[st.a + 1];
+    std::size_t a = st.a0, b = st.b0;
+    while (a > 0 && !near_centre_free(a) && a > track_point(st.a0, -1, 0.5)) --a;
+    while (b + 1 < n && !near_centre_free(b) && b < track_point(st.b0, 1, 0.5)) ++b;
+    for (std::size_t i = a + 1; i <= b; ++i)
+      if (stretch_at[i] >= 0 && stretch_at[i] != index) return false;
+    for (std::size_t i = st.a + 1; i <= st.b; ++i) stretch_at[i] = -1;
+    for (std::size_t i = a + 1; i <= b; ++i) stretch_at[i] = index;
+    st.a = a, st.b = b;
+    const double along = checker.footprint().circumscribed_radius();  // half the line's length
+    const double th = start_theta + centre * step;
+    double ax = std::cos(th), ay = std::sin(th);
+    const double wx = -st.gap.across.y, wy = st.gap.across.x;  // the way through the gap
+    if (std::fabs(wx * ay - wy * ax) > std::fabs(wx * ax + wy * ay)) std::swap(ax, ay), ax = -ax;  // the other side
+    const double tx = samples[st.b].x - samples[st.a].x, ty = samples[st.b].y - samples[st.a].y;
+    if (tx * ax + ty * ay < 0.0) ax = -ax, ay = -ay;
+    const maps::Point2& c = st.gap.middle;
+    st.track = {samples[st.a], {c.x - along * ax, c.y - along * ay}, {c.x + along * ax, c.y + along * ay}, samples[st.b]};
+    st.centres = {centre, centre + K / 2};
+    first_changed = st.a + 1;
+    return true;
+  };
+  // Where the last solve died: a new stretch round the narrowest gap near it, or the next candidate
+  // of the stretch whose fine search found nothing. False when there is nothing left to try.
+  auto add_stretch = [&]() -> bool {
+    if (params.pinch_shift <= 0.0) return false;
+    std::size_t dead = 0;
+    for (std::size_t i = 1; i < n && !dead; ++i) {
+      const double* c = cost.data() + i * K;
+      if (std::any_of(c, c + K, [](double v) { return std::isfinite(v); })) continue;
+      if (stretch_at[i] >= 0) {
+        if (i == stretches[stretch_at[i]].b) return aim(stretches[stretch_at[i]]);
+        continue;
+      }
+      dead = i;
+    }
+    if (!dead || stretches.size() >= kMaxPinches) return false;
+    std::size_t m = 0;
+    detail::Gap narrowest{inf, {}, {}};
+    for (std::size_t i = std::max<std::size_t>(1, track_point(dead, -1, 0.5)); i < track_point(dead, 1, 0.5); ++i) {
+      const auto gap = detail::gap_at(checker.distance_field(), samples[i], 2.0 * checker.footprint().inscribed_radius());
+      if (stretch_at[i] < 0 && gap && gap->width < narrowest.width) narrowest = *gap, m = i;
+    }
+    if (!m) return false;
+    // Room before and after the line to shift fully (one shift step per level) and to turn a grid step.
+    const double reach =
+        (std::max(params.pinch_shift / pinch.shift_step, static_cast<double>(pinch.refinement)) + 4) * pinch.level_spacing;
+    const double along = checker.footprint().circumscribed_radius();
+    const std::size_t a = track_point(m, -1, along + reach), b = track_point(m, 1, along + reach);
+    for (std::size_t i = a; i <= b; ++i)
+      if (stretch_at[i] >= 0) return false;
+    std::vector<int> candidates = detail::pinch_headings(checker, narrowest.middle, pinch);
+    if (candidates.size() > kPinchTries) candidates.resize(kPinchTries);
+    stretches.push_back({a, b, a, b, narrowest, std::move(candidates), 0, {}, {}, {}});
+    for (std::size_t i = a + 1; i <= b; ++i) stretch_at[i] = static_cast<int>(stretches.size() - 1);
+    return aim(stretches.back());
+  };
   for (int round = 0; round <= params.max_repairs; ++round) {
     if (params.stop && params.stop->should_stop()) return std::nullopt;
     std::optional<Path> out = solve();
-    if (!out) return std::nullopt;
+    if (!out) {
+      if (!add_stretch()) return std::nullopt;
+      --round;  // not a repair
+      continue;
+    }
     if (!out->empty()) return out;
   }
   return std::nullopt;

@@ -41,6 +41,10 @@ constexpr double kHeadingSmoothing = 0.18;
 // whose path is at most kTrackAsShortAsDisc x the disc's length ends the tries.
 constexpr double kGuideMargin = 0.1;
 constexpr double kTrackAsShortAsDisc = 1.01;
+// How far (m) the disc track's heading pass may shift its fine search's line through a gap where
+// no heading reaches along the track: willow full's 0.50 m gap passes the 0.50 m square within
+// ~1.5 mm of a line that runs 1-12 mm off the gap's middle.
+constexpr double kPinchShift = 0.02;
 // Shares of the time left that the one-layer searches, and on bitmap graphs a layered search
 // before the disc track, may take (an exhaustive search on a 300 k-node map takes ~0.7 s).
 constexpr double kOneLayerShare = 0.4;
@@ -358,6 +362,7 @@ PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopC
       hp.headings = 144;
       hp.max_step = 0.09;
       hp.max_repairs = 16;
+      hp.pinch_shift = kPinchShift;
       // Like post-processing, the heading pass gives up at the time limit only when there is a path.
       const bool droppable = !best_path.empty();
       hp.stop = droppable ? &stop : nullptr;

@@ -36,6 +36,22 @@ inline maps::OccupancyGrid wall_map(bool walled_goal = false, double yaw = 0.0) 
   return g;
 }
 
+/// 4 m x 4 m at 0.1 m/cell with willow full's pinch (its 0.50 m gap between a wall's end at
+/// (27.6, 8.7) and a cell corner at (28.1, 8.8)): a block x < 1.5, y < 2.0 and a block x >= 2.0,
+/// y >= 2.1. The top left and the bottom right meet only where the two corners are 0.5 m apart
+/// across x, which a 0.5 m square passes only tilted by milliradians, within millimetres of x = 1.75.
+inline maps::OccupancyGrid pinch_map() {
+  maps::OccupancyGrid g;
+  g.width = 40;
+  g.height = 40;
+  g.resolution = 0.1;
+  g.cells.assign(g.cell_count(), maps::CellState::Free);
+  for (int row = 0; row < g.height; ++row)
+    for (int col = 0; col < g.width; ++col)
+      if ((col < 15 && row < 20) || (col >= 20 && row >= 21)) g.set(col, row, maps::CellState::Occupied);
+  return g;
+}
+
 inline maps::Footprint square(double side) {
   maps::Footprint f;
   f.length = side;

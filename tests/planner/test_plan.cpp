@@ -49,6 +49,22 @@ TEST(Plan, DefaultPipelineSolvesThroughTheGapAndEndsExactly) {
   EXPECT_NEAR(res.cost.rotation, 1.5707963, 1e-6);
 }
 
+// The only way from the top left to the bottom right is willow full's pinch, which the 0.5 m square
+// passes tilted by milliradians (or by up to 15 degrees, turning on the way in and out: OMPL's
+// RRTConnect found that, 3.39 m and 3.56 rad, before the disc track's fine search found the first).
+TEST(Plan, DefaultPipelinePassesAPinchAsWideAsTheFootprintWithoutTurning) {
+  const maps::OccupancyGrid grid = testing::pinch_map();
+  const maps::Footprint f = testing::square(0.5);
+  PlannerContext ctx(grid, f);
+  const PlanResult res = plan(ctx, request({0.8, 3.0, 0}, {3.0, 1.2, 0}), StopCondition::after(5.0));
+  ASSERT_EQ(res.status, PlanStatus::Solved) << res.message;
+  EXPECT_TRUE(path_free_independently(res.path, grid, f));
+  EXPECT_EQ(first_collision(ctx, res.path), -1);
+  // Straight down through the gap: 1.06 x the two legs via its middle (3.02 m when written).
+  EXPECT_LT(res.cost.translation_length, 1.1 * (std::hypot(0.95, 0.95) + std::hypot(1.25, 0.85)));
+  EXPECT_LT(res.cost.rotation, 0.1);
+}
+
 TEST(Plan, RotatedMapOriginIsRespected) {
   const maps::OccupancyGrid grid = wall_map(false, 0.5);
   PlannerContext ctx(grid, small_footprint());

@@ -71,6 +71,36 @@ TEST(Postprocess, HeadingPassTurnsOnlyWhereForcedAndEndsAtTheGoalHeading) {
   EXPECT_NEAR(h->back().theta, 0.0, 1e-12);
 }
 
+// The inscribed disc's track through willow full's pinch: no heading on the pass's grid is free in
+// the gap, and the fine search (millimetre shifts, fine headings) finds the tilted passage.
+TEST(Postprocess, HeadingPassFindsThePassageThroughAPinchWithShiftsAndFineHeadings) {
+  const maps::OccupancyGrid g = testing::pinch_map();
+  const maps::FootprintChecker checker(g, testing::square(0.5));
+  ASSERT_FALSE(checker.is_free({1.75, 2.05, 0.0}));  // touches both corners
+  const kinematics::Path track = {{0.8, 3.0, 0.0}, {1.75, 2.05, 0.0}, {3.0, 1.2, 0.0}};
+  HeadingPassParams hp;  // as plan() sets it for the disc's track
+  hp.sample_spacing = 0.025;
+  hp.headings = 144;
+  hp.max_step = 0.09;
+  hp.max_repairs = 16;
+  EXPECT_FALSE(assign_headings(track, checker, 0.0, 0.0, hp).has_value());
+  hp.pinch_shift = 0.02;
+  const auto h = assign_headings(track, checker, 0.0, 0.0, hp);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_DOUBLE_EQ(h->front().x, 0.8);
+  EXPECT_DOUBLE_EQ(h->back().x, 3.0);
+  EXPECT_DOUBLE_EQ(h->back().theta, 0.0);
+  EXPECT_EQ(first_collision(*h, checker), -1);
+  EXPECT_TRUE(testing::path_free_independently(*h, g, testing::square(0.5)));
+  double rotation = 0.0, across = 1e9;  // the least distance from the gap's middle while in it
+  for (std::size_t i = 1; i < h->size(); ++i) {
+    rotation += std::fabs((*h)[i].theta - (*h)[i - 1].theta);
+    if (std::fabs((*h)[i].y - 2.05) < 0.2) across = std::min(across, std::fabs((*h)[i].x - 1.75));
+  }
+  EXPECT_LT(across, 0.005);  // it went through the gap, not round
+  EXPECT_LT(rotation, 0.2);  // tilts, no turns
+}
+
 TEST(Postprocess, SmoothHeadingsRoundsTheTurnsAndKeepsTheOriginalWhereSmoothingCollides) {
   // A corridor 5 cm wider than the 0.8 x 0.5 footprint (it turns 0.06 rad at most inside), then open
   // floor: drive through at heading 0, turn in place a quarter turn as soon as the footprint can,
