@@ -550,7 +550,9 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
       const auto gap = detail::gap_at(checker.distance_field(), samples[i], 2.0 * checker.footprint().inscribed_radius());
       if (stretch_at[i] < 0 && gap && gap->width < narrowest.width) narrowest = *gap, m = i;
     }
-    if (!m) return false;
+    // Only a gap about as wide as the footprint needs millimetres; where the pass dies at a wider
+    // one, turning is what fails (a 0.9 m aisle for the 0.8 m factory vehicle: 3 tries, 100 ms).
+    if (!m || narrowest.width > 2.0 * (checker.footprint().inscribed_radius() + params.pinch_shift)) return false;
     // Room before and after the line to shift fully (one shift step per level) and to turn a grid step.
     const double reach =
         (std::max(params.pinch_shift / pinch.shift_step, static_cast<double>(pinch.refinement)) + 4) * pinch.level_spacing;
