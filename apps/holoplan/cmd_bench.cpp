@@ -99,7 +99,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--queries", o->queries, "auto|stations|scen|random, optionally :N queries per map (default auto:5)");
   cmd->add_option("--stations", o->stations, "stations.yaml: one for all maps or one per map");
   cmd->add_option("--planners", o->planners, "Comma-separated planner names (ompl-baseline is always added)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->transform([](const std::string& name) { return planner::canonical_planner_name(name); });
   cmd->add_option("--time-limit", o->time_limit, "Seconds per planning run (default 1)");
   cmd->add_option("--runs", o->runs, "Runs per (map, query, planner), each with its own seed (default 1)");
   cmd->add_option("--seed", o->seed, "Base seed (default 1)");

@@ -187,7 +187,8 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--to", o->to, "Goal station name");
   cmd->add_option("--start", o->start, "Start pose x,y,theta (m, m, rad; map frame)");
   cmd->add_option("--goal", o->goal, "Goal pose x,y,theta");
-  cmd->add_option("--planner", o->planner, "Planner: " + planner::planner_names_joined());
+  cmd->add_option("--planner", o->planner, "Planner: " + planner::planner_names_joined() + " (or RRTstar, PRMstar, ...)")
+      ->transform([](const std::string& name) { return planner::canonical_planner_name(name); });
   cmd->add_option("--time-limit", o->time_limit, "Seconds (default 1)");
   cmd->add_option("--seed", o->seed, "Random seed (OMPL planners)");
   cmd->add_option("--resolution", o->resolution, "Metres per cell for .map files and bare images");

@@ -25,6 +25,16 @@ bool is_known_planner(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+std::string canonical_planner_name(const std::string& name) {
+  if (name == "FMT") return "FMT*";  // ompl::geometric::FMT
+  const std::string star = "star";
+  if (name.size() > star.size() && name.compare(name.size() - star.size(), star.size(), star) == 0) {
+    const std::string starred = name.substr(0, name.size() - star.size()) + "*";
+    if (is_known_planner(starred)) return starred;
+  }
+  return name;
+}
+
 std::string planner_names_joined() {
   std::string out;
   for (const std::string& n : planner_names()) out += (out.empty() ? "" : ", ") + n;

@@ -18,7 +18,7 @@ add_dependencies(test_timing_cli holoplan)
 holoplan_add_test(test_demo_cli SOURCES test_demo_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_demo_cli holoplan)
 # holoplan plan (issue 4).
-holoplan_add_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)
+holoplan_add_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json holoplan::planner)
 add_dependencies(test_plan_cli holoplan)
 holoplan_add_test(test_plan_roadmap_cli SOURCES test_plan_roadmap_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_plan_roadmap_cli holoplan)

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "holoplan/planner/planner_registry.hpp"
 
 #include <fstream>
 #include <string>
@@ -71,6 +72,19 @@ TEST(PlanCli, PosesWithAnOmplPlanner) {
   const CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 10.5,8.5,0 --planner RRTConnect --seed 3 --path-out " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("RRTConnect"), std::string::npos);
+}
+
+// OMPL's class names work too (no * for the shell to glob), and the output names the planner run.
+TEST(PlanCli, OmplClassNamesAreAcceptedForTheStarredPlanners) {
+  const std::string csv = ::testing::TempDir() + "plan_cli_rrtstar.csv";
+  const CliRun r = run_cli(movingai_args(boxed_map()) +
+                           " --start 1.5,1.5,0 --goal 10.5,8.5,0 --planner RRTstar --time-limit 0.3 --seed 3 --json --path-out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["planner"], "RRT*");
+  EXPECT_EQ(planner::canonical_planner_name("FMT"), "FMT*");
+  EXPECT_EQ(planner::canonical_planner_name("InformedRRTstar"), "InformedRRT*");
+  EXPECT_EQ(planner::canonical_planner_name("RRTConnect"), "RRTConnect");
+  EXPECT_EQ(planner::canonical_planner_name("Nostar"), "Nostar");  // not a planner: stays, and is rejected
 }
 
 TEST(PlanCli, BadInputExitsTwoAndNamesIt) {

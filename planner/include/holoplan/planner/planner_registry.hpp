@@ -18,6 +18,10 @@ const std::vector<std::string>& planner_names();
 /// The OMPL planners only (names as above).
 const std::vector<std::string>& ompl_planner_names();
 bool is_known_planner(const std::string& name);
+/// The accepted name for OMPL's class names, which a shell does not glob: RRTstar -> RRT*,
+/// InformedRRTstar -> InformedRRT*, PRMstar, LazyPRMstar, BITstar, ABITstar, AITstar, FMT -> FMT*.
+/// Other names come back unchanged.
+std::string canonical_planner_name(const std::string& name);
 /// "a, b, c" of planner_names(), for error messages.
 std::string planner_names_joined();
 
