@@ -51,6 +51,10 @@ constexpr double kOneLayerShare = 0.4;
 constexpr double kLayeredShare = 0.5;
 constexpr double kMarginTrackShare = 0.5;  // the searches for a disc larger than the inscribed one
 
+// What plan() keeps of its time limit for the work after a stopped search: at most 5 ms, 1 % of it.
+constexpr double kWrapUpS = 0.005;
+constexpr double kWrapUpShare = 0.01;
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 Path to_path(const std::vector<maps::Pose2>& poses) {
@@ -252,8 +256,14 @@ long first_collision(const PlannerContext& context, const kinematics::Path& path
   return first_collision(path, context.checker());
 }
 
-PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& stop) {
+PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& deadline) {
   const auto t0 = Clock::now();
+  // The searches stop a little early, so that what runs after them (the cost, the result) still
+  // returns within the deadline: a stopped search overran a 1 s limit by up to 2 ms.
+  StopCondition stop = deadline;
+  if (deadline.deadline != Clock::time_point::max())
+    stop.deadline -= std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(std::min(kWrapUpS, kWrapUpShare * deadline.remaining_s())));
   PlannerContext::Impl& ctx = context.impl();
   PlanResult result;
   result.planner = request.planner;

@@ -112,9 +112,10 @@ class PlannerContext {
 /// The collision footprint of a vehicle file (its footprint_length x footprint_width), padded.
 maps::Footprint vehicle_footprint(const kinematics::Vehicle& vehicle, double padding = 0.0);
 
-/// Plans one query. Never throws for expected outcomes (they are statuses); throws
-/// std::invalid_argument only for misuse that validate() cannot see.
-PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& stop = StopCondition::never());
+/// Plans one query, returning by `deadline` (its searches stop up to 5 ms before it, to finish in
+/// time). Never throws for expected outcomes (they are statuses); throws std::invalid_argument only
+/// for misuse that validate() cannot see.
+PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& deadline = StopCondition::never());
 
 /// OMPL's console output (its "Info: ..." lines), off by default; process-wide.
 void set_ompl_log_output(bool enabled);
