@@ -413,7 +413,8 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
         Stretch& st = stretches[stretch_at[i]];
         if (i < st.b) continue;
         const std::vector<double> entry(cost.begin() + st.a * K, cost.begin() + (st.a + 1) * K);
-        if (detail::find_pinch_passage(checker, st.track, entry, st.centres, pinch, params.stop, st.passage)) {
+        if (auto passage = detail::find_pinch_passage(checker, st.track, entry, st.centres, pinch, params.stop)) {
+          st.passage = std::move(*passage);
           next[st.passage.exit_heading] = entry[st.passage.entry_heading] + st.passage.rotation;
           back[i * K + st.passage.exit_heading] = kViaPinch;
         }
@@ -508,9 +509,10 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
       return false;
     };
     const int index = stretch_at[st.a + 1];
+    const std::size_t a_min = track_point(st.a0, -1, 0.5), b_max = track_point(st.b0, 1, 0.5);
     std::size_t a = st.a0, b = st.b0;
-    while (a > 0 && !near_centre_free(a) && a > track_point(st.a0, -1, 0.5)) --a;
-    while (b + 1 < n && !near_centre_free(b) && b < track_point(st.b0, 1, 0.5)) ++b;
+    while (a > a_min && !near_centre_free(a)) --a;
+    while (b < b_max && !near_centre_free(b)) ++b;
     for (std::size_t i = a + 1; i <= b; ++i)
       if (stretch_at[i] >= 0 && stretch_at[i] != index) return false;
     for (std::size_t i = st.a + 1; i <= st.b; ++i) stretch_at[i] = -1;

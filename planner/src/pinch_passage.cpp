@@ -71,10 +71,11 @@ std::vector<int> pinch_headings(const maps::FootprintChecker& checker, const map
   return out;
 }
 
-bool find_pinch_passage(const maps::FootprintChecker& checker, const std::vector<maps::Point2>& track,
-                        const std::vector<double>& entry_cost, const std::vector<int>& centres, const PinchGrid& grid,
-                        const StopCondition* stop, PinchPassage& out) {
-  if (track.size() < 2 || centres.empty()) return false;
+std::optional<PinchPassage> find_pinch_passage(const maps::FootprintChecker& checker,
+                                               const std::vector<maps::Point2>& track,
+                                               const std::vector<double>& entry_cost, const std::vector<int>& centres,
+                                               const PinchGrid& grid, const StopCondition* stop) {
+  if (track.size() < 2 || centres.empty()) return std::nullopt;
   const int K = grid.headings, R = grid.refinement, KR = K * R;
   const double fine_step = 2.0 * kPi / KR;
   const int U = std::max(0, static_cast<int>(std::lround(grid.max_shift / grid.shift_step)));
@@ -83,7 +84,7 @@ bool find_pinch_passage(const maps::FootprintChecker& checker, const std::vector
   std::vector<double> s(track.size(), 0.0);
   for (std::size_t i = 1; i < track.size(); ++i)
     s[i] = s[i - 1] + std::hypot(track[i].x - track[i - 1].x, track[i].y - track[i - 1].y);
-  if (s.back() < 1e-9) return false;
+  if (s.back() < 1e-9) return std::nullopt;
   const int L = std::max(1, static_cast<int>(std::ceil(s.back() / grid.level_spacing)));
   struct Level {
     double x, y, nx, ny;
@@ -141,8 +142,8 @@ bool find_pinch_passage(const maps::FootprintChecker& checker, const std::vector
     open.pop();
     Node& node = nodes[e.key];
     if (node.closed) continue;
-    if (++expansions > grid.max_expansions) return false;
-    if ((expansions & 255) == 0 && stop && stop->should_stop()) return false;
+    if (++expansions > grid.max_expansions) return std::nullopt;
+    if ((expansions & 255) == 0 && stop && stop->should_stop()) return std::nullopt;
     if (e.parent != kNoParent) {
       const maps::Pose2 here = pose_of(e.j, e.u, theta_of(e.h));
       if (node.free < 0) node.free = checker.is_free(here) ? 1 : 0;
@@ -162,8 +163,7 @@ bool find_pinch_passage(const maps::FootprintChecker& checker, const std::vector
       std::vector<std::uint64_t> chain;
       for (std::uint64_t k = e.key; k != kNoParent; k = nodes[k].parent) chain.push_back(k);
       std::reverse(chain.begin(), chain.end());
-      out.poses.clear();
-      out.rotation = 0.0;
+      PinchPassage out;
       double theta = 0.0;
       for (std::size_t i = 1; i < chain.size(); ++i) {
         const Node& n = nodes[chain[i]];
@@ -176,7 +176,7 @@ bool find_pinch_passage(const maps::FootprintChecker& checker, const std::vector
       }
       out.entry_heading = static_cast<int>(chain.front() % KR) / R;
       out.exit_heading = e.h / R;
-      return true;
+      return out;
     }
     for (int du = -1; du <= 1; ++du) {
       const int u = e.u + du;
@@ -194,7 +194,7 @@ bool find_pinch_passage(const maps::FootprintChecker& checker, const std::vector
       }
     }
   }
-  return false;
+  return std::nullopt;
 }
 
 }  // namespace holoplan::planner::detail

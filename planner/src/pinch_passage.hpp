@@ -1,6 +1,6 @@
-// The heading pass's fine search through a pinch: a stretch of track where no heading on the pass's
-// grid is free, because the gap is about as wide as the footprint (willow full's 0.50 m gap for the
-// 0.50 m square passes only tilted by a few milliradians and within ~1.5 mm of one line).
+// The heading pass's fine search through a pinch: a gap about as wide as the footprint, where no
+// sequence of the pass's grid headings gets through (willow full's 0.50 m gap for the 0.50 m square
+// passes only tilted by a few milliradians and within ~1.5 mm of one line).
 #pragma once
 
 #include <cstddef>
@@ -55,10 +55,11 @@ std::vector<int> pinch_headings(const maps::FootprintChecker& checker, const map
 /// point at a grid heading, unshifted. Headings stay within one grid step of `centres`; each level
 /// shifts by at most one step and turns by at most one fine heading. Costs: rotation, plus a quarter
 /// fine heading per shift step; levels still to go weigh in too, so it goes deep first (a passage,
-/// not the least turning one). Poses and motions are checked when expanded. Returns false when
-/// nothing passes within max_expansions (or `stop` fires).
-bool find_pinch_passage(const maps::FootprintChecker& checker, const std::vector<maps::Point2>& track,
-                        const std::vector<double>& entry_cost, const std::vector<int>& centres, const PinchGrid& grid,
-                        const StopCondition* stop, PinchPassage& out);
+/// not the least turning one). Poses and motions are checked when expanded. Nothing when nothing
+/// passes within max_expansions (or `stop` fires).
+std::optional<PinchPassage> find_pinch_passage(const maps::FootprintChecker& checker,
+                                               const std::vector<maps::Point2>& track,
+                                               const std::vector<double>& entry_cost, const std::vector<int>& centres,
+                                               const PinchGrid& grid, const StopCondition* stop);
 
 }  // namespace holoplan::planner::detail

@@ -54,9 +54,9 @@ struct HeadingPassParams {
   double max_step = 0.27;        ///< rad, largest heading change between two samples
   int max_repairs = 0;           ///< re-solves without a turn found to collide between two samples
   double max_rotation = std::numeric_limits<double>::infinity();  ///< rad; nothing when more is needed
-  /// m; > 0: where no heading is free along a stretch of track (a gap about as wide as the footprint),
-  /// a fine search there may shift the track sideways by up to this, in 1 mm steps, and turn in
-  /// steps of 1/16 of the heading step. 0: such a stretch means nothing.
+  /// m; > 0: where no headings get through a gap at most 2 x this wider than the footprint, a fine
+  /// search passes it along a line through its middle, shifted by up to this in 1 mm steps, turning
+  /// in 1/16 heading steps. 0: no fine search.
   double pinch_shift = 0.0;
   const StopCondition* stop = nullptr;  ///< nothing when it fires first (not owned)
 };
@@ -65,8 +65,8 @@ struct HeadingPassParams {
 /// footprint free with the least total rotation (dynamic programming over discrete headings, rotation
 /// bounded per sample so turns spread out), starting at start_theta and ending exactly at goal_theta.
 /// The motions between samples are checked (swept); a turn that collides there is excluded and the
-/// headings are solved again, up to max_repairs times. Stretches without a free heading are passed
-/// by the fine search (see pinch_shift), when enabled. Returns a path sampled every <= sample_spacing
+/// headings are solved again, up to max_repairs times. A gap about as wide as the footprint, where
+/// the solve dies, is passed by a fine search (see pinch_shift), when enabled. Returns a path sampled every <= sample_spacing
 /// whose motions are free (up to the final turn onto goal_theta), or nothing.
 std::optional<kinematics::Path> assign_headings(const kinematics::Path& path, const maps::FootprintChecker& checker,
                                                 double start_theta, double goal_theta,
