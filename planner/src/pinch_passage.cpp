@@ -67,7 +67,11 @@ std::vector<int> pinch_headings(const maps::FootprintChecker& checker, const map
   std::vector<int> out;
   for (int k = 0; k < K / 2; ++k)
     if (checker.clearance({point.x, point.y, grid.start_theta + k * step}).distance >= -undoable) out.push_back(k);
-  std::stable_sort(out.begin(), out.end(), [&](int a, int b) { return std::min(a, K / 2 - a) < std::min(b, K / 2 - b); });
+  // Nearest the grid's axes first: the faces beside a gap between cells are, and the footprint's sides
+  // slide along them.
+  const double grid_yaw = checker.distance_field().origin().theta;
+  auto off_axes = [&](int k) { return std::fabs(std::remainder(grid.start_theta + k * step - grid_yaw, 0.5 * kPi)); };
+  std::stable_sort(out.begin(), out.end(), [&](int a, int b) { return off_axes(a) < off_axes(b); });
   return out;
 }
 

@@ -45,9 +45,8 @@ std::optional<Gap> gap_at(const maps::DistanceField& field, const maps::Point2& 
 
 /// Grid headings in [0, headings/2) at which the footprint at `point` penetrates by no more than a
 /// shift of max_shift and a tilt of one grid step could undo (checker's signed clearance), nearest the
-/// grid's heading 0 (mod half a turn) first: a gap between walls is passed aligned with them, and
-/// the pass's grid is aligned with the start heading. (The pass's rectangle is symmetric: the heading
-/// half a turn on is as good.)
+/// map grid's axes (mod a quarter turn) first: a gap between cells is passed aligned with their faces.
+/// (The pass's rectangle is symmetric: the heading half a turn on is as good.)
 std::vector<int> pinch_headings(const maps::FootprintChecker& checker, const maps::Point2& point, const PinchGrid& grid);
 
 /// Best-first search over (level along `track`, shift across it, fine heading) from the track's first

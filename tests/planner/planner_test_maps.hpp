@@ -40,11 +40,12 @@ inline maps::OccupancyGrid wall_map(bool walled_goal = false, double yaw = 0.0) 
 /// (27.6, 8.7) and a cell corner at (28.1, 8.8)): a block x < 1.5, y < 2.0 and a block x >= 2.0,
 /// y >= 2.1. The top left and the bottom right meet only where the two corners are 0.5 m apart
 /// across x, which a 0.5 m square passes only tilted by milliradians, within millimetres of x = 1.75.
-inline maps::OccupancyGrid pinch_map() {
+inline maps::OccupancyGrid pinch_map(double yaw = 0.0) {
   maps::OccupancyGrid g;
   g.width = 40;
   g.height = 40;
   g.resolution = 0.1;
+  g.origin = {0.0, 0.0, yaw};
   g.cells.assign(g.cell_count(), maps::CellState::Free);
   for (int row = 0; row < g.height; ++row)
     for (int col = 0; col < g.width; ++col)

@@ -101,6 +101,31 @@ TEST(Postprocess, HeadingPassFindsThePassageThroughAPinchWithShiftsAndFineHeadin
   EXPECT_LT(rotation, 0.2);  // tilts, no turns
 }
 
+// The same pinch on a map whose grid is turned by 0.4 rad against the start heading: the gap is
+// passed aligned with the grid's cells, between the pass's headings.
+TEST(Postprocess, HeadingPassFindsThePassageThroughAPinchOnARotatedGrid) {
+  const double yaw = 0.4;
+  const maps::OccupancyGrid g = testing::pinch_map(yaw);
+  const maps::FootprintChecker checker(g, testing::square(0.5));
+  kinematics::Path track;
+  for (const maps::Point2& p : {maps::Point2{0.8, 3.0}, maps::Point2{1.75, 2.05}, maps::Point2{3.0, 1.2}}) {
+    const maps::Point2 q = g.grid_to_map(p.x, p.y);
+    track.push_back({q.x, q.y, 0.0});
+  }
+  HeadingPassParams hp;
+  hp.sample_spacing = 0.025;
+  hp.headings = 144;
+  hp.max_step = 0.09;
+  hp.max_repairs = 16;
+  EXPECT_FALSE(assign_headings(track, checker, 0.0, 0.0, hp).has_value());
+  hp.pinch_shift = 0.02;
+  const auto h = assign_headings(track, checker, 0.0, 0.0, hp);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_EQ(first_collision(*h, checker), -1);
+  EXPECT_TRUE(testing::path_free_independently(*h, g, testing::square(0.5)));
+  EXPECT_DOUBLE_EQ(h->back().theta, 0.0);
+}
+
 TEST(Postprocess, SmoothHeadingsRoundsTheTurnsAndKeepsTheOriginalWhereSmoothingCollides) {
   // A corridor 5 cm wider than the 0.8 x 0.5 footprint (it turns 0.06 rad at most inside), then open
   // floor: drive through at heading 0, turn in place a quarter turn as soon as the footprint can,
