@@ -393,6 +393,7 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
   pinch.start_theta = start_theta;
   pinch.headings = K;
   pinch.max_shift = params.pinch_shift;
+  const double along = checker.footprint().circumscribed_radius();  // half the fine search's line
   constexpr std::int8_t kViaPinch = std::numeric_limits<std::int8_t>::min();  // back[]: the stretch's passage
   // Motions between samples, per (sample, heading there, turn): 0 unchecked, 1 free, 2 collides
   // (excluded when solving again).
@@ -518,7 +519,6 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     for (std::size_t i = st.a + 1; i <= st.b; ++i) stretch_at[i] = -1;
     for (std::size_t i = a + 1; i <= b; ++i) stretch_at[i] = index;
     st.a = a, st.b = b;
-    const double along = checker.footprint().circumscribed_radius();  // half the line's length
     const double th = start_theta + centre * step;
     double ax = std::cos(th), ay = std::sin(th);
     const double wx = -st.gap.across.y, wy = st.gap.across.x;  // the way through the gap
@@ -558,7 +558,6 @@ std::optional<Path> assign_headings(const Path& path, const maps::FootprintCheck
     // Room before and after the line to shift fully (one shift step per level) and to turn a grid step.
     const double reach =
         (std::max(params.pinch_shift / pinch.shift_step, static_cast<double>(pinch.refinement)) + 4) * pinch.level_spacing;
-    const double along = checker.footprint().circumscribed_radius();
     const std::size_t a = track_point(m, -1, along + reach), b = track_point(m, 1, along + reach);
     for (std::size_t i = a; i <= b; ++i)
       if (stretch_at[i] >= 0) return false;
