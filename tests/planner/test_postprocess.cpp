@@ -71,6 +71,16 @@ TEST(Postprocess, HeadingPassTurnsOnlyWhereForcedAndEndsAtTheGoalHeading) {
   EXPECT_NEAR(h->back().theta, 0.0, 1e-12);
 }
 
+// The heading pass as plan() sets it for the disc's track on a 10 cm map, without the fine search.
+HeadingPassParams disc_track_heading_pass() {
+  HeadingPassParams hp;
+  hp.sample_spacing = 0.025;
+  hp.headings = 144;
+  hp.max_step = 0.09;
+  hp.max_repairs = 16;
+  return hp;
+}
+
 // The inscribed disc's track through willow full's pinch: no heading on the pass's grid is free in
 // the gap, and the fine search (millimetre shifts, fine headings) finds the tilted passage.
 TEST(Postprocess, HeadingPassFindsThePassageThroughAPinchWithShiftsAndFineHeadings) {
@@ -78,11 +88,7 @@ TEST(Postprocess, HeadingPassFindsThePassageThroughAPinchWithShiftsAndFineHeadin
   const maps::FootprintChecker checker(g, testing::square(0.5));
   ASSERT_FALSE(checker.is_free({1.75, 2.05, 0.0}));  // touches both corners
   const kinematics::Path track = {{0.8, 3.0, 0.0}, {1.75, 2.05, 0.0}, {3.0, 1.2, 0.0}};
-  HeadingPassParams hp;  // as plan() sets it for the disc's track
-  hp.sample_spacing = 0.025;
-  hp.headings = 144;
-  hp.max_step = 0.09;
-  hp.max_repairs = 16;
+  HeadingPassParams hp = disc_track_heading_pass();
   EXPECT_FALSE(assign_headings(track, checker, 0.0, 0.0, hp).has_value());
   hp.pinch_shift = 0.02;
   const auto h = assign_headings(track, checker, 0.0, 0.0, hp);
@@ -112,11 +118,7 @@ TEST(Postprocess, HeadingPassFindsThePassageThroughAPinchOnARotatedGrid) {
     const maps::Point2 q = g.grid_to_map(p.x, p.y);
     track.push_back({q.x, q.y, 0.0});
   }
-  HeadingPassParams hp;
-  hp.sample_spacing = 0.025;
-  hp.headings = 144;
-  hp.max_step = 0.09;
-  hp.max_repairs = 16;
+  HeadingPassParams hp = disc_track_heading_pass();
   EXPECT_FALSE(assign_headings(track, checker, 0.0, 0.0, hp).has_value());
   hp.pinch_shift = 0.02;
   const auto h = assign_headings(track, checker, 0.0, 0.0, hp);
