@@ -39,7 +39,8 @@ inline maps::OccupancyGrid wall_map(bool walled_goal = false, double yaw = 0.0) 
 /// 4 m x 4 m at 0.1 m/cell with willow full's pinch (its 0.50 m gap between a wall's end at
 /// (27.6, 8.7) and a cell corner at (28.1, 8.8)): a block x < 1.5, y < 2.0 and a block x >= 2.0,
 /// y >= 2.1. The top left and the bottom right meet only where the two corners are 0.5 m apart
-/// across x, which a 0.5 m square passes only tilted by milliradians, within millimetres of x = 1.75.
+/// across x, which a 0.5 m square passes near heading 0 only tilted by milliradians, within
+/// millimetres of x = 1.75 (or turned by up to ~15 degrees, turning back on the way out).
 inline maps::OccupancyGrid pinch_map(double yaw = 0.0) {
   maps::OccupancyGrid g;
   g.width = 40;
