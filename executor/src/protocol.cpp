@@ -66,7 +66,7 @@ struct Reader {
   }
 };
 
-bool known_type(std::uint16_t t) { return t >= 1 && t <= 9; }
+bool known_type(std::uint16_t t) { return t >= 1 && t <= 10; }
 
 }  // namespace
 
@@ -81,6 +81,7 @@ const char* to_string(MessageType t) {
     case MessageType::Step: return "step";
     case MessageType::PoseMeasurement: return "pose_measurement";
     case MessageType::GroundTruth: return "ground_truth";
+    case MessageType::Reset: return "reset";
   }
   return "unknown";
 }
@@ -116,6 +117,7 @@ std::size_t payload_size(MessageType t) {
     case MessageType::Step: return 8;
     case MessageType::PoseMeasurement:
     case MessageType::GroundTruth: return 48;
+    case MessageType::Reset: return 24;
     default: return 0;
   }
 }
@@ -160,6 +162,11 @@ std::size_t encode(const Message& m, PacketBuffer& buf) {
       w.f64(m.pose.theta);
       w.f64(m.pose.sigma_xy);
       w.f64(m.pose.sigma_theta);
+      break;
+    case MessageType::Reset:
+      w.f64(m.reset.x);
+      w.f64(m.reset.y);
+      w.f64(m.reset.theta);
       break;
     default:
       break;
@@ -217,6 +224,11 @@ DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out) {
       out.pose.theta = r.f64();
       out.pose.sigma_xy = r.f64();
       out.pose.sigma_theta = r.f64();
+      break;
+    case MessageType::Reset:
+      out.reset.x = r.f64();
+      out.reset.y = r.f64();
+      out.reset.theta = r.f64();
       break;
     default:
       break;

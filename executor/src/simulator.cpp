@@ -11,6 +11,8 @@ namespace kin = holoplan::kinematics;
 namespace {
 constexpr int kQueueSize = 512;  // delayed packets in flight (jitter); full queue drops the newest
 constexpr std::uint64_t kSubstepNs = 1'000'000;
+// A Step longer than this is invalid (dropped, counted): a wild dt would stall the simulator for hours.
+constexpr std::uint64_t kMaxStepNs = 1'000'000'000;
 std::uint64_t to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
 }  // namespace
 
@@ -119,7 +121,8 @@ struct Simulator::Impl {
     }
   }
 
-  void send_telemetry() {
+  // Telemetry, then GroundTruth when enabled: through the fault injector, or straight to the peer.
+  void send_telemetry(bool faulty = true) {
     Message m;
     TelemetryPayload& t = m.telemetry;
     t.sim_time_ns = sim_ns();
@@ -129,7 +132,7 @@ struct Simulator::Impl {
     }
     t.status = plant.status() | (params.lockstep ? flag(StatusFlag::LockStep) : 0u);
     t.last_command_sequence = last_command_sequence;
-    send_faulty(m, MessageType::Telemetry);
+    send_either(m, MessageType::Telemetry, faulty);
     ++stats.telemetry_sent;
     if (params.send_ground_truth) {
       Message g;
@@ -137,8 +140,18 @@ struct Simulator::Impl {
       g.pose.x = plant.pose().x;
       g.pose.y = plant.pose().y;
       g.pose.theta = plant.pose().theta;
-      send_faulty(g, MessageType::GroundTruth);
+      send_either(g, MessageType::GroundTruth, faulty);
     }
+  }
+
+  void send_either(Message& m, MessageType type, bool faulty) {
+    if (faulty) {
+      send_faulty(m, type);
+      return;
+    }
+    stamper.stamp(m, type, link_ns());
+    const std::size_t n = encode(m, tx);
+    socket.send_to(peer, tx.data(), n);
   }
 
   void maybe_send_pose() {
@@ -177,11 +190,24 @@ struct Simulator::Impl {
     switch (m.header.type) {
       case MessageType::Command:
         ++stats.commands;
-        last_command_sequence = m.header.sequence;
         {
-          const bool was_idle = (plant.status() & (flag(StatusFlag::WatchdogTripped) | flag(StatusFlag::Stopped))) != 0;
-          plant.command(m.command.motor_velocity);
+          const std::uint32_t before = plant.status();
+          const bool was_idle = (before & (flag(StatusFlag::WatchdogTripped) | flag(StatusFlag::Stopped))) != 0;
+          if (!plant.command(m.command.motor_velocity)) {
+            // Dropped: it does not feed the watchdog. One line per run of invalid commands.
+            ++stats.rejected_commands;
+            if (!(before & flag(StatusFlag::CommandRejected))) emit(PlantEvent::None, "command_rejected");
+            break;
+          }
+          last_command_sequence = m.header.sequence;
           if (was_idle) emit(PlantEvent::Resumed, to_string(PlantEvent::Resumed));
+        }
+        break;
+      case MessageType::Reset:
+        if (std::isfinite(m.reset.x) && std::isfinite(m.reset.y) && std::isfinite(m.reset.theta)) {
+          plant.reset({m.reset.x, m.reset.y, m.reset.theta});
+          ++stats.resets;
+          emit(PlantEvent::None, "reset");
         }
         break;
       case MessageType::Stop:
@@ -197,6 +223,10 @@ struct Simulator::Impl {
         emit(PlantEvent::EStopCleared, to_string(PlantEvent::EStopCleared));
         break;
       case MessageType::Step:
+        if (params.lockstep && (m.step.dt_ns == 0 || m.step.dt_ns > kMaxStepNs)) {
+          ++stats.rejected_steps;
+          break;
+        }
         if (params.lockstep) {
           ++stats.steps;
           advance(m.step.dt_ns);
@@ -210,8 +240,13 @@ struct Simulator::Impl {
           socket.send_to(peer, tx.data(), n);
         }
         break;
+      case MessageType::Heartbeat:
+        // Real time: the peer is alive and telemetry flows anyway. Lock-step: one telemetry without
+        // advancing time, whose LockStep bit tells an executor in real time that it must step.
+        if (params.lockstep) send_telemetry(false);
+        break;
       default:
-        break;  // Heartbeat: the peer is alive; telemetry flows anyway
+        break;
     }
   }
 

@@ -83,17 +83,38 @@ VehiclePlant::VehiclePlant(const kin::Vehicle& vehicle, const PlantParams& param
   }
 }
 
-void VehiclePlant::command(const double reference[4]) {
-  if (estop_) return;
+bool VehiclePlant::command(const double reference[4]) {
   for (int m = 0; m < 4; ++m) {
-    const double r = std::isfinite(reference[m]) ? reference[m] : 0.0;
-    motors_[m].target = std::clamp(r, -limit_[m], limit_[m]);  // the motor driver's own guard
+    // A reference exactly at the limit is valid; the executor clamps to the limit, not below it.
+    if (!std::isfinite(reference[m]) || std::abs(reference[m]) > limit_[m] * (1 + 1e-9)) {
+      ++rejected_commands_;
+      last_command_rejected_ = true;
+      return false;
+    }
   }
+  last_command_rejected_ = false;
+  if (estop_) return true;
+  for (int m = 0; m < 4; ++m) motors_[m].target = std::clamp(reference[m], -limit_[m], limit_[m]);
   last_command_time_ = time_;
   had_command_ = true;
   reported_rest_ = true;
   watchdog_ = false;
   stopped_ = false;
+  return true;
+}
+
+void VehiclePlant::reset(const kin::Pose& pose) {
+  pose_ = pose;
+  for (MotorState& s : motors_) {
+    s.w = s.integral = s.prev_error = s.target = s.applied = s.measured_velocity = 0;
+    s.q_driven = s.q_motor;
+    for (std::int64_t& h : s.history) h = s.counts;
+    s.saturated = false;
+  }
+  saturated_ = false;
+  watchdog_ = stopped_ = had_command_ = last_command_rejected_ = false;
+  reported_rest_ = true;
+  last_command_time_ = time_;
 }
 
 void VehiclePlant::stop() {
@@ -122,6 +143,7 @@ std::uint32_t VehiclePlant::status() const {
   if (stopped_) s |= flag(StatusFlag::Stopped);
   if (at_rest()) s |= flag(StatusFlag::AtRest);
   if (saturated_) s |= flag(StatusFlag::Saturated);
+  if (last_command_rejected_) s |= flag(StatusFlag::CommandRejected);
   return s;
 }
 

@@ -37,7 +37,7 @@ TEST(Protocol, HeaderIsLittleEndianWithTheDocumentedLayout) {
   const std::size_t n = encode(m, buf);
   ASSERT_EQ(n, ex::kHeaderSize + 8);
   EXPECT_EQ(std::memcmp(buf.data(), "HPLN", 4), 0);
-  EXPECT_EQ(buf[4], 1);  // version
+  EXPECT_EQ(buf[4], 2);  // version
   EXPECT_EQ(buf[5], 0);
   EXPECT_EQ(buf[6], 7);  // type Step
   EXPECT_EQ(buf[8], 0x04);
@@ -48,12 +48,13 @@ TEST(Protocol, HeaderIsLittleEndianWithTheDocumentedLayout) {
 }
 
 TEST(Protocol, EveryMessageTypeRoundTrips) {
-  for (int type = 1; type <= 9; ++type) {
+  for (int type = 1; type <= 10; ++type) {
     ex::Message m = telemetry(5, 123456789);
     m.header.type = static_cast<ex::MessageType>(type);
     for (int i = 0; i < 4; ++i) m.command.motor_velocity[i] = 1.5 * i - 2;
     m.step.dt_ns = 1'000'000;
     m.pose = {99, 1.25, -2.5, 3.0, 0.002, 0.01};
+    m.reset = {4.5, -6.25, 0.75};
     ex::PacketBuffer buf;
     const std::size_t n = encode(m, buf);
     EXPECT_EQ(n, ex::kHeaderSize + ex::payload_size(m.header.type));
@@ -86,6 +87,12 @@ TEST(Protocol, EveryMessageTypeRoundTrips) {
         EXPECT_EQ(out.pose.theta, 3.0);
         EXPECT_EQ(out.pose.sigma_theta, 0.01);
         break;
+      case ex::MessageType::Reset:
+        EXPECT_EQ(ex::payload_size(m.header.type), 24u);
+        EXPECT_EQ(out.reset.x, 4.5);
+        EXPECT_EQ(out.reset.y, -6.25);
+        EXPECT_EQ(out.reset.theta, 0.75);
+        break;
       default:
         break;
     }
@@ -104,8 +111,9 @@ TEST(Protocol, CorruptPacketsAreRejectedWithTheirReason) {
     return ex::decode(b.data(), n, out);
   };
   EXPECT_EQ(with(0, 'X'), ex::DecodeStatus::BadMagic);
-  EXPECT_EQ(with(4, 2), ex::DecodeStatus::BadVersion);
+  EXPECT_EQ(with(4, 1), ex::DecodeStatus::BadVersion);  // version 1 (before Reset) is not understood
   EXPECT_EQ(with(6, 0), ex::DecodeStatus::BadType);
+  EXPECT_EQ(with(6, 11), ex::DecodeStatus::BadType);
   EXPECT_EQ(with(6, 200), ex::DecodeStatus::BadType);
   EXPECT_EQ(with(24, 79), ex::DecodeStatus::BadLength);
   // A flipped payload bit, a flipped header bit, a flipped CRC bit.

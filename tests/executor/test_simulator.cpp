@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace ex = holoplan::executor;
@@ -164,6 +166,94 @@ TEST(Simulator, DropsCorruptAndRepeatedPacketsAndCountsThem) {
   EXPECT_EQ(s.received.duplicate, 1u);
   EXPECT_EQ(s.received.corrupt, 1u);
   EXPECT_EQ(s.commands, 1u);
+}
+
+// Issue 22 item 11: a NaN or over-limit reference used to be zeroed or clamped and fed the watchdog.
+TEST(Simulator, NanAndOverLimitCommandsAreDroppedCountedAndLeaveTheWatchdogToStopTheVehicle) {
+  const kin::Vehicle v = prototype();
+  ex::SimulatorThread sim(v, lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  const double refs[4] = {20, 20, 5, 5};
+  for (int i = 0; i < 30; ++i) {  // 0.3 s of valid commands: the vehicle moves
+    d.send(ex::MessageType::Command, refs);
+    ASSERT_TRUE(d.step(10'000'000));
+  }
+  ASSERT_GT(d.last_telemetry()->motor_velocity[0], 15);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double bad[2][4] = {{nan, 20, 5, 5}, {20, 20, 10 * v.limits.sprocket_speed, 5}};
+  for (int i = 0; i < 60; ++i) {  // 0.6 s of invalid commands, every period
+    d.send(ex::MessageType::Command, bad[i % 2]);
+    ASSERT_TRUE(d.step(10'000'000));
+    if (i == 12) {  // 130 ms after the last valid command: past the 100 ms watchdog
+      EXPECT_TRUE(d.last_telemetry()->status & ex::flag(ex::StatusFlag::WatchdogTripped));
+    }
+  }
+  const ex::TelemetryPayload* t = d.last_telemetry();
+  EXPECT_TRUE(t->status & ex::flag(ex::StatusFlag::WatchdogTripped));
+  EXPECT_TRUE(t->status & ex::flag(ex::StatusFlag::CommandRejected));
+  EXPECT_TRUE(t->status & ex::flag(ex::StatusFlag::AtRest));
+  for (double w : t->motor_velocity) EXPECT_LT(std::abs(w), 0.5);
+  sim.stop();
+  EXPECT_EQ(sim.stats().rejected_commands, 60u);
+  EXPECT_EQ(sim.stats().commands, 90u);
+}
+
+// Issue 22 item 18: a lock-step simulator used to stay silent to an executor that does not step.
+TEST(Simulator, LockStepAnswersAHeartbeatWithOneTelemetryMarkedLockStep) {
+  ex::SimulatorThread sim(prototype(), lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  d.send(ex::MessageType::Heartbeat);
+  ASSERT_TRUE(d.socket.wait_readable(1'000'000'000));
+  ex::PacketBuffer buf;
+  ex::Endpoint from;
+  const std::size_t n = d.socket.receive(buf, from);
+  ex::Message m;
+  ASSERT_EQ(ex::decode(buf.data(), n, m), ex::DecodeStatus::Ok);
+  ASSERT_EQ(m.header.type, ex::MessageType::Telemetry);
+  EXPECT_TRUE(m.telemetry.status & ex::flag(ex::StatusFlag::LockStep));
+  EXPECT_EQ(m.telemetry.sim_time_ns, 0u);  // time did not advance
+}
+
+// Issue 22 item 19: Reset puts the simulated vehicle at rest at the given pose.
+TEST(Simulator, ResetPutsTheVehicleAtRestAtAPose) {
+  ex::SimulatorThread sim(prototype(), lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  const double refs[4] = {20, 20, 5, 5};
+  for (int i = 0; i < 30; ++i) {
+    d.send(ex::MessageType::Command, refs);
+    ASSERT_TRUE(d.step(10'000'000));
+  }
+  ex::Message m;
+  m.reset = {3, -2, 0.5};
+  d.stamper.stamp(m, ex::MessageType::Reset, d.now_ns);
+  d.socket.send_message(d.sim, m);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(d.step(10'000'000));  // no commands after the Reset
+  sim.stop();
+  const kin::Pose p = sim.true_pose();
+  EXPECT_NEAR(p.x, 3, 1e-6);
+  EXPECT_NEAR(p.y, -2, 1e-6);
+  EXPECT_NEAR(p.theta, 0.5, 1e-6);
+  const ex::TelemetryPayload* t = d.last_telemetry();
+  EXPECT_TRUE(t->status & ex::flag(ex::StatusFlag::AtRest));
+  EXPECT_FALSE(t->status & ex::flag(ex::StatusFlag::WatchdogTripped));  // no command pending after a Reset
+  EXPECT_EQ(sim.stats().resets, 1u);
+}
+
+// A Step of an hour used to be simulated in 1 ms substeps, stalling the simulator.
+TEST(Simulator, AStepOfZeroOrMoreThanASecondIsDroppedAndCounted) {
+  ex::SimulatorThread sim(prototype(), lockstep());
+  Driver d;
+  d.sim = sim.endpoint();
+  d.send(ex::MessageType::Step, nullptr, 3'600'000'000'000ull);
+  d.send(ex::MessageType::Step, nullptr, 0);
+  ASSERT_TRUE(d.step(10'000'000));
+  EXPECT_EQ(d.last_telemetry()->sim_time_ns, 10'000'000u);
+  sim.stop();
+  EXPECT_EQ(sim.stats().rejected_steps, 2u);
+  EXPECT_EQ(sim.stats().steps, 1u);
 }
 
 TEST(Simulator, RejectsBadParams) {

@@ -12,7 +12,7 @@
 namespace holoplan::executor {
 
 constexpr std::uint32_t kProtocolMagic = 0x4E4C5048;  ///< "HPLN" read as little-endian bytes
-constexpr std::uint16_t kProtocolVersion = 1;
+constexpr std::uint16_t kProtocolVersion = 2;
 constexpr std::size_t kHeaderSize = 32;
 constexpr std::size_t kMaxPacketSize = 128;  ///< every packet fits; receive buffers use this size
 
@@ -26,7 +26,8 @@ enum class MessageType : std::uint16_t {
   Heartbeat = 6,        ///< either way, empty: "I am alive" (does not feed the motor watchdog)
   Step = 7,             ///< executor -> simulator in lock-step mode: advance simulated time
   PoseMeasurement = 8,  ///< vehicle -> executor: absolute pose sensor reading, with its noise
-  GroundTruth = 9,      ///< simulator -> executor: the true pose, for logs and scoring only
+  GroundTruth = 9,      ///< simulator -> executor: the true pose, for logs, scoring and the start check
+  Reset = 10,           ///< executor -> simulator: put the simulated vehicle at rest at a pose (a vehicle drops it)
 };
 const char* to_string(MessageType t);
 
@@ -38,6 +39,7 @@ enum class StatusFlag : std::uint32_t {
   Stopped = 1u << 3,          ///< Stop received; holding zero until the next Command
   AtRest = 1u << 4,           ///< all four motors below the at-rest speed
   Saturated = 1u << 5,        ///< a motor's local loop hit its voltage or current limit this period
+  CommandRejected = 1u << 6,  ///< the last Command was invalid (a non-finite or over-limit reference) and dropped
 };
 constexpr std::uint32_t flag(StatusFlag f) { return static_cast<std::uint32_t>(f); }
 
@@ -67,6 +69,11 @@ struct StepPayload {
   std::uint64_t dt_ns = 0;  ///< advance simulated time by this much
 };
 
+/// Where Reset puts the simulated vehicle (world frame), at rest.
+struct ResetPayload {
+  double x = 0, y = 0, theta = 0;  ///< m, m, rad
+};
+
 /// Absolute pose (world frame) with the sensor's 1-sigma noise.
 struct PosePayload {
   std::uint64_t sim_time_ns = 0;  ///< time the pose was sampled
@@ -82,6 +89,7 @@ struct Message {
   TelemetryPayload telemetry;  ///< Telemetry
   StepPayload step;            ///< Step
   PosePayload pose;            ///< PoseMeasurement and GroundTruth
+  ResetPayload reset;          ///< Reset
 };
 
 /// Payload length of a type, bytes.
@@ -155,7 +163,7 @@ class StreamFilter {
   void reset();
 
  private:
-  static constexpr int kTypes = 10;
+  static constexpr int kTypes = 11;
   PacketFilter filters_[kTypes];
   std::uint64_t corrupt_ = 0;
 };

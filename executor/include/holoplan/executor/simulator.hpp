@@ -3,7 +3,8 @@
 /// The vehicle simulator process: a VehiclePlant behind the UDP link (docs/protocol.md). In real
 /// time it steps the physics at a fixed rate and streams telemetry to the last executor that sent a
 /// valid packet; in lock-step mode simulated time advances only on Step messages, each answered by
-/// telemetry and then a Heartbeat that marks the step done. It can act as the absolute pose sensor,
+/// telemetry and then a Heartbeat that marks the step done, and a Heartbeat is answered by one
+/// telemetry (so that an executor in real time learns the mode). It honours Reset (docs/protocol.md). It can act as the absolute pose sensor,
 /// and can inject packet loss and delay jitter (seeded) to test the executor against a poor link.
 
 #include "holoplan/executor/protocol.hpp"
@@ -49,6 +50,9 @@ struct SimulatorEvent {
 struct SimulatorStats {
   DropCounters received;          ///< from the executor, after injected loss
   std::uint64_t commands = 0, steps = 0, telemetry_sent = 0, injected_drops = 0;
+  std::uint64_t rejected_commands = 0;  ///< Commands with a non-finite or over-limit reference (dropped)
+  std::uint64_t resets = 0;             ///< Reset messages honoured
+  std::uint64_t rejected_steps = 0;     ///< lock-step Steps of 0 or more than 1 s (dropped, unanswered)
   double sim_time_s = 0;
 };
 

@@ -47,8 +47,13 @@ class VehiclePlant {
  public:
   VehiclePlant(const kinematics::Vehicle& vehicle, const PlantParams& params);
 
-  /// A valid command arrived: four references at the driven shafts (rad/s), indexed by Motor.
-  void command(const double reference[4]);
+  /// A command arrived: four references at the driven shafts (rad/s), indexed by Motor. A command
+  /// with a non-finite reference or one beyond its shaft's speed limit is invalid: it is dropped and
+  /// counted, and it does not feed the watchdog (returns false). A valid one returns true.
+  bool command(const double reference[4]);
+  /// Simulator only: puts the vehicle at `pose`, at rest, with no command pending (the watchdog
+  /// waits for the next command; an e-stop stays latched). Encoder counts carry on from where they are.
+  void reset(const kinematics::Pose& pose);
   /// Controlled stop: ramp to zero, hold until the next command.
   void stop();
   void estop();
@@ -67,6 +72,7 @@ class VehiclePlant {
   /// True shaft velocity (driven side), rad/s.
   double true_velocity(int motor) const { return motors_[motor].w; }
   std::uint32_t status() const;  ///< StatusFlag bits (without LockStep)
+  std::uint64_t rejected_commands() const { return rejected_commands_; }
   bool at_rest() const;
   double counts_per_rev() const { return cpr_; }
 
@@ -94,6 +100,8 @@ class VehiclePlant {
   double time_ = 0, last_command_time_ = 0;
   bool watchdog_ = false, stopped_ = false, estop_ = false, had_command_ = false, saturated_ = false;
   bool reported_rest_ = true;
+  bool last_command_rejected_ = false;
+  std::uint64_t rejected_commands_ = 0;
   // Grip of the front and rear tracks and its gradient along each track (fraction per half length).
   double grip_front_ = 1, grip_rear_ = 1, gradient_front_ = 0, gradient_rear_ = 0;
   double grip_offset_front_ = 0, grip_offset_rear_ = 0;
