@@ -19,6 +19,9 @@ std::string ExecutorParams::validate() const {
   if (!positive(settle_position_m) || !positive(settle_heading_rad)) return "settle tolerances must be > 0";
   if (!std::isfinite(rest_hold_s) || rest_hold_s < 0) return "rest_hold_s must be >= 0";
   if (!positive(step_reply_timeout_s) || !positive(start_timeout_s)) return "timeouts must be > 0";
+  if (!positive(start_position_tolerance_m) || !positive(start_heading_tolerance_rad))
+    return "start pose tolerances must be > 0";
+  if (!std::isfinite(start_pose_wait_s) || start_pose_wait_s < 0) return "start_pose_wait_s must be >= 0";
   if (realtime_priority < 0 || realtime_priority > 99) return "realtime_priority must be in [0, 99]";
   return {};
 }
@@ -28,6 +31,7 @@ const char* to_string(ExecutionStatus s) {
     case ExecutionStatus::Completed: return "completed";
     case ExecutionStatus::Aborted: return "aborted";
     case ExecutionStatus::Failed: return "failed";
+    case ExecutionStatus::Refused: return "refused";
   }
   return "unknown";
 }
@@ -41,13 +45,68 @@ const char* to_string(StopReason r) {
     case StopReason::NoTelemetry: return "no_telemetry";
     case StopReason::VehicleEStop: return "vehicle_estop";
     case StopReason::FinalErrorTooLarge: return "final_error_too_large";
+    case StopReason::ModeMismatch: return "mode_mismatch";
+    case StopReason::StartPoseMismatch: return "start_pose_mismatch";
+    case StopReason::CommandRejected: return "command_rejected";
   }
   return "unknown";
+}
+
+std::string trajectory_problem(const kin::TimedTrajectory& trajectory) {
+  const std::vector<kin::TrajectorySample>& s = trajectory.samples;
+  if (s.size() < 2) return "the trajectory needs at least two samples";
+  char buf[200];
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const kin::TrajectorySample& k = s[i];
+    const double values[] = {k.t, k.pose.x, k.pose.y, k.pose.theta, k.velocity.x_dot, k.velocity.y_dot,
+                             k.velocity.theta_dot, k.actuators.phi_dot, k.actuators.psi_f_dot, k.actuators.psi_r_dot};
+    for (double v : values) {
+      if (std::isfinite(v)) continue;
+      std::snprintf(buf, sizeof buf, "sample %zu: a non-finite value", i + 1);
+      return buf;
+    }
+  }
+  // The timing writes samples at a uniform step; a gap, a repeated time or a dwell written as one
+  // long step is not what it wrote. 1% of the step covers the rounding of a written time.
+  const double dt = s[1].t - s[0].t;
+  const double tolerance = 0.01 * dt;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    const double h = s[i].t - s[i - 1].t;
+    if (!(h > 0)) {
+      std::snprintf(buf, sizeof buf, "sample %zu (t = %.9g s): time does not increase", i + 1, s[i].t);
+      return buf;
+    }
+    const bool last = i + 1 == s.size();
+    if (h > dt + tolerance || (!last && h < dt - tolerance)) {
+      std::snprintf(buf, sizeof buf, "the time step is not uniform: %.9g s before sample %zu (t = %.9g s), %.9g s at the start",
+                    h, i + 1, s[i].t, dt);
+      return buf;
+    }
+  }
+  return {};
 }
 
 namespace {
 
 std::uint64_t to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
+
+// Telemetry and pose reports whose reals are all finite (sigmas also >= 0); others are invalid.
+bool finite_report(const Message& m) {
+  switch (m.header.type) {
+    case MessageType::Telemetry:
+      for (double v : m.telemetry.motor_velocity)
+        if (!std::isfinite(v)) return false;
+      return true;
+    case MessageType::PoseMeasurement:
+    case MessageType::GroundTruth: {
+      const PosePayload& p = m.pose;
+      return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta) && std::isfinite(p.sigma_xy) &&
+             std::isfinite(p.sigma_theta) && p.sigma_xy >= 0 && p.sigma_theta >= 0;
+    }
+    default:
+      return true;
+  }
+}
 
 class Session {
  public:
@@ -78,7 +137,14 @@ class Session {
                             : static_cast<double>(monotonic_ns() - last_telemetry_wall_ns_) * 1e-9;
   }
   std::uint64_t timestamp_ns() const { return params_.lockstep ? sim_now_ns_ : monotonic_ns(); }
+  // One pre-flight round: a Step (lock-step) or a Heartbeat and up to 20 ms of listening; with
+  // reset_to_start, a Reset first (repeated, since the link may lose it).
+  void preflight_round();
   bool wait_first_telemetry();
+  // True when the vehicle may be driven; else fills the refusal into result_ and returns false.
+  bool preflight();
+  bool refuse(StopReason reason, const std::string& message);
+  void send_reset();
   void bring_to_rest(bool link_alive);
   void track_command(const kin::MotorRates& m);
 
@@ -101,6 +167,10 @@ class Session {
   bool have_telemetry_ = false, step_done_ = false, have_truth_ = false;
   std::uint32_t vehicle_status_ = 0;
   kin::Pose truth_;
+  // The latest pose the vehicle reported (PoseMeasurement, or the simulator's GroundTruth).
+  bool have_reported_pose_ = false;
+  kin::Pose reported_pose_;
+  double reported_sigma_xy_ = 0, reported_sigma_theta_ = 0;
 };
 
 void Session::pump() {
@@ -116,6 +186,10 @@ void Session::pump() {
       continue;
     }
     if (filter_.accept(rx_.data(), n, m) != FilterVerdict::Accepted) continue;
+    if (!finite_report(m)) {
+      ++result_.invalid_reports;  // a NaN must not reach the estimate, and through it the Commands
+      continue;
+    }
     switch (m.header.type) {
       case MessageType::Telemetry:
         controller_.on_telemetry(m.telemetry);
@@ -130,10 +204,17 @@ void Session::pump() {
           controller_.on_pose_measurement(m.pose);
           ++result_.pose_measurements_used;
         }
+        have_reported_pose_ = true;
+        reported_pose_ = {m.pose.x, m.pose.y, m.pose.theta};
+        reported_sigma_xy_ = m.pose.sigma_xy;
+        reported_sigma_theta_ = m.pose.sigma_theta;
         break;
       case MessageType::GroundTruth:
         truth_ = {m.pose.x, m.pose.y, m.pose.theta};
         have_truth_ = true;
+        have_reported_pose_ = true;
+        reported_pose_ = truth_;
+        reported_sigma_xy_ = reported_sigma_theta_ = 0;
         break;
       default:
         break;
@@ -174,20 +255,84 @@ bool Session::step(std::uint64_t dt_ns) {
   return true;
 }
 
+void Session::send_reset() {
+  const kin::Pose& p = trajectory_.samples.front().pose;
+  out_.reset = {p.x, p.y, p.theta};
+  send(MessageType::Reset);
+}
+
+void Session::preflight_round() {
+  if (params_.reset_to_start) send_reset();
+  if (params_.lockstep) {
+    step(period_ns_);  // a delayed (jittered) telemetry is released only as simulated time passes
+  } else {
+    send(MessageType::Heartbeat);
+    socket_.wait_readable(20'000'000);
+    pump();
+  }
+}
+
 bool Session::wait_first_telemetry() {
   const std::uint64_t give_up = monotonic_ns() + to_ns(params_.start_timeout_s);
   while (monotonic_ns() < give_up) {
     if (stop_requested_ && stop_requested_->load()) return false;
-    if (params_.lockstep) {
-      step(period_ns_);  // a delayed (jittered) telemetry is released only as simulated time passes
-    } else {
-      send(MessageType::Heartbeat);
-      socket_.wait_readable(20'000'000);
-      pump();
-    }
+    preflight_round();
     if (have_telemetry_) return true;
   }
   return false;
+}
+
+bool Session::refuse(StopReason reason, const std::string& message) {
+  result_.status = ExecutionStatus::Refused;
+  result_.stop_reason = reason;
+  result_.message = message;
+  result_.drops = filter_.counters();
+  return false;
+}
+
+bool Session::preflight() {
+  const bool vehicle_lockstep = (vehicle_status_ & flag(StatusFlag::LockStep)) != 0;
+  if (vehicle_lockstep && !params_.lockstep)
+    return refuse(StopReason::ModeMismatch, "the simulator at " + link_.to_string() +
+                                                " runs in lock-step mode (sim --lockstep): run execute with --lockstep");
+  if (!vehicle_lockstep && params_.lockstep)
+    return refuse(StopReason::ModeMismatch, "the vehicle at " + link_.to_string() +
+                                                " runs in real time: run execute without --lockstep");
+  const kin::Pose& start = trajectory_.samples.front().pose;
+  const double tol_xy = params_.start_position_tolerance_m, tol_theta = params_.start_heading_tolerance_rad;
+  auto offsets = [&](double& d, double& a) {
+    d = std::hypot(reported_pose_.x - start.x, reported_pose_.y - start.y);
+    a = std::abs(wrap_angle(reported_pose_.theta - start.theta));
+  };
+  auto at_start = [&] {
+    double d, a;
+    offsets(d, a);
+    return d <= tol_xy + 4 * reported_sigma_xy_ && a <= tol_theta + 4 * reported_sigma_theta_;
+  };
+  // A pose report may lag the first telemetry (a slow pose sensor), or predate the Reset.
+  if (params_.reset_to_start) have_reported_pose_ = false;
+  const std::uint64_t give_up_wall = monotonic_ns() + to_ns(std::max(params_.start_pose_wait_s, params_.reset_to_start ? params_.start_timeout_s : 0.0));
+  const std::uint64_t give_up_sim = sim_now_ns_ + to_ns(params_.start_pose_wait_s);
+  while (!have_reported_pose_ || (params_.reset_to_start && !at_start())) {
+    if (stop_requested_ && stop_requested_->load()) break;
+    if (monotonic_ns() >= give_up_wall) break;
+    if (params_.lockstep && !params_.reset_to_start && sim_now_ns_ >= give_up_sim) break;
+    preflight_round();
+  }
+  if (!have_reported_pose_) return true;  // nothing to check against: start_pose_checked stays false
+  result_.start_pose_checked = true;
+  result_.start_pose = reported_pose_;
+  offsets(result_.start_offset_m, result_.start_offset_rad);
+  if (at_start()) return true;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "the vehicle stands at (%.3f, %.3f, %.3f rad), %.3f m and %.3f rad from the trajectory's start "
+                "(%.3f, %.3f, %.3f rad; tolerance %.3f m, %.3f rad): %s",
+                reported_pose_.x, reported_pose_.y, reported_pose_.theta, result_.start_offset_m,
+                result_.start_offset_rad, start.x, start.y, start.theta, tol_xy, tol_theta,
+                params_.reset_to_start ? "it did not move there on Reset (only `holoplan sim` honours --reset)"
+                                       : "move it there, or with `holoplan sim` run execute with --reset");
+  return refuse(StopReason::StartPoseMismatch, buf);
 }
 
 // Stop, then zero commands (ramped down at the acceleration limits) until the vehicle reports rest.
@@ -232,10 +377,15 @@ ExecutionResult Session::run() {
   if (!wait_first_telemetry()) {
     result_.status = ExecutionStatus::Failed;
     result_.stop_reason = StopReason::NoTelemetry;
-    result_.message = "no telemetry from " + link_.to_string() + " within " + std::to_string(params_.start_timeout_s) + " s";
     result_.drops = filter_.counters();
+    char buf[300];
+    std::snprintf(buf, sizeof buf, "no telemetry from udp://%s within %.1f s: is `holoplan sim` or the vehicle listening there%s",
+                  link_.to_string().c_str(), params_.start_timeout_s,
+                  result_.drops.corrupt > 0 ? "? (its packets are corrupt or another protocol version)" : "?");
+    result_.message = buf;
     return result_;
   }
+  if (!preflight()) return result_;
   // The trajectory starts now; the encoder baseline is the first telemetry.
   sim_now_ns_ = last_telemetry_sim_ns_;
   const std::uint64_t sim_start_ns = sim_now_ns_;
@@ -268,6 +418,10 @@ ExecutionResult Session::run() {
     }
     if (vehicle_status_ & flag(StatusFlag::EStopLatched)) {
       reason = StopReason::VehicleEStop;
+      break;
+    }
+    if (vehicle_status_ & flag(StatusFlag::CommandRejected)) {
+      reason = StopReason::CommandRejected;  // the vehicle's limits are not the ones this run respects
       break;
     }
     const kin::TrajectorySample ref = trajectory_.at(t0_ + t);
@@ -360,6 +514,8 @@ ExecutionResult Session::run() {
                 result_.final_position_error_m, result_.final_heading_error_rad * 180 / 3.141592653589793,
                 result_.rms_tracking_error_m, result_.max_tracking_error_m);
   result_.message = buf;
+  if (reason == StopReason::CommandRejected)
+    result_.message += "; the vehicle dropped a Command as invalid (non-finite or over its limits): does its vehicle file match this one?";
   return result_;
 }
 
@@ -368,7 +524,7 @@ ExecutionResult Session::run() {
 ExecutionResult execute(const kin::TimedTrajectory& trajectory, const kin::Vehicle& vehicle, const ExecutorParams& params,
                         const Endpoint& link, const std::atomic<bool>* stop_requested) {
   if (const std::string why = params.validate(); !why.empty()) throw std::invalid_argument("executor: " + why);
-  if (trajectory.samples.empty()) throw std::invalid_argument("executor: the trajectory has no samples");
+  if (const std::string why = trajectory_problem(trajectory); !why.empty()) throw std::invalid_argument("executor: " + why);
   ExecutorParams p = params;
   Session session(trajectory, vehicle, p, link, stop_requested);
   return session.run();

@@ -20,9 +20,11 @@ double ds_of(double u) { return 30 * u * u * (1 - u) * (1 - u); }
 // A curve pose(s), s in [0, 1], and its derivative d pose / ds.
 using Curve = std::function<void(double s, kin::Pose& p, kin::WorldTwist& dp)>;
 
-// Samples a curve with the quintic profile over duration T.
-std::vector<kin::TrajectorySample> sample_curve(const Curve& c, double T, double dt, double t0) {
-  const int n = std::max(2, static_cast<int>(std::ceil(T / dt)));
+// Samples a curve with the quintic profile over duration T, rounded up to whole steps of dt so that
+// a trajectory made of segments and dwells keeps one uniform step.
+std::vector<kin::TrajectorySample> sample_curve(const Curve& c, double T_wanted, double dt, double t0) {
+  const int n = std::max(2, static_cast<int>(std::ceil(T_wanted / dt - 1e-9)));
+  const double T = n * dt;
   std::vector<kin::TrajectorySample> out(static_cast<std::size_t>(n) + 1);
   for (int i = 0; i <= n; ++i) {
     const double u = static_cast<double>(i) / n;
@@ -30,7 +32,7 @@ std::vector<kin::TrajectorySample> sample_curve(const Curve& c, double T, double
     kin::WorldTwist d;
     c(s_of(u), p, d);
     const double sdot = ds_of(u) / T;
-    out[static_cast<std::size_t>(i)].t = t0 + u * T;
+    out[static_cast<std::size_t>(i)].t = t0 + i * dt;
     out[static_cast<std::size_t>(i)].pose = p;
     out[static_cast<std::size_t>(i)].velocity = {d.x_dot * sdot, d.y_dot * sdot, d.theta_dot * sdot};
   }
@@ -81,12 +83,17 @@ void append_segment(const kin::Vehicle& v, const ManeuverParams& p, const Curve&
   out.samples.insert(out.samples.end(), s.begin(), s.end());
 }
 
+// Rest at the last pose for dwell_s (rounded up to whole sample steps), one sample per step.
 void append_dwell(const ManeuverParams& p, kin::TimedTrajectory& out) {
   if (p.dwell_s <= 0 || out.samples.empty()) return;
   kin::TrajectorySample s = out.samples.back();
   s.velocity = {};
-  s.t += p.dwell_s;
-  out.samples.push_back(s);
+  const double t0 = s.t;
+  const int n = static_cast<int>(std::ceil(p.dwell_s / p.sample_dt_s - 1e-9));
+  for (int i = 1; i <= n; ++i) {
+    s.t = t0 + i * p.sample_dt_s;
+    out.samples.push_back(s);
+  }
 }
 
 Curve line(const kin::Pose& a, const kin::Pose& b) {

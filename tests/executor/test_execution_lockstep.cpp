@@ -2,12 +2,15 @@
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
 #include "holoplan/executor/simulator.hpp"
+#include "holoplan/executor/udp_link.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <thread>
 
 namespace ex = holoplan::executor;
 namespace kin = holoplan::kinematics;
@@ -94,4 +97,145 @@ TEST(ExecutionLockstep, Fig10WithLossAndJitterOnThePrototype) {
   print("fig10 10% loss, 20 ms jitter", run.result);
   EXPECT_EQ(run.result.status, ex::ExecutionStatus::Completed) << run.result.message;
   EXPECT_LE(run.result.rms_tracking_error_m, 2 * 0.010);
+}
+
+// Issue 22 items 10 and 19: the vehicle's reported pose is checked against the trajectory's start
+// before the first Command; a run used to drive its whole length from wherever the vehicle stood.
+TEST(ExecutionLockstep, RefusesATrajectoryThatStartsFarFromTheVehicleBeforeAnyCommand) {
+  const kin::Vehicle v = load("factory-agv");
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {1.0, 0.5, 0.3}, ex::ManeuverParams{});
+  ex::SimulatorParams sp;
+  sp.lockstep = true;
+  sp.plant.initial_pose = {100, 0, 0};
+  ex::SimulatorThread sim(v, sp);
+  ex::ExecutorParams ep;
+  ep.lockstep = true;
+  const ex::ExecutionResult r = ex::execute(traj, v, ep, sim.endpoint());
+  sim.stop();
+  print("100 m away", r);
+  EXPECT_EQ(r.status, ex::ExecutionStatus::Refused);
+  EXPECT_EQ(r.stop_reason, ex::StopReason::StartPoseMismatch);
+  EXPECT_TRUE(r.start_pose_checked);
+  EXPECT_NEAR(r.start_offset_m, 100, 1e-6);
+  EXPECT_NE(r.message.find("--reset"), std::string::npos) << r.message;
+  EXPECT_EQ(r.cycles, 0u);
+  EXPECT_EQ(sim.stats().commands, 0u);
+  EXPECT_NEAR(sim.true_pose().x, 100, 1e-9);
+}
+
+TEST(ExecutionLockstep, ASecondRunIsRefusedWhereTheFirstEndedAndRunsAfterAReset) {
+  const kin::Vehicle v = load("factory-agv");
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {1.0, 0.5, 0.3}, ex::ManeuverParams{});
+  ex::SimulatorParams sp;
+  sp.lockstep = true;
+  ex::SimulatorThread sim(v, sp);
+  ex::ExecutorParams ep;
+  ep.lockstep = true;
+  const ex::ExecutionResult first = ex::execute(traj, v, ep, sim.endpoint());
+  ASSERT_EQ(first.status, ex::ExecutionStatus::Completed) << first.message;
+  EXPECT_TRUE(first.start_pose_checked);
+  EXPECT_LT(first.start_offset_m, 1e-9);
+  const std::uint64_t commands = sim.stats().commands;
+  const ex::ExecutionResult second = ex::execute(traj, v, ep, sim.endpoint());
+  print("second run", second);
+  EXPECT_EQ(second.stop_reason, ex::StopReason::StartPoseMismatch);
+  EXPECT_NEAR(second.start_offset_m, std::hypot(1.0, 0.5), 0.01);
+  ep.reset_to_start = true;
+  const ex::ExecutionResult third = ex::execute(traj, v, ep, sim.endpoint());
+  print("after --reset", third);
+  sim.stop();
+  EXPECT_EQ(third.status, ex::ExecutionStatus::Completed) << third.message;
+  EXPECT_LE(third.final_position_error_m, 0.005);
+  EXPECT_GE(sim.stats().resets, 1u);
+  EXPECT_GT(sim.stats().commands, commands);  // only the third run drove
+}
+
+// Issue 22 item 18: a real-time executor against a lock-step simulator used to end in no_telemetry.
+TEST(ExecutionLockstep, ModeMismatchIsRefusedWithTheFlagToUse) {
+  const kin::Vehicle v = load("west-asada-prototype");
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {0.2, 0, 0}, ex::ManeuverParams{});
+  {
+    ex::SimulatorParams sp;
+    sp.lockstep = true;
+    ex::SimulatorThread sim(v, sp);
+    const ex::ExecutionResult r = ex::execute(traj, v, ex::ExecutorParams{}, sim.endpoint());
+    print("real-time executor, lock-step simulator", r);
+    EXPECT_EQ(r.status, ex::ExecutionStatus::Refused);
+    EXPECT_EQ(r.stop_reason, ex::StopReason::ModeMismatch);
+    EXPECT_NE(r.message.find("with --lockstep"), std::string::npos) << r.message;
+    sim.stop();
+    EXPECT_EQ(sim.stats().commands, 0u);
+  }
+  {
+    ex::SimulatorThread sim(v, ex::SimulatorParams{});
+    ex::ExecutorParams ep;
+    ep.lockstep = true;
+    const ex::ExecutionResult r = ex::execute(traj, v, ep, sim.endpoint());
+    print("lock-step executor, real-time simulator", r);
+    EXPECT_EQ(r.stop_reason, ex::StopReason::ModeMismatch);
+    EXPECT_NE(r.message.find("without --lockstep"), std::string::npos) << r.message;
+  }
+}
+
+TEST(ExecutionLockstep, NonUniformStepsAreRejectedBeforeTheLinkIsUsed) {
+  const kin::Vehicle v = load("factory-agv");
+  kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {1.0, 0, 0}, ex::ManeuverParams{});
+  EXPECT_EQ(ex::trajectory_problem(traj), "");
+  kin::TimedTrajectory gap = traj;
+  gap.samples.erase(gap.samples.begin() + 10);
+  EXPECT_NE(ex::trajectory_problem(gap).find("not uniform"), std::string::npos) << ex::trajectory_problem(gap);
+  kin::TimedTrajectory repeated = traj;
+  repeated.samples[5].t = repeated.samples[4].t;
+  EXPECT_NE(ex::trajectory_problem(repeated).find("sample 6"), std::string::npos) << ex::trajectory_problem(repeated);
+  kin::TimedTrajectory shorter_end = traj;
+  shorter_end.samples.back().t -= 0.5 * (traj.samples[1].t - traj.samples[0].t);
+  EXPECT_EQ(ex::trajectory_problem(shorter_end), "");  // the timing's last step may be shorter
+  ex::ExecutorParams ep;
+  ep.lockstep = true;
+  EXPECT_THROW(ex::execute(gap, v, ep, ex::Endpoint{0x7F000001, 9}), std::invalid_argument);
+}
+
+// A vehicle that reports NaN motor velocities: its telemetry is dropped and counted, so nothing is
+// driven on it (a NaN in the estimate would have reached the Commands).
+TEST(ExecutionLockstep, TelemetryWithNonFiniteValuesIsDroppedAndCounted) {
+  const kin::Vehicle v = load("west-asada-prototype");
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {0.2, 0, 0}, ex::ManeuverParams{});
+  ex::UdpSocket vehicle(ex::Endpoint{0x7F000001, 0});
+  std::atomic<bool> done{false};
+  std::uint64_t commands = 0;
+  std::thread fake([&] {
+    ex::PacketStamper stamper(7);
+    ex::PacketBuffer buf;
+    std::uint64_t now = 0;
+    while (!done) {
+      if (!vehicle.wait_readable(10'000'000)) continue;
+      ex::Endpoint from;
+      while (const std::size_t n = vehicle.receive(buf, from)) {
+        ex::Message in;
+        if (ex::decode(buf.data(), n, in) != ex::DecodeStatus::Ok) continue;
+        if (in.header.type == ex::MessageType::Command) ++commands;
+        if (in.header.type != ex::MessageType::Step) continue;
+        now += in.step.dt_ns;
+        ex::Message t;
+        t.telemetry.sim_time_ns = now;
+        t.telemetry.status = ex::flag(ex::StatusFlag::LockStep) | ex::flag(ex::StatusFlag::AtRest);
+        for (double& w : t.telemetry.motor_velocity) w = std::numeric_limits<double>::quiet_NaN();
+        stamper.stamp(t, ex::MessageType::Telemetry, now);
+        vehicle.send_message(from, t);
+        ex::Message hb;
+        stamper.stamp(hb, ex::MessageType::Heartbeat, now);
+        vehicle.send_message(from, hb);
+      }
+    }
+  });
+  ex::ExecutorParams ep;
+  ep.lockstep = true;
+  ep.start_timeout_s = 0.3;
+  const ex::ExecutionResult r = ex::execute(traj, v, ep, vehicle.local());
+  done = true;
+  fake.join();
+  EXPECT_EQ(r.stop_reason, ex::StopReason::NoTelemetry) << r.message;
+  EXPECT_GT(r.invalid_reports, 0u);
+  EXPECT_EQ(r.telemetry_received, 0u);
+  EXPECT_EQ(commands, 0u);
 }

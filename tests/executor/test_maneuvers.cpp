@@ -1,4 +1,5 @@
 // The fig10 manoeuvres: inside the limits, rest to rest, back where they started.
+#include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
 #include "holoplan/kinematics/feasible_twist.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -40,6 +41,9 @@ TEST(Maneuvers, Fig10HasThePapersFivePartsInsideTheLimits) {
     EXPECT_NEAR(s.back().pose.y, 0, 1e-9);
     EXPECT_NEAR(s.back().pose.theta, 2 * M_PI, 1e-9);
     EXPECT_EQ(s.back().velocity.x_dot, 0.0);
+    // One uniform step throughout, dwells included: the executor's pre-flight demands it.
+    EXPECT_EQ(ex::trajectory_problem(m.trajectory), "") << name;
+    EXPECT_NEAR(s[1].t - s[0].t, p.sample_dt_s, 1e-12);
   }
 }
 

@@ -29,12 +29,26 @@ struct ExecutorParams {
   bool lockstep = false;               ///< drive the simulator's clock with Step messages
   double step_reply_timeout_s = 0.2;   ///< lock-step: wall time to wait for a step's reply
   double start_timeout_s = 2.0;        ///< wall time to wait for the first telemetry
+  /// Before the first Command the vehicle's reported pose (PoseMeasurement or the simulator's
+  /// GroundTruth) must be this close to the trajectory's start (plus 4 sigma of the report's noise).
+  double start_position_tolerance_m = 0.05;
+  double start_heading_tolerance_rad = 0.05;
+  double start_pose_wait_s = 0.5;      ///< wait this long (simulated time in lock-step) for a pose report
+  /// Send Reset to the trajectory's start before the check: only a simulator honours it.
+  bool reset_to_start = false;
   int realtime_priority = 0;           ///< > 0: run the loop in SCHED_FIFO at this priority, if permitted
   std::string validate() const;        ///< empty when valid
 };
 
-enum class ExecutionStatus { Completed, Aborted, Failed };
-enum class StopReason { Completed, TrackingError, TelemetryStale, Interrupted, NoTelemetry, VehicleEStop, FinalErrorTooLarge };
+/// Refused: the pre-flight check found the run cannot be executed; no Command was sent.
+/// Failed: the link never came up (no telemetry); no Command was sent. Aborted: the run started.
+enum class ExecutionStatus { Completed, Aborted, Failed, Refused };
+enum class StopReason {
+  Completed, TrackingError, TelemetryStale, Interrupted, NoTelemetry, VehicleEStop, FinalErrorTooLarge,
+  ModeMismatch,       ///< refused: lock-step on one end of the link and real time on the other
+  StartPoseMismatch,  ///< refused: the vehicle does not stand at the trajectory's start
+  CommandRejected,    ///< aborted: the vehicle reported a Command it dropped as invalid
+};
 const char* to_string(ExecutionStatus s);
 const char* to_string(StopReason r);
 
@@ -67,17 +81,28 @@ struct ExecutionResult {
   double max_reference_ratio = 0;  ///< largest |sent reference| / limit over all motors and cycles (<= 1)
   std::uint64_t telemetry_received = 0, pose_measurements_used = 0;
   DropCounters drops;              ///< the executor's receive side
+  std::uint64_t invalid_reports = 0;  ///< telemetry or pose reports with a non-finite value (dropped)
   /// Real time only: |actual period - nominal period| percentiles, s.
   double period_jitter_p50_s = 0, period_jitter_p99_s = 0, period_jitter_p999_s = 0, period_jitter_max_s = 0;
   bool realtime_priority = false;     ///< the loop ran in SCHED_FIFO
   double stale_detect_latency_s = 0;  ///< for TelemetryStale: time from the last telemetry to the abort
+  bool start_pose_checked = false;    ///< the vehicle reported a pose before the first Command
+  kinematics::Pose start_pose;        ///< that reported pose
+  double start_offset_m = 0, start_offset_rad = 0;  ///< its distance from the trajectory's start
   std::vector<ExecutedSample> log;    ///< one row per control cycle
   std::string message;                ///< human-readable detail
 };
 
-/// Runs `trajectory` on the vehicle behind `link`. The estimate starts at the trajectory's first pose
-/// (the vehicle is assumed to stand there). `stop_requested` (optional) is polled every cycle: SIGINT.
-/// Throws std::invalid_argument on invalid params or an empty trajectory, std::runtime_error when
+/// Empty when `trajectory` can be executed: at least two samples, finite values, strictly increasing
+/// times at a uniform step (the last step may be shorter), else says what is wrong and where.
+std::string trajectory_problem(const kinematics::TimedTrajectory& trajectory);
+
+/// Runs `trajectory` on the vehicle behind `link`. Before the first Command (pre-flight): the first
+/// telemetry, the vehicle in the same mode (lock-step or real time), and the vehicle's reported pose
+/// at the trajectory's start within the tolerances (with reset_to_start, after a Reset there); a
+/// vehicle that reports no pose is not checked (start_pose_checked false). The estimate starts at the
+/// trajectory's first pose. `stop_requested` (optional) is polled every cycle: SIGINT.
+/// Throws std::invalid_argument on invalid params or a trajectory_problem(), std::runtime_error when
 /// the socket cannot be opened; every outcome of the run itself is in the result.
 ExecutionResult execute(const kinematics::TimedTrajectory& trajectory, const kinematics::Vehicle& vehicle,
                         const ExecutorParams& params, const Endpoint& link,
