@@ -16,6 +16,7 @@ enum ExitCode : int {
   kExitBadInput = 2,      ///< bad arguments, bad files
   kExitNoPath = 3,        ///< planning found no path within its limits
   kExitTimingFailed = 4,  ///< time parameterisation failed
+  kExitExecutionFailed = 5,  ///< the run started and the vehicle did not complete it
 };
 
 /// Thrown by a subcommand to stop with a message on stderr and an exit code.

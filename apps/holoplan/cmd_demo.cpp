@@ -189,7 +189,7 @@ void run_demo(const DemoOptions& o) {
               << "plan.png profiles.png summary.json\n";
   }
   if (run.status != executor::ExecutionStatus::Completed) {
-    throw CliError(kExitFailure, std::string("execution did not complete: ") + executor::to_string(run.stop_reason) +
+    throw CliError(kExitExecutionFailed, std::string("execution did not complete: ") + executor::to_string(run.stop_reason) +
                                      (run.message.empty() ? "" : " (" + run.message + ")"));
   }
 }

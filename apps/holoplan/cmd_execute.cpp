@@ -7,15 +7,24 @@
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/planner/timing/profile.hpp"
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
+#include <fcntl.h>
 #include <iostream>
 #include <memory>
+#include <sys/stat.h>
+#include <system_error>
+#include <unistd.h>
+#include <vector>
 
 namespace holoplan::cli {
 namespace ex = holoplan::executor;
@@ -71,6 +80,10 @@ void run_sim(const SimOptions& o) {
   std::unique_ptr<ex::Simulator> sim;
   try {
     sim = std::make_unique<ex::Simulator>(v, p, listen);
+  } catch (const std::system_error& e) {
+    // The socket could not be bound at --listen: in use, not this host's address, or not permitted.
+    throw CliError(kExitBadInput, "sim: --listen " + o.listen + ": " + e.code().message() +
+                                      (e.code() == std::errc::address_in_use ? " (is another simulator running there?)" : ""));
   } catch (const std::exception& e) {
     throw CliError(kExitFailure, e.what());
   }
@@ -99,11 +112,15 @@ void run_sim(const SimOptions& o) {
 struct ExecuteOptions {
   std::string trajectory, maneuver, part, vehicle, link, log;
   double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
-  bool pose_sensor = false, json = false, lockstep = false;
+  bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false;
   int rt_priority = 0;
 };
 
-nlohmann::json result_json(const ex::ExecutionResult& r) {
+// A trajectory's limit ratio above this is refused; below it, the rounding of a written file and the
+// finite differences of its velocities are within it.
+constexpr double kLimitTolerance = 1.01;
+
+nlohmann::json result_json(const ex::ExecutionResult& r, const planner::timing::LimitReport& limits) {
   return {{"status", ex::to_string(r.status)},
           {"stop_reason", ex::to_string(r.stop_reason)},
           {"final_position_error_m", r.final_position_error_m},
@@ -121,11 +138,70 @@ nlohmann::json result_json(const ex::ExecutionResult& r) {
           {"dropped", {{"corrupt", r.drops.corrupt},
                        {"duplicate", r.drops.duplicate},
                        {"out_of_order", r.drops.out_of_order},
-                       {"stale", r.drops.stale}}},
+                       {"stale", r.drops.stale},
+                       {"invalid", r.invalid_reports}}},
+          {"trajectory_limit_ratio", limits.max_ratio},
+          {"trajectory_limiting", limits.worst_limit},
+          {"start_pose_checked", r.start_pose_checked},
+          {"start_offset_m", r.start_offset_m},
+          {"start_offset_deg", r.start_offset_rad * 180.0 / M_PI},
           {"realtime_priority", r.realtime_priority},
           {"period_jitter_p99_9_ms", r.period_jitter_p999_s * 1e3},
           {"period_jitter_max_ms", r.period_jitter_max_s * 1e3},
           {"message", r.message}};
+}
+
+// Refuses before anything is driven: prints the JSON object when --json was given, then exits 2.
+[[noreturn]] void refuse(const ExecuteOptions& o, const char* reason, const std::string& message) {
+  if (o.json) {
+    const nlohmann::json j = {{"status", "refused"}, {"stop_reason", reason}, {"message", message}};
+    std::cout << j.dump(2) << "\n";
+    std::cout.flush();
+  }
+  throw CliError(kExitBadInput, "execute: refused before driving: " + message);
+}
+
+// World accelerations of a trajectory that carries only velocities: central differences of the
+// sampled velocities (one-sided at the ends), for the timing's limit checker.
+std::vector<Eigen::Vector3d> world_accelerations(const kin::TimedTrajectory& traj) {
+  const std::vector<kin::TrajectorySample>& s = traj.samples;
+  std::vector<Eigen::Vector3d> a(s.size(), Eigen::Vector3d::Zero());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const std::size_t lo = k == 0 ? 0 : k - 1, hi = k + 1 == s.size() ? k : k + 1;
+    const double h = s[hi].t - s[lo].t;
+    if (h > 0) a[k] = (kin::to_vector(s[hi].velocity) - kin::to_vector(s[lo].velocity)) / h;
+  }
+  return a;
+}
+
+// The trajectory against the vehicle's limits with the checker the timing uses on its own output.
+planner::timing::LimitReport check_trajectory_limits(const ExecuteOptions& o, const kin::TimedTrajectory& traj,
+                                                    const kin::Vehicle& v, const std::string& source) {
+  const planner::timing::LimitReport r =
+      planner::timing::check_limits(traj, world_accelerations(traj), v, true, !o.no_jerk_limits);
+  if (r.max_ratio <= kLimitTolerance) return r;
+  char buf[300];
+  std::snprintf(buf, sizeof buf, "%s: %s at %.3g times its limit at t = %.3f s (vehicle %s)", source.c_str(),
+                r.worst_limit.c_str(), r.max_ratio, r.worst_time, o.vehicle.c_str());
+  refuse(o, "over_limits", buf);
+}
+
+// An output the run will write must be writable before the run: a temporary file beside it, as the
+// atomic writer makes, can be created (and is removed at once).
+void check_output_writable(const ExecuteOptions& o, const std::string& path, const std::string& option) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) refuse(o, "output_not_writable", option + " " + path + ": not a regular file");
+  const std::string probe = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) refuse(o, "output_not_writable", option + " " + path + ": cannot write there (" + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+void check_stdout_writable() {
+  const int flags = ::fcntl(STDOUT_FILENO, F_GETFL);
+  if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY)
+    throw CliError(kExitBadInput, "execute: --json: standard output is not open for writing");
 }
 
 void run_execute(const ExecuteOptions& o) {
@@ -139,7 +215,6 @@ void run_execute(const ExecuteOptions& o) {
     } catch (const std::exception& e) {
       throw CliError(kExitBadInput, e.what());
     }
-    if (traj.samples.size() < 2) throw CliError(kExitBadInput, o.trajectory + ": needs at least two samples");
   } else {
     if (o.maneuver != "fig10") throw CliError(kExitBadInput, "--maneuver '" + o.maneuver + "': only 'fig10' is known");
     try {
@@ -163,7 +238,17 @@ void run_execute(const ExecuteOptions& o) {
   p.use_pose_sensor = o.pose_sensor;
   p.lockstep = o.lockstep;
   p.realtime_priority = o.rt_priority;
+  p.reset_to_start = o.reset;
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "execute: " + why);
+
+  // Pre-flight, part 1: everything knowable without the vehicle. Part 2 (mode, start pose) is in
+  // ex::execute, before its first Command.
+  if (o.json) check_stdout_writable();
+  const std::string source = o.trajectory.empty() ? "--maneuver " + o.maneuver : o.trajectory;
+  if (const std::string why = ex::trajectory_problem(traj); !why.empty()) refuse(o, "bad_trajectory", source + ": " + why);
+  const planner::timing::LimitReport limits = check_trajectory_limits(o, traj, v, source);
+  if (!o.log.empty()) check_output_writable(o, o.log, "--log");
+
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   ex::ExecutionResult r;
@@ -174,23 +259,26 @@ void run_execute(const ExecuteOptions& o) {
   } catch (const std::exception& e) {
     throw CliError(kExitFailure, e.what());
   }
-  if (!o.log.empty()) {
+  // Nothing was driven when the link never came up or the pre-flight refused: there is no log to write.
+  const bool drove = r.status == ex::ExecutionStatus::Completed || r.status == ex::ExecutionStatus::Aborted;
+  std::string log_error;
+  if (!o.log.empty() && drove) {
     try {
       ex::write_execution_log_csv(o.log, r);
     } catch (const std::exception& e) {
-      throw CliError(kExitFailure, std::string("--log: ") + e.what());
+      log_error = std::string("--log: ") + e.what();
     }
   }
   if (o.json) {
-    std::cout << result_json(r).dump(2) << "\n";
-  } else {
+    std::cout << result_json(r, limits).dump(2) << "\n";
+  } else if (drove) {
     std::cout << "execute: " << r.message << "\n";
   }
   std::cout.flush();
-  if (r.status != ex::ExecutionStatus::Completed) {
-    if (!o.json) std::cerr << "holoplan: execution " << ex::to_string(r.status) << ": " << ex::to_string(r.stop_reason) << "\n";
-    throw CliError(kExitFailure, std::string("execution stopped: ") + ex::to_string(r.stop_reason));
-  }
+  if (!drove) throw CliError(kExitBadInput, std::string("execute: ") + ex::to_string(r.status) + " before driving: " + r.message);
+  if (r.status != ex::ExecutionStatus::Completed)
+    throw CliError(kExitExecutionFailed, std::string("execution ") + ex::to_string(r.status) + ": " + ex::to_string(r.stop_reason));
+  if (!log_error.empty()) throw CliError(kExitBadInput, log_error);
 }
 
 }  // namespace
@@ -214,6 +302,8 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_flag("--json", o->json, "Print one JSON object with the outcome");
     cmd->add_flag("--lockstep", o->lockstep, "Drive a lock-step simulator's clock (sim --lockstep)");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the control loop in SCHED_FIFO at this priority (1..99), if permitted");
+    cmd->add_flag("--reset", o->reset, "Put the simulated vehicle at the trajectory's start first (only `holoplan sim` honours it)");
+    cmd->add_flag("--no-jerk-limits", o->no_jerk_limits, "Do not hold the trajectory to the vehicle's jerk limits (as timing --no-jerk-limits)");
     cmd->callback([o] { run_execute(*o); });
   }
   {

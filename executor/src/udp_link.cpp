@@ -10,6 +10,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <stdexcept>
+#include <system_error>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -58,7 +59,7 @@ UdpSocket::UdpSocket(const Endpoint& local) {
     const int err = errno;
     ::close(fd_);
     fd_ = -1;
-    throw std::runtime_error("udp bind " + local.to_string() + ": " + std::strerror(err));
+    throw std::system_error(err, std::generic_category(), "udp bind " + local.to_string());
   }
 }
 

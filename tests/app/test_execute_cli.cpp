@@ -4,12 +4,17 @@
 
 #include "cli_runner.hpp"
 #include "holoplan/executor/maneuvers.hpp"
+#include "holoplan/executor/simulator.hpp"
+#include "holoplan/executor/udp_link.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <fcntl.h>
 #include <fstream>
@@ -152,11 +157,12 @@ TEST(ExecuteCli, BadInputExitsTwoWithAMessage) {
   EXPECT_NE(run.err.find("/nonexistent.yaml"), std::string::npos) << run.err;
 }
 
-TEST(ExecuteCli, NoSimulatorMeansNoTelemetryAndANonZeroExit) {
+TEST(ExecuteCli, NoSimulatorMeansNoTelemetryAndExitTwo) {
   const auto run = run_cli("execute --maneuver fig10 --vehicle " + kPrototype + " --link udp://127.0.0.1:9 --json");
-  EXPECT_NE(run.exit_code, 0);
+  EXPECT_EQ(run.exit_code, 2);  // nothing was driven: the --link names no vehicle
   const nlohmann::json j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["stop_reason"], "no_telemetry");
+  EXPECT_NE(run.err.find("listening there?"), std::string::npos) << run.err;
 }
 
 TEST(ExecuteCli, SimulatorKilledMidRunStopsTheExecutorWithANonZeroExit) {
@@ -170,7 +176,7 @@ TEST(ExecuteCli, SimulatorKilledMidRunStopsTheExecutorWithANonZeroExit) {
   const int code = exec.wait(10);
   const double latency = std::chrono::duration<double>(Clock::now() - killed).count();
   std::printf("[sim killed] executor exited %d, %.0f ms after the simulator was killed\n", code, latency * 1e3);
-  EXPECT_GT(code, 0);
+  EXPECT_EQ(code, 5);  // the run started and did not complete
   const nlohmann::json j = nlohmann::json::parse(slurp(exec.out));
   EXPECT_EQ(j["stop_reason"], "telemetry_stale");
   EXPECT_EQ(j["status"], "aborted");
@@ -208,7 +214,7 @@ TEST(ExecuteCli, SigintAbortsTheRunAndBringsTheVehicleToRest) {
   Process exec({"execute", "--maneuver", "fig10", "--vehicle", kPrototype, "--link", link, "--json"}, "sigint_exec");
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   exec.signal(SIGINT);
-  EXPECT_GT(exec.wait(10), 0);
+  EXPECT_EQ(exec.wait(10), 5);
   const nlohmann::json j = nlohmann::json::parse(slurp(exec.out));
   EXPECT_EQ(j["stop_reason"], "interrupted");
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -218,4 +224,112 @@ TEST(ExecuteCli, SigintAbortsTheRunAndBringsTheVehicleToRest) {
   EXPECT_NE(log.find("stopped"), std::string::npos) << log;
   EXPECT_NE(log.find("at_rest_after_stop"), std::string::npos) << log;
   EXPECT_EQ(log.find("watchdog_tripped"), std::string::npos) << log;
+}
+
+namespace {
+namespace ex = holoplan::executor;
+namespace kin = holoplan::kinematics;
+
+// A fresh folder per test (ctest -j runs tests side by side).
+std::string fresh_dir(const std::string& name) {
+  std::string pattern = ::testing::TempDir() + "execute_cli_" + name + "_XXXXXX";
+  return ::mkdtemp(pattern.data()) ? pattern : "";
+}
+
+// A lock-step simulator in this process, so that the test sees what it received.
+ex::SimulatorParams lockstep_at(const kin::Pose& start) {
+  ex::SimulatorParams p;
+  p.lockstep = true;
+  p.plant.initial_pose = start;
+  return p;
+}
+}  // namespace
+
+// Issue 22 item 10: a trajectory 4x too fast used to run 0.2 s before the abort.
+TEST(ExecuteCli, ATrajectoryOverTheLimitsIsRefusedWithExitTwoBeforeAnyCommand) {
+  const kin::Vehicle v = kin::load_vehicle_file(kPrototype);
+  kin::TimedTrajectory fast = ex::rest_to_rest_move(v, {0, 0, 0}, {0.5, 0.2, 0.3}, ex::ManeuverParams{});
+  for (kin::TrajectorySample& k : fast.samples) {  // the same path in a quarter of the time
+    k.t /= 4;
+    k.velocity = {4 * k.velocity.x_dot, 4 * k.velocity.y_dot, 4 * k.velocity.theta_dot};
+    k.actuators = {4 * k.actuators.phi_dot, 4 * k.actuators.psi_f_dot, 4 * k.actuators.psi_r_dot};
+  }
+  const std::string dir = fresh_dir("fast");
+  ASSERT_FALSE(dir.empty());
+  kin::write_trajectory_csv(dir + "/fast.csv", fast);
+  ex::SimulatorThread sim(v, lockstep_at({0, 0, 0}));
+  const auto run = run_cli("execute --trajectory " + dir + "/fast.csv --vehicle " + kPrototype + " --link " +
+                           sim.link_url() + " --lockstep --log " + dir + "/log.csv");
+  sim.stop();
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("times its limit"), std::string::npos) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;  // one line
+  EXPECT_EQ(sim.stats().commands, 0u);
+  EXPECT_EQ(sim.stats().steps, 0u);  // not even the link was used
+  EXPECT_NE(::access((dir + "/log.csv").c_str(), F_OK), 0);  // no log of a run that did not happen
+  // The same trajectory at its own speed runs.
+  const kin::TimedTrajectory slow = ex::rest_to_rest_move(v, {0, 0, 0}, {0.5, 0.2, 0.3}, ex::ManeuverParams{});
+  kin::write_trajectory_csv(dir + "/slow.csv", slow);
+  ex::SimulatorThread sim2(v, lockstep_at({0, 0, 0}));
+  const auto ok = run_cli("execute --trajectory " + dir + "/slow.csv --vehicle " + kPrototype + " --link " +
+                          sim2.link_url() + " --lockstep");
+  EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+}
+
+// Issue 22 items 10 and 19: a trajectory that starts 100 m from the vehicle used to drive its whole length.
+TEST(ExecuteCli, ATrajectoryFarFromTheVehicleIsRefusedAndResetPutsTheSimulatorThere) {
+  const kin::Vehicle v = kin::load_vehicle_file(kPrototype);
+  ex::SimulatorThread sim(v, lockstep_at({100, 0, 0}));
+  const auto run = run_cli("execute --maneuver fig10 --part diamond --vehicle " + kPrototype + " --link " +
+                           sim.link_url() + " --lockstep --json");
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["status"], "refused");
+  EXPECT_EQ(j["stop_reason"], "start_pose_mismatch");
+  EXPECT_NE(run.err.find("--reset"), std::string::npos) << run.err;
+  EXPECT_EQ(sim.stats().commands, 0u);
+  const auto reset = run_cli("execute --maneuver fig10 --part diamond --vehicle " + kPrototype + " --link " +
+                             sim.link_url() + " --lockstep --reset --json");
+  EXPECT_EQ(reset.exit_code, 0) << reset.out << reset.err;
+  sim.stop();
+  EXPECT_GE(sim.stats().resets, 1u);
+  EXPECT_LT(std::hypot(sim.true_pose().x, sim.true_pose().y), 0.01);
+}
+
+// Issue 22 item 10: an unwritable --log used to be found out after the run.
+TEST(ExecuteCli, AnUnwritableLogIsRefusedBeforeDriving) {
+  const kin::Vehicle v = kin::load_vehicle_file(kPrototype);
+  const std::string dir = fresh_dir("log");
+  ASSERT_FALSE(dir.empty());
+  std::ofstream(dir + "/plain_file") << "x";
+  ex::SimulatorThread sim(v, lockstep_at({0, 0, 0}));
+  for (const std::string& log : {dir + "/plain_file/log.csv", dir + "/missing/log.csv", dir}) {
+    const auto run = run_cli("execute --maneuver fig10 --part diamond --vehicle " + kPrototype + " --link " +
+                             sim.link_url() + " --lockstep --log " + log);
+    EXPECT_EQ(run.exit_code, 2) << log << run.err;
+    EXPECT_NE(run.err.find("--log " + log), std::string::npos) << run.err;
+  }
+  sim.stop();
+  EXPECT_EQ(sim.stats().commands, 0u);
+  EXPECT_EQ(slurp(dir + "/plain_file"), "x");
+}
+
+// Issue 22 item 18: execute without --lockstep against sim --lockstep used to say only no_telemetry.
+TEST(ExecuteCli, ModeMismatchSaysWhichFlagToUse) {
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", kPrototype, "--lockstep"}, "mismatch_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty()) << slurp(sim.err);
+  const auto run = run_cli("execute --maneuver fig10 --part diamond --vehicle " + kPrototype + " --link " + link);
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("lock-step mode (sim --lockstep): run execute with --lockstep"), std::string::npos) << run.err;
+}
+
+// Issue 22 item 13: a simulator port already in use exited 1.
+TEST(ExecuteCli, ASimulatorOnATakenPortExitsTwoWithAClearLine) {
+  ex::UdpSocket taken(ex::Endpoint{0x7F000001, 0});
+  const std::string listen = taken.local().to_string();
+  const auto run = run_cli("sim --listen " + listen + " --vehicle " + kPrototype + " --duration 0.2");
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("--listen " + listen), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("already in use"), std::string::npos) << run.err;
 }

@@ -26,7 +26,8 @@ Endpoint parse_link_url(const std::string& url);
 /// One UDP socket, bound at construction, non-blocking. Move-only.
 class UdpSocket {
  public:
-  /// Binds to `local` (port 0: the system picks one). Throws std::runtime_error with errno text.
+  /// Binds to `local` (port 0: the system picks one). Throws std::runtime_error with errno text when
+  /// the socket cannot be made, std::system_error (its errno as the code) when it cannot be bound.
   explicit UdpSocket(const Endpoint& local);
   ~UdpSocket();
   UdpSocket(UdpSocket&& other) noexcept;
