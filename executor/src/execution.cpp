@@ -378,6 +378,11 @@ ExecutionResult Session::run() {
     result_.status = ExecutionStatus::Failed;
     result_.stop_reason = StopReason::NoTelemetry;
     result_.drops = filter_.counters();
+    if (stop_requested_ && stop_requested_->load()) {
+      result_.stop_reason = StopReason::Interrupted;
+      result_.message = "interrupted while waiting for the first telemetry from udp://" + link_.to_string();
+      return result_;
+    }
     char buf[300];
     std::snprintf(buf, sizeof buf, "no telemetry from udp://%s within %.1f s: is `holoplan sim` or the vehicle listening there%s",
                   link_.to_string().c_str(), params_.start_timeout_s,

@@ -41,7 +41,8 @@ struct ExecutorParams {
 };
 
 /// Refused: the pre-flight check found the run cannot be executed; no Command was sent.
-/// Failed: the link never came up (no telemetry); no Command was sent. Aborted: the run started.
+/// Failed: the link never came up (no telemetry, or interrupted before it did); no Command was sent.
+/// Aborted: the run started and did not complete.
 enum class ExecutionStatus { Completed, Aborted, Failed, Refused };
 enum class StopReason {
   Completed, TrackingError, TelemetryStale, Interrupted, NoTelemetry, VehicleEStop, FinalErrorTooLarge,
