@@ -174,11 +174,25 @@ std::vector<Eigen::Vector3d> world_accelerations(const kin::TimedTrajectory& tra
   return a;
 }
 
-// The trajectory against the vehicle's limits with the checker the timing uses on its own output.
+// The trajectory against the vehicle's limits with the checker the timing uses on its own output. The
+// vehicle stands still before the run and after it: a rest sample one step before the first and one
+// after the last make a trajectory that starts or ends in motion break the acceleration limits.
 planner::timing::LimitReport check_trajectory_limits(const ExecuteOptions& o, const kin::TimedTrajectory& traj,
                                                     const kin::Vehicle& v, const std::string& source) {
+  kin::TimedTrajectory padded;
+  padded.samples.reserve(traj.samples.size() + 2);
+  kin::TrajectorySample before = traj.samples.front(), after = traj.samples.back();
+  before.t -= traj.samples[1].t - traj.samples[0].t;
+  after.t += traj.samples[1].t - traj.samples[0].t;
+  for (kin::TrajectorySample* rest : {&before, &after}) {
+    rest->velocity = {};
+    rest->actuators = {};
+  }
+  padded.samples.push_back(before);
+  padded.samples.insert(padded.samples.end(), traj.samples.begin(), traj.samples.end());
+  padded.samples.push_back(after);
   const planner::timing::LimitReport r =
-      planner::timing::check_limits(traj, world_accelerations(traj), v, true, !o.no_jerk_limits);
+      planner::timing::check_limits(padded, world_accelerations(padded), v, true, !o.no_jerk_limits);
   if (r.max_ratio <= kLimitTolerance) return r;
   char buf[300];
   std::snprintf(buf, sizeof buf, "%s: %s at %.3g times its limit at t = %.3f s (vehicle %s)", source.c_str(),

@@ -274,6 +274,15 @@ TEST(ExecuteCli, ATrajectoryOverTheLimitsIsRefusedWithExitTwoBeforeAnyCommand) {
   const auto ok = run_cli("execute --trajectory " + dir + "/slow.csv --vehicle " + kPrototype + " --link " +
                           sim2.link_url() + " --lockstep");
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+  // Its second half alone starts at full speed: the vehicle, at rest, cannot.
+  kin::TimedTrajectory half;
+  const std::size_t mid = slow.samples.size() / 2;
+  half.samples.assign(slow.samples.begin() + static_cast<std::ptrdiff_t>(mid), slow.samples.end());
+  kin::write_trajectory_csv(dir + "/half.csv", half);
+  const auto moving = run_cli("execute --trajectory " + dir + "/half.csv --vehicle " + kPrototype + " --link " +
+                              sim2.link_url() + " --lockstep");
+  EXPECT_EQ(moving.exit_code, 2) << moving.out << moving.err;
+  EXPECT_NE(moving.err.find("accel"), std::string::npos) << moving.err;
 }
 
 // Issue 22 items 10 and 19: a trajectory that starts 100 m from the vehicle used to drive its whole length.
