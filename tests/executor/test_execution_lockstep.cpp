@@ -195,47 +195,77 @@ TEST(ExecutionLockstep, NonUniformStepsAreRejectedBeforeTheLinkIsUsed) {
   EXPECT_THROW(ex::execute(gap, v, ep, ex::Endpoint{0x7F000001, 9}), std::invalid_argument);
 }
 
-// A vehicle that reports NaN motor velocities: its telemetry is dropped and counted, so nothing is
-// driven on it (a NaN in the estimate would have reached the Commands).
-TEST(ExecutionLockstep, TelemetryWithNonFiniteValuesIsDroppedAndCounted) {
+// A hand-made lock-step vehicle that answers each Step with one telemetry, shaped by the test, and
+// the step's Heartbeat; `old_version` sends every packet as protocol version 1.
+struct FakeVehicle {
+  ex::UdpSocket socket{ex::Endpoint{0x7F000001, 0}};
+  std::atomic<bool> done{false};
+  std::atomic<std::uint64_t> commands{0};
+  std::thread thread;
+  FakeVehicle(bool nan_velocities, bool old_version) {
+    thread = std::thread([this, nan_velocities, old_version] {
+      ex::PacketStamper stamper(7);
+      ex::PacketBuffer buf;
+      std::uint64_t now = 0;
+      auto send = [&](ex::Message& m, ex::MessageType type, const ex::Endpoint& to) {
+        stamper.stamp(m, type, now);
+        ex::PacketBuffer out;
+        const std::size_t n = ex::encode(m, out);
+        if (old_version) out[4] = 1;
+        socket.send_to(to, out.data(), n);
+      };
+      while (!done) {
+        if (!socket.wait_readable(10'000'000)) continue;
+        ex::Endpoint from;
+        while (const std::size_t n = socket.receive(buf, from)) {
+          ex::Message in;
+          if (ex::decode(buf.data(), n, in) != ex::DecodeStatus::Ok) continue;
+          if (in.header.type == ex::MessageType::Command) ++commands;
+          if (in.header.type != ex::MessageType::Step) continue;
+          now += in.step.dt_ns;
+          ex::Message t;
+          t.telemetry.sim_time_ns = now;
+          t.telemetry.status = ex::flag(ex::StatusFlag::LockStep) | ex::flag(ex::StatusFlag::AtRest);
+          if (nan_velocities)
+            for (double& w : t.telemetry.motor_velocity) w = std::numeric_limits<double>::quiet_NaN();
+          send(t, ex::MessageType::Telemetry, from);
+          ex::Message hb;
+          send(hb, ex::MessageType::Heartbeat, from);
+        }
+      }
+    });
+  }
+  ~FakeVehicle() {
+    done = true;
+    thread.join();
+  }
+};
+
+ex::ExecutionResult run_on(FakeVehicle& vehicle) {
   const kin::Vehicle v = load("west-asada-prototype");
   const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {0.2, 0, 0}, ex::ManeuverParams{});
-  ex::UdpSocket vehicle(ex::Endpoint{0x7F000001, 0});
-  std::atomic<bool> done{false};
-  std::uint64_t commands = 0;
-  std::thread fake([&] {
-    ex::PacketStamper stamper(7);
-    ex::PacketBuffer buf;
-    std::uint64_t now = 0;
-    while (!done) {
-      if (!vehicle.wait_readable(10'000'000)) continue;
-      ex::Endpoint from;
-      while (const std::size_t n = vehicle.receive(buf, from)) {
-        ex::Message in;
-        if (ex::decode(buf.data(), n, in) != ex::DecodeStatus::Ok) continue;
-        if (in.header.type == ex::MessageType::Command) ++commands;
-        if (in.header.type != ex::MessageType::Step) continue;
-        now += in.step.dt_ns;
-        ex::Message t;
-        t.telemetry.sim_time_ns = now;
-        t.telemetry.status = ex::flag(ex::StatusFlag::LockStep) | ex::flag(ex::StatusFlag::AtRest);
-        for (double& w : t.telemetry.motor_velocity) w = std::numeric_limits<double>::quiet_NaN();
-        stamper.stamp(t, ex::MessageType::Telemetry, now);
-        vehicle.send_message(from, t);
-        ex::Message hb;
-        stamper.stamp(hb, ex::MessageType::Heartbeat, now);
-        vehicle.send_message(from, hb);
-      }
-    }
-  });
   ex::ExecutorParams ep;
   ep.lockstep = true;
   ep.start_timeout_s = 0.3;
-  const ex::ExecutionResult r = ex::execute(traj, v, ep, vehicle.local());
-  done = true;
-  fake.join();
+  return ex::execute(traj, v, ep, vehicle.socket.local());
+}
+
+// A vehicle that reports NaN motor velocities: its telemetry is dropped and counted, so nothing is
+// driven on it (a NaN in the estimate would have reached the Commands).
+TEST(ExecutionLockstep, TelemetryWithNonFiniteValuesIsDroppedAndCounted) {
+  FakeVehicle vehicle(true, false);
+  const ex::ExecutionResult r = run_on(vehicle);
   EXPECT_EQ(r.stop_reason, ex::StopReason::NoTelemetry) << r.message;
   EXPECT_GT(r.invalid_reports, 0u);
   EXPECT_EQ(r.telemetry_received, 0u);
-  EXPECT_EQ(commands, 0u);
+  EXPECT_EQ(vehicle.commands, 0u);
+}
+
+// Issue 22 item 18's class: a vehicle speaking another protocol version gets a hint, not only no_telemetry.
+TEST(ExecutionLockstep, NoTelemetryFromAnotherProtocolVersionSaysSo) {
+  FakeVehicle vehicle(false, true);
+  const ex::ExecutionResult r = run_on(vehicle);
+  EXPECT_EQ(r.stop_reason, ex::StopReason::NoTelemetry) << r.message;
+  EXPECT_GT(r.drops.corrupt, 0u);
+  EXPECT_NE(r.message.find("another protocol version"), std::string::npos) << r.message;
 }
