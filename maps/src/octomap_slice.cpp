@@ -1,9 +1,11 @@
 // Floor-plane occupancy slice of an OcTree over a height band.
 #include "holoplan/maps/octomap_slice.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "file_io.hpp"
 #include "holoplan/maps/map_error.hpp"
 #include "octomap_io.hpp"
 
@@ -12,7 +14,12 @@ namespace holoplan::maps {
 std::string OctomapSliceParams::validate() const {
   if (!std::isfinite(z_min) || !std::isfinite(z_max) || !(z_min <= z_max))
     return "height band needs finite z_min <= z_max";
-  if (!std::isfinite(resolution) || resolution < 0.0) return "resolution must be >= 0 (0 = the octree's)";
+  if (std::fabs(z_min) > kMaxMapExtent || std::fabs(z_max) > kMaxMapExtent)
+    return "height band must lie within " + detail::number_text(kMaxMapExtent) + " m of the floor";
+  if (!std::isfinite(resolution) ||
+      (resolution != 0.0 && !(resolution >= kMinMapResolution && resolution <= kMaxMapResolution)))
+    return "resolution must be 0 (the octree's) or in [" + detail::number_text(kMinMapResolution) + ", " +
+           detail::number_text(kMaxMapResolution) + "] m per cell";
   return "";
 }
 
@@ -24,6 +31,12 @@ OccupancyGrid load_octomap_slice(const std::string& path, const OctomapSlicePara
   double min_x, min_y, min_z, max_x, max_y, max_z;
   tree->getMetricMin(min_x, min_y, min_z);
   tree->getMetricMax(max_x, max_y, max_z);
+  // The leaf iterator only addresses keys inside the tree: the band is clamped to the tree's height
+  // range, and a band that misses it is an error rather than an all-unknown grid.
+  if (params.z_min >= max_z || params.z_max <= min_z)
+    throw MapFileError(path, "height band [" + detail::number_text(params.z_min) + ", " +
+                                 detail::number_text(params.z_max) + "] m misses the octree's heights [" +
+                                 detail::number_text(min_z) + ", " + detail::number_text(max_z) + "] m");
   // Octree cell faces lie on multiples of its resolution; snapping the grid to multiples of `res`
   // keeps leaf and grid faces aligned when the two resolutions agree.
   constexpr double kEps = 1e-6;
@@ -31,25 +44,30 @@ OccupancyGrid load_octomap_slice(const std::string& path, const OctomapSlicePara
   const double y0 = std::floor(min_y / res + kEps) * res;
   const double cols = std::ceil((max_x - x0) / res - kEps), rows = std::ceil((max_y - y0) / res - kEps);
   if (!(cols * rows <= static_cast<double>(kMaxMapCells)))  // also catches NaN before the casts below
-    throw MapFileError(path, "slice of " + std::to_string(cols) + " x " + std::to_string(rows) +
-                                 " cells exceeds the limit of 2^28 cells");
+    throw MapFileError(path, "slice of " + detail::number_text(cols) + " x " + detail::number_text(rows) +
+                                 " cells at " + detail::number_text(res) + " m exceeds " + map_cells_limit_text());
   const long long width = static_cast<long long>(cols);
   const long long height = static_cast<long long>(rows);
   if (width <= 0 || height <= 0) throw MapFileError(path, "the octree has no extent in x or y");
-  if (width * height > kMaxMapCells)
-    throw MapFileError(path, "slice of " + std::to_string(width) + "x" + std::to_string(height) +
-                                 " cells exceeds the limit of 2^28 cells");
+
+  // The query box runs from the centre of the tree's first voxel to that of its last along x and y,
+  // and over the clamped band along z, so each corner has a key inside the tree.
+  const double half_voxel = tree->getResolution() / 2.0;
+  const octomap::point3d lo(static_cast<float>(min_x + half_voxel), static_cast<float>(min_y + half_voxel),
+                            static_cast<float>(std::max(params.z_min, min_z + half_voxel)));
+  const octomap::point3d hi(static_cast<float>(max_x - half_voxel), static_cast<float>(max_y - half_voxel),
+                            static_cast<float>(std::min(params.z_max, max_z - half_voxel)));
+  octomap::OcTreeKey lo_key, hi_key;
+  if (!tree->coordToKeyChecked(lo, lo_key) || !tree->coordToKeyChecked(hi, hi_key))
+    throw MapFileError(path, "the octree's extent lies outside the space its depth can address");
+
   OccupancyGrid grid;
   grid.width = static_cast<int>(width);
   grid.height = static_cast<int>(height);
   grid.resolution = res;
   grid.origin = {x0, y0, 0.0};
   grid.cells.assign(grid.cell_count(), CellState::Unknown);
-
-  const octomap::point3d lo(static_cast<float>(min_x), static_cast<float>(min_y), static_cast<float>(params.z_min));
-  const octomap::point3d hi(static_cast<float>(max_x - kEps), static_cast<float>(max_y - kEps),
-                            static_cast<float>(params.z_max));
-  for (auto it = tree->begin_leafs_bbx(lo, hi), end = tree->end_leafs_bbx(); it != end; ++it) {
+  for (auto it = tree->begin_leafs_bbx(lo_key, hi_key), end = tree->end_leafs_bbx(); it != end; ++it) {
     const double half = it.getSize() / 2.0;
     // begin_leafs_bbx also yields pruned (larger) leaves that only come near the band: keep a leaf
     // only when its true extent meets it.

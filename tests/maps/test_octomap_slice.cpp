@@ -2,6 +2,7 @@
 #include <octomap/OcTree.h>
 
 #include <fstream>
+#include <stdexcept>
 
 #include "holoplan/maps/octomap_slice.hpp"
 #include "io_test_util.hpp"
@@ -22,6 +23,24 @@ void build_tree(octomap::OcTree& tree) {
   tree.updateNode(octomap::point3d(3.05f, 1.05f, 0.55f), false);
   tree.updateNode(octomap::point3d(5.05f, 2.05f, 0.55f), false);
   tree.updateNode(octomap::point3d(0.05f, 0.05f, 0.05f), false);  // below the band only
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// `bytes` with the first occurrence of header line `from` replaced by `to`.
+std::string with_header_line(std::string bytes, const std::string& from, const std::string& to) {
+  const std::size_t at = bytes.find("\n" + from + "\n");
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) bytes.replace(at + 1, from.size(), to);
+  return bytes;
+}
+
+bool same_cells(const OccupancyGrid& a, const OccupancyGrid& b) {
+  return a.width == b.width && a.height == b.height && a.origin.x == b.origin.x && a.origin.y == b.origin.y &&
+         a.cells == b.cells;
 }
 
 CellState state_at(const OccupancyGrid& g, double x, double y) {
@@ -98,6 +117,76 @@ TEST(OctomapSlice, BadFilesAndBands) {
   band.z_min = 2.0;
   band.z_max = 1.0;
   EXPECT_THROW(load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band), std::invalid_argument);
+}
+
+// Issue 22 item 3: a band reaching past the tree's addressable space (here 3000 m) crashed OctoMap's
+// leaf iterator on the unmodified real maps. The band is clamped to the tree's heights.
+TEST(OctomapSlice, BandFarAboveTheTreeIsClampedToItsHeights) {
+  for (const char* map : {"octomap_geb079/geb079.bt", "octomap_fr079_3d_map_server/scene.ot"}) {
+    OctomapSliceParams tall;
+    tall.z_min = 0.0;
+    tall.z_max = 3000.0;
+    OctomapSliceParams whole = tall;
+    whole.z_max = 100.0;  // above every voxel of both scans, and inside the trees' address space
+    const OccupancyGrid a = load_octomap_slice(shared_maps(map), tall);
+    const OccupancyGrid b = load_octomap_slice(shared_maps(map), whole);
+    EXPECT_TRUE(same_cells(a, b)) << map;
+    EXPECT_GT(a.count(CellState::Occupied), 100u) << map;
+    tall.z_min = -5000.0;
+    EXPECT_NO_THROW(load_octomap_slice(shared_maps(map), tall)) << map;
+  }
+}
+
+// A band that misses the tree altogether is an error naming the band and the tree's heights.
+TEST(OctomapSlice, BandThatMissesTheTreeIsAnError) {
+  OctomapSliceParams band;
+  band.z_min = 50.0;
+  band.z_max = 60.0;
+  const std::string msg = map_error_of([&] { load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band); });
+  EXPECT_NE(msg.find("height band [50, 60] m misses the octree's heights"), std::string::npos) << msg;
+  band.z_min = -1e6;  // beyond any floor
+  EXPECT_THROW(load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band), std::invalid_argument);
+}
+
+// Issue 22 item 4: `res 0.08` changed to `res 1e-5` made OctoMap build a tree 0.33 m high whose
+// leaf iterator dereferenced null. Every header value is checked before OctoMap reads the data.
+TEST(OctomapSlice, HeaderValuesAreCheckedBeforeOctomapReadsTheData) {
+  TempDir dir;
+  const std::string real = read_bytes(shared_maps("octomap_geb079/geb079.bt"));
+  OctomapSliceParams band;
+  auto error_for = [&](const std::string& from, const std::string& to) {
+    const std::string path = dir.write("m.bt", with_header_line(real, from, to));
+    return map_error_of([&] { load_octomap_slice(path, band); });
+  };
+  for (const char* res : {"res 1e-5", "res 1e-9", "res 0", "res -0.08", "res nan", "res 1e308", "res 0.08x"}) {
+    const std::string msg = error_for("res 0.08", res);
+    EXPECT_NE(msg.find("m.bt: line 6: res must be a voxel size in [0.001, 10] m"), std::string::npos) << res << ": " << msg;
+  }
+  EXPECT_NE(error_for("size 532566", "size 999999999").find("disagrees with the 532566 nodes"), std::string::npos);
+  EXPECT_NE(error_for("size 532566", "size 532565").find("header size 532565 disagrees"), std::string::npos);
+  EXPECT_NE(error_for("size 532566", "size -3").find("line 5: size must be"), std::string::npos);
+  EXPECT_NE(error_for("size 532566", "size 0").find("empty"), std::string::npos);
+  EXPECT_NE(error_for("id OcTree", "id ColorOcTree").find("type 'ColorOcTree', not OcTree"), std::string::npos);
+  EXPECT_NE(error_for("id OcTree", "colour red").find("line 4: unknown header key 'colour'"), std::string::npos);
+  EXPECT_NE(error_for("data", "dat").find("line 7"), std::string::npos);
+  // A finer voxel that stays in range: the same data is a tree 80 times smaller, and a tall band over
+  // it (beyond its 33 m address space) is clamped instead of crashing.
+  dir.write("fine.bt", with_header_line(real, "res 0.08", "res 0.001"));
+  band.z_min = -1.0;
+  band.z_max = 3000.0;
+  const OccupancyGrid fine = load_octomap_slice(dir.file("fine.bt"), band);
+  EXPECT_DOUBLE_EQ(fine.resolution, 0.001);
+  EXPECT_GT(fine.count(CellState::Occupied), 100u);
+}
+
+// The slice's own resolution is range-checked, and its cell count against the map cap.
+TEST(OctomapSlice, SliceResolutionAndCellCap) {
+  OctomapSliceParams band;
+  band.resolution = 1e-5;
+  EXPECT_THROW(load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band), std::invalid_argument);
+  band.resolution = 0.001;  // 38960 x 14960 cells
+  const std::string msg = map_error_of([&] { load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band); });
+  EXPECT_NE(msg.find("exceeds the limit of 2^26"), std::string::npos) << msg;
 }
 
 }  // namespace
