@@ -433,7 +433,7 @@ std::string FactoryParams::validate() const {
   if (!(station_margin >= resolution / 2 && station_margin <= 1.0))
     return bad("station_margin", station_margin, "must be in [resolution / 2, 1] m");
   if (std::ceil(width_m / resolution) * std::ceil(height_m / resolution) > static_cast<double>(kMaxMapCells))
-    return "width_m x height_m / resolution^2 exceeds the limit of 2^28 cells";
+    return "width_m x height_m / resolution^2 exceeds the limit of 2^26 cells";
   return "";
 }
 

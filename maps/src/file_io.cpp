@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "holoplan/maps/map_error.hpp"
 
@@ -31,6 +32,12 @@ std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
 std::string read_file_text(const std::string& path) {
   const std::vector<std::uint8_t> bytes = read_file_bytes(path);
   return std::string(bytes.begin(), bytes.end());
+}
+
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
 }
 
 std::string parent_dir(const std::string& path) {

@@ -11,6 +11,9 @@ namespace holoplan::maps::detail {
 std::vector<std::uint8_t> read_file_bytes(const std::string& path);
 std::string read_file_text(const std::string& path);
 
+/// `v` as a short decimal for messages ("0.001", "1e+308").
+std::string number_text(double v);
+
 /// Folder part of `path` ("" if none) and the lower-case extension with its dot (".yaml").
 std::string parent_dir(const std::string& path);
 std::string lower_extension(const std::string& path);

@@ -22,7 +22,10 @@ const char* to_string(MapFormat format) {
 }
 
 std::string MapLoadOptions::validate() const {
-  if (!std::isfinite(resolution) || resolution < 0.0) return "resolution must be >= 0 (0 = not given)";
+  if (!std::isfinite(resolution) ||
+      (resolution != 0.0 && !(resolution >= kMinMapResolution && resolution <= kMaxMapResolution)))
+    return "resolution must be 0 (not given) or in [" + detail::number_text(kMinMapResolution) + ", " +
+           detail::number_text(kMaxMapResolution) + "] m per cell";
   return octomap.validate();
 }
 

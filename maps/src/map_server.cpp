@@ -11,6 +11,17 @@
 namespace holoplan::maps {
 namespace {
 
+constexpr double kMaxOriginYaw = 2.0 * 3.14159265358979323846;
+
+// The grid's side lengths in metres are derived from the image size and the resolution: both are
+// checked so that no product overflows into a map larger than any floor.
+void check_extent(const RasterImage& image, const MapServerParams& params, const std::string& name) {
+  const double w = image.width * params.resolution, h = image.height * params.resolution;
+  if (!(w <= kMaxMapExtent && h <= kMaxMapExtent))
+    throw MapFileError(name, "map of " + detail::number_text(w) + " x " + detail::number_text(h) +
+                                 " m is larger than " + detail::number_text(kMaxMapExtent) + " m along a side");
+}
+
 double get_number(const YAML::Node& root, const char* key, const std::string& name) {
   const YAML::Node node = root[key];
   if (!node.IsScalar()) throw MapFileError(name, std::string("key '") + key + "' must be a number");
@@ -43,10 +54,14 @@ const char* to_string(MapServerMode mode) {
 }
 
 std::string MapServerParams::validate() const {
-  if (!(resolution > 0.0) || !std::isfinite(resolution))
-    return "resolution must be a finite number > 0, got " + std::to_string(resolution);
-  if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.theta))
-    return "origin must be three finite numbers";
+  if (!(resolution >= kMinMapResolution && resolution <= kMaxMapResolution))
+    return "resolution must be in [" + detail::number_text(kMinMapResolution) + ", " +
+           detail::number_text(kMaxMapResolution) + "] m per cell, got " + detail::number_text(resolution);
+  if (!(std::fabs(origin.x) <= kMaxMapExtent) || !(std::fabs(origin.y) <= kMaxMapExtent))
+    return "origin x and y must be finite and within " + detail::number_text(kMaxMapExtent) + " m of 0, got [" +
+           detail::number_text(origin.x) + ", " + detail::number_text(origin.y) + "]";
+  if (!(std::fabs(origin.theta) <= kMaxOriginYaw))
+    return "origin yaw must be in [-2 pi, 2 pi] rad, got " + detail::number_text(origin.theta);
   if (!(occupied_thresh >= 0.0 && occupied_thresh <= 1.0)) return "occupied_thresh must be in [0, 1]";
   if (!(free_thresh >= 0.0 && free_thresh <= 1.0)) return "free_thresh must be in [0, 1]";
   if (free_thresh > occupied_thresh) return "free_thresh must not exceed occupied_thresh";
@@ -152,6 +167,7 @@ OccupancyGrid load_map_server(const std::string& yaml_path) {
   } catch (const MapFileError& e) {
     throw MapFileError(yaml_path, "image '" + params.image + "': " + e.what());
   }
+  check_extent(image, params, yaml_path);
   return grid_from_image(image, params);
 }
 
@@ -161,7 +177,9 @@ OccupancyGrid load_map_image(const std::string& image_path, double resolution) {
   params.resolution = resolution;
   const std::string problem = params.validate();
   if (!problem.empty()) throw MapFileError(image_path, problem);
-  return grid_from_image(read_image(image_path), params);
+  const RasterImage image = read_image(image_path);
+  check_extent(image, params, image_path);
+  return grid_from_image(image, params);
 }
 
 }  // namespace holoplan::maps

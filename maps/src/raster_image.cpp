@@ -18,7 +18,7 @@ void check_size(long long width, long long height, const std::string& name) {
   // Each side is bounded first so the product cannot overflow.
   if (width > kMaxMapCells || height > kMaxMapCells || width * height > kMaxMapCells)
     throw MapFileError(name, "image size " + std::to_string(width) + "x" + std::to_string(height) +
-                                 " exceeds the limit of 2^28 cells");
+                                 " exceeds " + map_cells_limit_text());
 }
 
 // ---- PGM -------------------------------------------------------------------------------------------
@@ -210,13 +210,37 @@ bool decode_png_raw(PngSource* src, PngFailure* failure, RasterImage* out, std::
   return true;
 }
 
+long long be32(const std::uint8_t* at) {
+  return (static_cast<long long>(at[0]) << 24) | (at[1] << 16) | (at[2] << 8) | at[3];
+}
+
+// Sum of the IDAT chunks' lengths, walking the chunk list without decoding; -1 if it is cut short.
+long long idat_bytes(const std::uint8_t* data, std::size_t size) {
+  long long total = 0;
+  for (std::size_t pos = 8; pos + 8 <= size;) {
+    const long long length = be32(data + pos);
+    if (std::memcmp(data + pos + 4, "IDAT", 4) == 0) total += length;
+    if (std::memcmp(data + pos + 4, "IEND", 4) == 0) return total;
+    pos += 12 + static_cast<std::size_t>(length);
+  }
+  return total;
+}
+
+// Deflate expands at most 1032:1 (a 258-byte match in under two bits), so a PNG whose image data is
+// too short for its declared size is cut short or lying; it is rejected before the pixels are allocated.
+constexpr long long kMaxDeflateRatio = 1032;
+
 RasterImage decode_png(const std::uint8_t* data, std::size_t size, const std::string& name) {
   // IHDR is always the first chunk: check the size before libpng reads (possibly a lot of) chunks.
-  if (size >= 24 && std::memcmp(data + 12, "IHDR", 4) == 0) {
-    auto be32 = [&](std::size_t at) {
-      return (static_cast<long long>(data[at]) << 24) | (data[at + 1] << 16) | (data[at + 2] << 8) | data[at + 3];
-    };
-    check_size(be32(16), be32(20), name);
+  if (size >= 26 && std::memcmp(data + 12, "IHDR", 4) == 0) {
+    const long long w = be32(data + 16), h = be32(data + 20);
+    check_size(w, h, name);
+    const long long bit_depth = data[24];  // bits per sample: a pixel has one sample at least
+    const long long raw_row = (w * bit_depth + 7) / 8 + 1;  // and each row a filter byte
+    const long long idat = idat_bytes(data, size);
+    if ((idat + 64) * kMaxDeflateRatio < h * raw_row)
+      throw MapFileError(name, "truncated PNG: " + std::to_string(idat) + " bytes of image data cannot hold " +
+                                   std::to_string(w) + "x" + std::to_string(h) + " pixels");
   }
   PngSource src{data, size, 0};
   PngFailure failure{};

@@ -166,10 +166,10 @@ TEST(MapServer, BadYamlNamesFileAndKey) {
             std::string::npos);
   EXPECT_NE(error_for("image: m.pgm\nresolution: [1]\norigin: [0, 0, 0]\n").find("'resolution' must be a number"),
             std::string::npos);
-  EXPECT_NE(error_for("image: m.pgm\nresolution: 0\norigin: [0, 0, 0]\n").find("resolution must be a finite number > 0"),
+  EXPECT_NE(error_for("image: m.pgm\nresolution: 0\norigin: [0, 0, 0]\n").find("resolution must be in [0.001, 10] m per cell"),
             std::string::npos);
   EXPECT_NE(error_for("image: m.pgm\nresolution: -0.05\norigin: [0, 0, 0]\n").find("resolution"), std::string::npos);
-  EXPECT_NE(error_for("image: m.pgm\nresolution: 0.1\norigin: [0, .nan, 0]\n").find("origin must be three finite numbers"),
+  EXPECT_NE(error_for("image: m.pgm\nresolution: 0.1\norigin: [0, .nan, 0]\n").find("origin x and y must be finite"),
             std::string::npos);
   EXPECT_NE(error_for("image: m.pgm\nresolution: 0.1\norigin: [0, 0]\n").find("'origin' must be a list [x, y, yaw]"),
             std::string::npos);
@@ -187,6 +187,33 @@ TEST(MapServer, BadYamlNamesFileAndKey) {
             std::string::npos);
 }
 
+// Issue 22 item 7: `resolution: 1e308` was accepted and `map info` printed nulls for the map's size.
+// Every number of the YAML is range-checked, and so is the map's size in metres derived from them.
+TEST(MapServer, NumbersOutsideAPhysicalRangeAreRejected) {
+  TempDir dir;
+  dir.write("m.pgm", pgm_row({0, 255}));
+  auto error_for = [&](const std::string& yaml) {
+    const std::string path = dir.write("bad.yaml", yaml);
+    return map_error_of([&] { load_map_server(path); });
+  };
+  const std::string file = dir.file("bad.yaml");
+  for (const char* res : {"1e308", "11", "1e-4", "0.0009", ".inf"}) {
+    const std::string msg = error_for(std::string("image: m.pgm\nresolution: ") + res + "\norigin: [0, 0, 0]\n");
+    EXPECT_EQ(msg.rfind(file + ": resolution must be in [0.001, 10] m per cell, got ", 0), 0u) << res << ": " << msg;
+  }
+  EXPECT_NE(error_for("image: m.pgm\nresolution: 0.1\norigin: [1e308, 0, 0]\n").find("origin x and y"), std::string::npos);
+  EXPECT_NE(error_for("image: m.pgm\nresolution: 0.1\norigin: [0, -2e5, 0]\n").find("origin x and y"), std::string::npos);
+  EXPECT_NE(error_for("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 1e300]\n").find("origin yaw"), std::string::npos);
+  // The bounds themselves are accepted.
+  dir.write("ok.yaml", "image: m.pgm\nresolution: 10\norigin: [-100000, 100000, -6.28]\n");
+  EXPECT_EQ(load_map_server(dir.file("ok.yaml")).resolution, 10.0);
+  // 20000 cells of 10 m: 200 km along x, larger than any floor.
+  dir.write("wide.pgm", "P5\n20000 1\n255\n" + std::string(20000, '\xff'));
+  dir.write("wide.yaml", "image: wide.pgm\nresolution: 10\norigin: [0, 0, 0]\n");
+  const std::string msg = map_error_of([&] { load_map_server(dir.file("wide.yaml")); });
+  EXPECT_NE(msg.find("larger than 100000 m along a side"), std::string::npos) << msg;
+}
+
 TEST(MapServer, BadImagesBehindAGoodYaml) {
   TempDir dir;
   dir.write("m.yaml", "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
@@ -198,7 +225,7 @@ TEST(MapServer, BadImagesBehindAGoodYaml) {
   EXPECT_NE(msg.find("bad magic"), std::string::npos) << msg;
   dir.write("m.pgm", "P5\n20000 20000\n255\n");
   msg = map_error_of([&] { load_map_server(dir.file("m.yaml")); });
-  EXPECT_NE(msg.find("2^28"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2^26"), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -137,7 +137,7 @@ TEST(RasterImage, BadFilesNameTheFileAndProblem) {
   EXPECT_NE(map_error_of([] { decode("P5\n4 4\n255\n\x01\x02"); }).find("truncated"), std::string::npos);
   EXPECT_NE(map_error_of([] { decode("P5\n4 4\n"); }).find("truncated"), std::string::npos);
   EXPECT_NE(map_error_of([] { decode("P5\n0 4\n255\n"); }).find("empty"), std::string::npos);
-  EXPECT_NE(map_error_of([] { decode("P5\n70000 70000\n255\n"); }).find("2^28"), std::string::npos);
+  EXPECT_NE(map_error_of([] { decode("P5\n70000 70000\n255\n"); }).find("2^26"), std::string::npos);
   EXPECT_NE(map_error_of([] { decode("P5\n2 2\n0\n1234"); }).find("maxval"), std::string::npos);
   EXPECT_NE(map_error_of([] { decode("P2\n2 1\n10\n5 11"); }).find("exceeds maxval"), std::string::npos);
   EXPECT_NE(map_error_of([] { decode("P2\n2 1\n10\n5 x"); }).find("not a number"), std::string::npos);
@@ -172,15 +172,47 @@ TEST(RasterImage, TruncatedAndOversizedPng) {
   png_destroy_write_struct(&png, &info);
   std::fclose(f);
   const std::string msg = map_error_of([&] { read_image(dir.file("huge.png")); });
-  EXPECT_NE(msg.find("2^28"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2^26"), std::string::npos) << msg;
   EXPECT_NE(msg.find("huge.png"), std::string::npos) << msg;
 }
 
 // Found by fuzz_image: an IHDR of 3573546753 x 4294704384 overflowed the size product (UB).
 TEST(RasterImage, HugeIhdrSidesDoNotOverflowTheSizeCheck) {
   const std::string png("\x89PNG\r\n\x1a\n\x00\x00\x00\x0dIHDR\xd4\xff\xff\x01\xff\xfb\xfd\x00IE\x00\xbf", 28);
-  EXPECT_NE(map_error_of([&] { decode(png); }).find("2^28"), std::string::npos);
-  EXPECT_NE(map_error_of([] { decode("P5 999999999999 999999999999 255\n"); }).find("2^28"), std::string::npos);
+  EXPECT_NE(map_error_of([&] { decode(png); }).find("2^26"), std::string::npos);
+  EXPECT_NE(map_error_of([] { decode("P5 999999999999 999999999999 255\n"); }).find("2^26"), std::string::npos);
+}
+
+// Writes a PNG with only its IHDR (no image data) of the given size and type to `path`.
+void write_header_only_png(const std::string& path, png_uint_32 width, png_uint_32 height, int bit_depth, int color_type) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_init_io(png, f);
+  png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(f);
+}
+
+// Issue 22 item 12: a 68-byte PNG declaring 16384 x 16383 16-bit RGB pixels took 1.6 GB before libpng
+// found no data. The cap is 2^26 cells, and a header whose image data is too short to inflate to its
+// size is refused before any pixel memory is taken.
+TEST(RasterImage, HeaderLargerThanItsDataIsRefusedBeforeAllocating) {
+  TempDir dir;
+  write_header_only_png(dir.file("big.png"), 16384, 16383, 16, PNG_COLOR_TYPE_RGB);
+  std::string msg = map_error_of([&] { read_image(dir.file("big.png")); });
+  EXPECT_NE(msg.find("exceeds the limit of 2^26"), std::string::npos) << msg;
+  write_header_only_png(dir.file("tall.png"), 4000, 4000, 8, PNG_COLOR_TYPE_GRAY);  // 16 M cells, under the cap
+  msg = map_error_of([&] { read_image(dir.file("tall.png")); });
+  EXPECT_NE(msg.find("tall.png: truncated PNG: 0 bytes of image data cannot hold 4000x4000 pixels"), std::string::npos)
+      << msg;
+  // PGM and ASCII PGM headers of 8000 x 8000 behind a few bytes.
+  msg = map_error_of([] { decode("P5\n8000 8000\n255\nabc"); });
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  msg = map_error_of([] { decode("P2\n8000 8000\n255\n1 2 3\n"); });
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
 }
 
 TEST(RasterImage, MissingFileAndFolder) {
