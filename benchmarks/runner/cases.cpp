@@ -258,7 +258,7 @@ BenchMap load_bench_map(const MapSpec& spec, const std::string& stations_path, d
     m.format = loaded.format_name;
     m.grid = std::move(loaded.grid);
     m.scen_path = find_scen(spec.file);
-    if (!m.scen_path.empty()) m.scen = maps::load_movingai_scen(m.scen_path, m.grid.resolution);
+    if (!m.scen_path.empty()) m.scen = maps::load_movingai_scen_for_map(m.scen_path, spec.file, m.grid);
   }
   if (!stations_path.empty()) {
     std::vector<maps::Station> more = maps::load_stations(stations_path);

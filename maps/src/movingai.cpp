@@ -48,9 +48,10 @@ bool parse_double(const std::string& s, double* out) {
 }
 
 void check_resolution(double resolution, const std::string& name) {
-  if (!(resolution > 0.0) || !std::isfinite(resolution))
-    throw MapFileError(name, "resolution must be a finite number > 0 (metres per cell), got " +
-                                 std::to_string(resolution));
+  if (!(resolution >= kMinMapResolution && resolution <= kMaxMapResolution))
+    throw MapFileError(name, "resolution must be in [" + detail::number_text(kMinMapResolution) + ", " +
+                                 detail::number_text(kMaxMapResolution) + "] m per cell, got " +
+                                 detail::number_text(resolution));
 }
 
 }  // namespace
@@ -86,7 +87,16 @@ OccupancyGrid parse_movingai_map(const std::string& text, const std::string& nam
   if (width < 0 || height < 0) throw MapFileError(name, "missing 'width' or 'height' header line");
   if (width > kMaxMapCells || height > kMaxMapCells || width * height > kMaxMapCells)
     throw MapFileError(name, "map size " + std::to_string(width) + "x" + std::to_string(height) +
-                                 " exceeds the limit of 2^28 cells");
+                                 " exceeds " + map_cells_limit_text());
+  if (!(width * resolution <= kMaxMapExtent && height * resolution <= kMaxMapExtent))
+    throw MapFileError(name, "map of " + detail::number_text(width * resolution) + " x " +
+                                 detail::number_text(height * resolution) + " m is larger than " +
+                                 detail::number_text(kMaxMapExtent) + " m along a side");
+  // Every map row is `width` characters: a header claiming more cells than the text holds is
+  // rejected before the grid is allocated.
+  if (static_cast<long long>(text.size()) < width * height)
+    throw MapFileError(name, "truncated: " + std::to_string(width) + "x" + std::to_string(height) +
+                                 " cells declared, the file has only " + std::to_string(text.size()) + " bytes");
   OccupancyGrid grid;
   grid.width = static_cast<int>(width);
   grid.height = static_cast<int>(height);
@@ -157,6 +167,7 @@ std::vector<ScenarioQuery> parse_movingai_scen(const std::string& text, const st
         throw MapFileError(name, line_ref(li) + ", column " + std::to_string(int_cols[k] + 1) +
                                      ": not a non-negative integer: '" + cols[static_cast<std::size_t>(int_cols[k])] + "'");
     ScenarioQuery q;
+    q.line = static_cast<int>(li + 1);
     q.bucket = static_cast<int>(ints[0]);
     q.map = cols[1];
     q.map_width = static_cast<int>(ints[1]);
@@ -177,12 +188,41 @@ std::vector<ScenarioQuery> parse_movingai_scen(const std::string& text, const st
     q.optimal_length = q.optimal_length_cells * resolution;
     queries.push_back(std::move(q));
   }
+  if (queries.empty()) throw MapFileError(name, "no query lines after the version line");
   return queries;
 }
 
 std::vector<ScenarioQuery> load_movingai_scen(const std::string& path, double resolution) {
   check_resolution(resolution, path);
   return parse_movingai_scen(detail::read_file_text(path), path, resolution);
+}
+
+namespace {
+std::string file_name_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of("/\\");
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+}  // namespace
+
+void check_scen_matches_map(const std::vector<ScenarioQuery>& queries, const std::string& scen_name,
+                            const std::string& map_path, const OccupancyGrid& grid) {
+  const std::string map_name = file_name_of(map_path);
+  for (const ScenarioQuery& q : queries) {
+    const std::string where = "line " + std::to_string(q.line) + ": ";
+    if (file_name_of(q.map) != map_name)
+      throw MapFileError(scen_name, where + "the query is for map '" + q.map + "', not '" + map_name + "'");
+    if (q.map_width != grid.width || q.map_height != grid.height)
+      throw MapFileError(scen_name, where + "map size " + std::to_string(q.map_width) + "x" +
+                                        std::to_string(q.map_height) + " disagrees with " + map_name + "'s " +
+                                        std::to_string(grid.width) + "x" + std::to_string(grid.height));
+  }
+}
+
+std::vector<ScenarioQuery> load_movingai_scen_for_map(const std::string& scen_path, const std::string& map_path,
+                                                      const OccupancyGrid& grid) {
+  std::vector<ScenarioQuery> queries = load_movingai_scen(scen_path, grid.resolution);
+  check_scen_matches_map(queries, scen_path, map_path, grid);
+  return queries;
 }
 
 }  // namespace holoplan::maps

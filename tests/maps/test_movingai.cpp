@@ -69,7 +69,7 @@ TEST(MovingAi, ScenariosLoadAsQueriesOnFreeCells) {
                          Known{"movingai_dao_arena/arena.map", "movingai_dao_arena/arena.map.scen", 160},
                          Known{"movingai_lacam_random/random-32-32-10.map", "movingai_lacam_random/random-32-32-10-random-1.scen", 461}}) {
     const OccupancyGrid g = load_movingai_map(shared_maps(k.map), res);
-    const std::vector<ScenarioQuery> qs = load_movingai_scen(shared_maps(k.scen), res);
+    const std::vector<ScenarioQuery> qs = load_movingai_scen_for_map(shared_maps(k.scen), shared_maps(k.map), g);
     ASSERT_EQ(qs.size(), k.entries) << k.scen;
     for (const ScenarioQuery& q : qs) {
       ASSERT_EQ(q.map_width, g.width) << k.scen;
@@ -115,10 +115,10 @@ TEST(MovingAi, BadFilesNameTheLine) {
             std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight -1\nwidth 1\nmap\n", "x.map", 1.0); }).find("height"),
             std::string::npos);
-  EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight 100000\nwidth 100000\nmap\n", "x.map", 1.0); }).find("2^28"),
+  EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight 100000\nwidth 100000\nmap\n", "x.map", 1.0); }).find("2^26"),
             std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight 999999999999\nwidth 999999999999\nmap\n", "x.map", 1.0); })
-                .find("2^28"),
+                .find("2^26"),
             std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map("hello", "x.map", 1.0); }).find("x.map"), std::string::npos);
   EXPECT_NE(map_error_of([] { parse_movingai_map(kSmall, "x.map", 0.0); }).find("resolution"), std::string::npos);
@@ -137,6 +137,48 @@ TEST(MovingAi, BadFilesNameTheLine) {
   EXPECT_NE(map_error_of([] { parse_movingai_scen("version 1\n0\tm.map\t4\t4\t0\t0\t0\t0\tnan\n", "s.scen", 1.0); })
                 .find("optimal length"),
             std::string::npos);
+}
+
+// Issue 22 item 9: a .scen with only its version line, with a map size other than its map's, or
+// naming another map gave 0 (or wrong) queries and exit 0. Each is an error naming file and line.
+TEST(MovingAi, ScenarioThatDoesNotFitItsMapIsAnError) {
+  EXPECT_EQ(map_error_of([] { parse_movingai_scen("version 1\n", "s.scen", 1.0); }),
+            "s.scen: no query lines after the version line");
+  EXPECT_EQ(map_error_of([] { parse_movingai_scen("version 1\n\n  \n", "s.scen", 1.0); }),
+            "s.scen: no query lines after the version line");
+  const OccupancyGrid g = parse_movingai_map(kSmall, "dir/x.map", 1.0);
+  const std::string w = std::to_string(g.width), h = std::to_string(g.height);
+  const std::string good = "0\tmaps/x.map\t" + w + "\t" + h + "\t0\t0\t1\t0\t1\n";
+  const std::vector<ScenarioQuery> ok = parse_movingai_scen("version 1\n" + good, "s.scen", 1.0);
+  EXPECT_NO_THROW(check_scen_matches_map(ok, "s.scen", "dir/x.map", g));  // the folder prefix is not compared
+  const std::vector<ScenarioQuery> wide =
+      parse_movingai_scen("version 1\n" + good + "0\tx.map\t40\t" + h + "\t0\t0\t1\t0\t1\n", "s.scen", 1.0);
+  EXPECT_EQ(map_error_of([&] { check_scen_matches_map(wide, "s.scen", "dir/x.map", g); }),
+            "s.scen: line 3: map size 40x" + h + " disagrees with x.map's " + w + "x" + h);
+  const std::vector<ScenarioQuery> other =
+      parse_movingai_scen("version 1\n0\ty.map\t" + w + "\t" + h + "\t0\t0\t1\t0\t1\n", "s.scen", 1.0);
+  EXPECT_EQ(map_error_of([&] { check_scen_matches_map(other, "s.scen", "dir/x.map", g); }),
+            "s.scen: line 2: the query is for map 'y.map', not 'x.map'");
+}
+
+// Issue 22 item 12: a .map header declaring 16000 x 16000 cells took 268 MB before the missing rows
+// were noticed; the cell count is checked against the text before the grid is allocated.
+TEST(MovingAi, HeaderClaimingMoreCellsThanTheTextIsRejectedBeforeAllocating) {
+  const std::string msg =
+      map_error_of([] { parse_movingai_map("type octile\nheight 8000\nwidth 8000\nmap\n...\n", "x.map", 1.0); });
+  EXPECT_NE(msg.find("x.map: truncated: 8000x8000 cells declared, the file has only"), std::string::npos) << msg;
+  EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight 16000\nwidth 16000\nmap\n", "x.map", 1.0); })
+                .find("exceeds the limit of 2^26"),
+            std::string::npos);
+  // The derived side length is bounded too: 20000 cells of 10 m is 200 km.
+  EXPECT_NE(map_error_of([] { parse_movingai_map("type octile\nheight 1\nwidth 20000\nmap\n" + std::string(20000, '.') + "\n",
+                                                 "x.map", 10.0); })
+                .find("larger than 100000 m"),
+            std::string::npos);
+  for (double res : {1e-4, 11.0, 1e308})
+    EXPECT_NE(map_error_of([&] { parse_movingai_map(kSmall, "x.map", res); }).find("resolution must be in [0.001, 10]"),
+              std::string::npos)
+        << res;
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ OccupancyGrid load_movingai_map(const std::string& path, double resolution);
 
 /// One line of a .scen file: a start/goal query on its map.
 struct ScenarioQuery {
+  int line = 0;             ///< 1-based line of the .scen file this query was read from
   int bucket = 0;
   std::string map;          ///< map column as written (may carry a folder prefix)
   int map_width = 0;        ///< cells
@@ -34,11 +35,21 @@ struct ScenarioQuery {
   double optimal_length = 0.0;        ///< metres = cells * resolution
 };
 
-/// Parses .scen text ("version 1" line, then 9 tab- or space-separated columns per line).
+/// Parses .scen text ("version 1" line, then 9 tab- or space-separated columns per line). A file
+/// without any query line is an error.
 std::vector<ScenarioQuery> parse_movingai_scen(const std::string& text, const std::string& name,
                                                double resolution);
 
 /// Loads a .scen file. Throws MapFileError.
 std::vector<ScenarioQuery> load_movingai_scen(const std::string& path, double resolution);
+
+/// Checks that every query names the map at `map_path` (by file name; the column may carry a folder)
+/// and gives its width and height. Throws MapFileError naming `scen_name` and the query's line.
+void check_scen_matches_map(const std::vector<ScenarioQuery>& queries, const std::string& scen_name,
+                            const std::string& map_path, const OccupancyGrid& grid);
+
+/// load_movingai_scen at the grid's resolution, then check_scen_matches_map.
+std::vector<ScenarioQuery> load_movingai_scen_for_map(const std::string& scen_path, const std::string& map_path,
+                                                      const OccupancyGrid& grid);
 
 }  // namespace holoplan::maps
