@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <utility>
 
 namespace holoplan::cli {
 namespace maps = holoplan::maps;
@@ -39,7 +41,26 @@ void add_map_options(CLI::App* cmd, MapOptions& o) {
   cmd->add_flag("--unknown-free", o.unknown_free, "Treat unknown cells as free (default: occupied)");
 }
 
+// The map options, checked with the option's name before anything is read.
+void check_map_options(const MapOptions& o) {
+  auto text = [](double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  };
+  if (o.resolution != 0.0 && !(o.resolution >= maps::kMinMapResolution && o.resolution <= maps::kMaxMapResolution))
+    throw CliError(kExitBadInput, "--resolution must be in [" + text(maps::kMinMapResolution) + ", " +
+                                      text(maps::kMaxMapResolution) + "] m per cell, got " + text(o.resolution));
+  for (const auto& [name, z] : {std::pair<const char*, double>{"--z-min", o.z_min}, {"--z-max", o.z_max}})
+    if (!(std::fabs(z) <= maps::kMaxMapExtent))
+      throw CliError(kExitBadInput, std::string(name) + " must be a height within " + text(maps::kMaxMapExtent) +
+                                        " m of the floor, got " + text(z));
+  if (!(o.z_min < o.z_max))
+    throw CliError(kExitBadInput, "--z-min (" + text(o.z_min) + ") must be below --z-max (" + text(o.z_max) + ")");
+}
+
 maps::LoadedMap load_or_fail(const MapOptions& o) {
+  check_map_options(o);
   maps::MapLoadOptions options;
   options.resolution = o.resolution;
   options.unknown_is_occupied = !o.unknown_free;
@@ -57,6 +78,10 @@ maps::LoadedMap load_or_fail(const MapOptions& o) {
 nlohmann::json map_json(const maps::LoadedMap& m) {
   const maps::OccupancyGrid& g = m.grid;
   const double n = static_cast<double>(g.cell_count());
+  // The readers range-check every number; this keeps a null from ever standing for a number here.
+  for (const double v : {g.resolution, g.origin.x, g.origin.y, g.origin.theta, g.width * g.resolution,
+                         g.height * g.resolution})
+    if (!std::isfinite(v)) throw CliError(kExitBadInput, m.source_path + ": the map's geometry is not finite");
   nlohmann::json j = {
       {"format", m.format_name},
       {"source", m.source_path},

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <cstdlib>
+#include <vector>
 
 namespace holoplan::testing {
 namespace {
@@ -106,7 +108,7 @@ TEST(MapCli, BadInputExitsTwoWithOneLineNamingTheProblem) {
   const std::vector<Case> cases = {
       {"map info " + dir + "/absent.yaml", dir + "/absent.yaml: cannot open"},
       {"map info " + dir + "/nores.yaml", "missing key 'resolution'"},
-      {"map info " + dir + "/nan.yaml", "origin must be three finite numbers"},
+      {"map info " + dir + "/nan.yaml", "origin x and y must be finite"},
       {"map info " + dir + "/trunc.yaml", "truncated"},
       {"map info " + shared_map("movingai_dao_arena/arena.map"), "needs a resolution"},
       {"map info " + shared_map("movingai_dao_arena/arena.map") + " --resolution -1", "resolution"},
@@ -122,6 +124,91 @@ TEST(MapCli, BadInputExitsTwoWithOneLineNamingTheProblem) {
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A fresh folder of its own (mkdtemp) for one test, so that parallel ctest runs cannot collide.
+std::string unique_dir(const std::string& name) {
+  std::string pattern = ::testing::TempDir() + "holoplan_map_cli_" + name + "_XXXXXX";
+  std::vector<char> buf(pattern.begin(), pattern.end());
+  buf.push_back('\0');
+  if (::mkdtemp(buf.data()) == nullptr) ADD_FAILURE() << "mkdtemp " << pattern;
+  return std::string(buf.data());
+}
+
+// `from` with the first header line `line` replaced by `replacement`, written to `to`.
+void copy_with_line(const std::string& from, const std::string& to, const std::string& line, const std::string& replacement) {
+  std::string bytes = read_all(from);
+  const std::size_t at = bytes.find("\n" + line + "\n");
+  ASSERT_NE(at, std::string::npos) << line;
+  bytes.replace(at + 1, line.size(), replacement);
+  std::ofstream(to, std::ios::binary) << bytes;
+}
+
+void expect_bad_input(const CliRun& r, const std::string& expected, const std::string& what) {
+  EXPECT_EQ(r.exit_code, 2) << what << "\n" << r.err;
+  EXPECT_NE(r.err.find(expected), std::string::npos) << what << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+// Issue 22 item 3: a band far above the real scans (3000 m, 5000 m) crashed `map info` and `map check`
+// with SIGSEGV. The band is clamped to the tree's heights.
+TEST(MapCli, TallHeightBandOnRealOctomapsIsClamped) {
+  for (const std::string map : {shared_map("octomap_geb079/geb079.bt"), shared_map("octomap_fr079_3d_map_server/scene.ot")}) {
+    const CliRun tall = run_cli("map info " + map + " --z-min 0 --z-max 3000");
+    ASSERT_EQ(tall.exit_code, 0) << map << "\n" << tall.err;
+    const CliRun whole = run_cli("map info " + map + " --z-min 0 --z-max 100");
+    ASSERT_EQ(whole.exit_code, 0) << map << "\n" << whole.err;
+    EXPECT_EQ(tall.out, whole.out) << map;
+  }
+  const CliRun r = run_cli("map check " + shared_map("octomap_geb079/geb079.bt") + " --z-max 5000 --vehicle " +
+                           source_path("vehicles/factory-agv.yaml") + " --pose 0,0,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out).contains("octree_free"));
+}
+
+// Issue 22 items 4 and 7, and the band options: a `res 1e-5` header (SIGSEGV), a YAML `resolution:
+// 1e308` (exit 0 with nulls) and bad bands each exit 2 with one line naming the line or option.
+TEST(MapCli, OutOfRangeNumbersInMapsAndOptionsExitTwo) {
+  const std::string dir = unique_dir("ranges");
+  copy_with_line(shared_map("octomap_geb079/geb079.bt"), dir + "/fine.bt", "res 0.08", "res 1e-5");
+  std::ofstream(dir + "/m.pgm") << "P5\n2 1\n255\n\x00\xff";
+  std::ofstream(dir + "/huge.yaml") << "image: m.pgm\nresolution: 1e308\norigin: [0, 0, 0]\n";
+  const std::string bt = shared_map("octomap_geb079/geb079.bt");
+  expect_bad_input(run_cli("map info " + dir + "/fine.bt"), dir + "/fine.bt: line 6: res must be a voxel size", "res 1e-5");
+  expect_bad_input(run_cli("plan --map " + dir + "/fine.bt --vehicle " + source_path("vehicles/factory-agv.yaml") +
+                           " --start 0,0,0 --goal 1,0,0 --out " + dir + "/p.csv"),
+                   "line 6: res must be", "plan res 1e-5");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/p.csv"));
+  expect_bad_input(run_cli("map info " + dir + "/huge.yaml"), "resolution must be in [0.001, 10] m per cell", "1e308");
+  expect_bad_input(run_cli("map info " + bt + " --z-min 2 --z-max 1"), "--z-min (2) must be below --z-max (1)", "inverted");
+  expect_bad_input(run_cli("map info " + bt + " --z-max inf"), "--z-max must be a height", "inf");
+  expect_bad_input(run_cli("map info " + bt + " --z-min -1e300"), "--z-min must be a height", "-1e300");
+  expect_bad_input(run_cli("map info " + bt + " --z-min 50 --z-max 60"), "misses the octree's heights", "above");
+  expect_bad_input(run_cli("map info " + bt + " --resolution 1e-6"), "--resolution must be in [0.001, 10]", "fine grid");
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 22 item 9: `bench` on a map whose .scen has only its version line, names another map or
+// gives another size ran 0 queries with exit 0. Each exits 2 naming the .scen file and line.
+TEST(MapCli, BenchRefusesScenFilesThatDoNotFitTheirMap) {
+  const std::string dir = unique_dir("scen");
+  std::filesystem::copy_file(shared_map("movingai_lacam_random/random-32-32-10.map"), dir + "/r.map");
+  const std::string bench = "bench --maps " + dir + "/r.map --vehicle " + source_path("vehicles/west-asada-prototype.yaml") +
+                            " --planners holoplan --queries scen:1 --time-limit 0.2 --timing reachability --out " + dir + "/out";
+  const std::string line = "3\tr.map\t32\t32\t11\t6\t7\t18\t13.65685425\n";
+  struct Case {
+    std::string scen, expected;
+  };
+  for (const Case& c : {Case{"version 1\n", "r.map.scen: no query lines after the version line"},
+                        Case{"version 1\n" + line + "3\tr.map\t33\t32\t11\t6\t7\t18\t13.6\n",
+                             "r.map.scen: line 3: map size 33x32 disagrees with r.map's 32x32"},
+                        Case{"version 1\n3\tother.map\t32\t32\t11\t6\t7\t18\t13.6\n",
+                             "r.map.scen: line 2: the query is for map 'other.map', not 'r.map'"}}) {
+    std::ofstream(dir + "/r.map.scen") << c.scen;
+    expect_bad_input(run_cli(bench), c.expected, c.scen);
   }
   std::filesystem::remove_all(dir);
 }
