@@ -39,11 +39,11 @@ build() {  # build DIR [cmake args...]
 }
 
 run_fuzzers() {  # short libFuzzer runs of the file readers (clang)
-  echo "== libFuzzer: the image, map_server YAML and Moving AI readers, ${HOLOPLAN_FUZZ_SECONDS:-20} s each"
+  echo "== libFuzzer: the image, map_server YAML, Moving AI .map/.scen and OctoMap readers, ${HOLOPLAN_FUZZ_SECONDS:-20} s each"
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHOLOPLAN_BUILD_FUZZERS=ON -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF
-  cmake --build build-fuzz -j "$jobs" --target fuzz_image fuzz_map_server_yaml fuzz_movingai
-  for t in image map_server_yaml movingai; do
+  cmake --build build-fuzz -j "$jobs" --target fuzz_image fuzz_map_server_yaml fuzz_movingai fuzz_movingai_scen fuzz_octomap
+  for t in image map_server_yaml movingai movingai_scen octomap; do
     mkdir -p "build-fuzz/corpus-$t"
     "build-fuzz/maps/fuzz_$t" "build-fuzz/corpus-$t" "maps/fuzz/corpus/$t" \
       -max_total_time="${HOLOPLAN_FUZZ_SECONDS:-20}" -max_len=8192 -rss_limit_mb=2048 \
