@@ -424,7 +424,7 @@ std::string FactoryParams::validate() const {
   auto bad = [](const char* field, double v, const char* rule) {
     return std::string(field) + " = " + std::to_string(v) + ": " + rule;
   };
-  if (!(resolution > 0.0 && resolution <= 0.2)) return bad("resolution", resolution, "must be in (0, 0.2] m");
+  if (!(resolution >= kMinMapResolution && resolution <= 0.2)) return bad("resolution", resolution, "must be in [0.001, 0.2] m");
   if (!(width_m >= 10.0 && width_m <= 2000.0)) return bad("width_m", width_m, "must be in [10, 2000] m");
   if (!(height_m >= 10.0 && height_m <= 2000.0)) return bad("height_m", height_m, "must be in [10, 2000] m");
   if (!(density >= 0.0 && density <= 1.0)) return bad("density", density, "must be in [0, 1]");

@@ -8,6 +8,7 @@
 
 #include "file_io.hpp"
 #include "holoplan/maps/map_error.hpp"
+#include "holoplan/maps/map_server.hpp"
 
 namespace holoplan::maps {
 namespace {
@@ -29,9 +30,14 @@ std::string file_name(const std::string& path) { return path.substr(path.find_la
 void save_map_server(const OccupancyGrid& grid, const std::string& yaml_path, const std::string& image_name) {
   if (grid.width <= 0 || grid.height <= 0 || grid.cells.size() != grid.cell_count())
     throw MapFileError(yaml_path, "cannot save: grid is empty or its cells do not match width x height");
-  if (!(grid.resolution > 0.0) || !std::isfinite(grid.resolution) || !std::isfinite(grid.origin.x) ||
-      !std::isfinite(grid.origin.y) || !std::isfinite(grid.origin.theta))
-    throw MapFileError(yaml_path, "cannot save: resolution must be > 0 and the origin finite");
+  // Only what load_map_server reads back is written: the same ranges for resolution, origin and size.
+  MapServerParams params;
+  params.resolution = grid.resolution;
+  params.origin = grid.origin;
+  std::string problem = params.validate();
+  if (problem.empty() && !(grid.width * grid.resolution <= kMaxMapExtent && grid.height * grid.resolution <= kMaxMapExtent))
+    problem = "map sides must be at most " + detail::number_text(kMaxMapExtent) + " m";
+  if (!problem.empty()) throw MapFileError(yaml_path, "cannot save: " + problem);
   std::string image = image_name;
   if (image.empty()) {
     const std::string base = file_name(yaml_path);

@@ -80,6 +80,17 @@ TEST(MapWriter, FailuresLeaveNothingHalfWritten) {
   OccupancyGrid bad = g;
   bad.resolution = 0.0;
   EXPECT_THROW(save_map_server(bad, dir.file("good.yaml")), MapFileError);
+  // What the reader refuses is not written either (issue 22 item 7: read what you write).
+  for (const double res : {1e308, 1e-4, 11.0}) {
+    bad.resolution = res;
+    EXPECT_NE(map_error_of([&] { save_map_server(bad, dir.file("good.yaml")); }).find("cannot save: resolution"),
+              std::string::npos)
+        << res;
+  }
+  bad = g;
+  bad.origin.x = 1e300;
+  EXPECT_NE(map_error_of([&] { save_map_server(bad, dir.file("good.yaml")); }).find("cannot save: origin"), std::string::npos);
+  expect_same(g, load_map_server(dir.file("good.yaml")));
   EXPECT_THROW(save_map_server(g, dir.file("x.yaml"), "sub/x.pgm"), MapFileError);
 }
 
