@@ -106,7 +106,7 @@ RasterImage decode_pgm(const std::uint8_t* data, std::size_t size, const std::st
       img.samples[i] = static_cast<std::uint16_t>(v);
     }
   } else {
-    // Reserve only what the file can hold, so a lying header cannot make us allocate 2^28 samples.
+    // Reserve only what the file can hold, so a lying header cannot make us allocate a whole grid of samples.
     img.samples.reserve(std::min(n, cur.remaining() / 2 + 1));
     for (std::size_t i = 0; i < n; ++i) {
       const long long v = cur.number("pixel value");
