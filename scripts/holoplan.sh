@@ -32,6 +32,8 @@ install_packages() {
   fi
 }
 
+# Each mode states every option it depends on: a build folder's cache keeps the values of the previous
+# configure, so a mode that left one out would inherit another mode's choice (e.g. tests OFF from demo).
 build() {  # build DIR [cmake args...]
   local dir=$1; shift
   cmake -S . -B "$dir" -G Ninja "$@"
@@ -41,7 +43,7 @@ build() {  # build DIR [cmake args...]
 run_fuzzers() {  # short libFuzzer runs of the file readers (clang)
   echo "== libFuzzer: the image, map_server YAML, Moving AI .map/.scen and OctoMap readers, ${HOLOPLAN_FUZZ_SECONDS:-20} s each"
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DHOLOPLAN_BUILD_FUZZERS=ON -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF
+    -DHOLOPLAN_BUILD_FUZZERS=ON -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF -DHOLOPLAN_SANITIZE=OFF
   cmake --build build-fuzz -j "$jobs" --target fuzz_image fuzz_map_server_yaml fuzz_movingai fuzz_movingai_scen fuzz_octomap
   for t in image map_server_yaml movingai movingai_scen octomap; do
     mkdir -p "build-fuzz/corpus-$t"
@@ -55,19 +57,22 @@ run_fuzzers() {  # short libFuzzer runs of the file readers (clang)
 case "$mode" in
   demo)
     install_packages
-    build build -DCMAKE_BUILD_TYPE=Release -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF
+    build build -DCMAKE_BUILD_TYPE=Release -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF \
+      -DHOLOPLAN_SANITIZE=OFF -DHOLOPLAN_BUILD_FUZZERS=OFF
     shift || true
     ./build/apps/holoplan/holoplan demo --out out/demo "$@"
     ;;
   test)
     install_packages
-    build build -DCMAKE_BUILD_TYPE=Release
-    ctest --test-dir build --output-on-failure -j "$jobs"
+    build build -DCMAKE_BUILD_TYPE=Release -DHOLOPLAN_BUILD_TESTS=ON -DHOLOPLAN_BUILD_BENCHMARKS=ON \
+      -DHOLOPLAN_SANITIZE=OFF -DHOLOPLAN_BUILD_FUZZERS=OFF
+    ctest --test-dir build --output-on-failure --no-tests=error -j "$jobs"
     if [ "${HOLOPLAN_SKIP_ASAN:-0}" != 1 ]; then
       echo "== AddressSanitizer + UndefinedBehaviorSanitizer build"
-      build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOLOPLAN_SANITIZE=ON -DHOLOPLAN_BUILD_BENCHMARKS=OFF
+      build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOLOPLAN_SANITIZE=ON -DHOLOPLAN_BUILD_TESTS=ON \
+        -DHOLOPLAN_BUILD_BENCHMARKS=OFF -DHOLOPLAN_BUILD_FUZZERS=OFF
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-        HOLOPLAN_UNDER_SANITIZER=1 ctest --test-dir build-asan --output-on-failure -j "$jobs"
+        HOLOPLAN_UNDER_SANITIZER=1 ctest --test-dir build-asan --output-on-failure --no-tests=error -j "$jobs"
     fi
     [ "${HOLOPLAN_SKIP_FUZZ:-0}" = 1 ] || run_fuzzers
     ;;
