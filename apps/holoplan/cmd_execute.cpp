@@ -225,7 +225,7 @@ void run_execute(const ExecuteOptions& o) {
   kin::TimedTrajectory traj;
   if (!o.trajectory.empty()) {
     try {
-      traj = kin::read_trajectory_csv(o.trajectory);
+      traj = kin::read_trajectory_file(o.trajectory);
     } catch (const std::exception& e) {
       throw CliError(kExitBadInput, e.what());
     }
@@ -301,7 +301,7 @@ void add_execute_commands(CLI::App& app) {
   {
     auto o = std::make_shared<ExecuteOptions>();
     CLI::App* cmd = app.add_subcommand("execute", "Run a timed trajectory on a vehicle over the UDP link (Fig. 8 control loop)");
-    cmd->add_option("--trajectory", o->trajectory, "Trajectory CSV (t,x,y,theta,xdot,ydot,thetadot,...)");
+    cmd->add_option("--trajectory", o->trajectory, "Trajectory: CSV (t,x,y,theta,xdot,ydot,thetadot,...) or the JSON `timing --format json` writes");
     cmd->add_option("--maneuver", o->maneuver, "Built-in manoeuvre instead of --trajectory: fig10");
     cmd->add_option("--part", o->part, "Only one part of fig10: forwards_back, side_to_side, diamond, rotation, circle");
     cmd->add_option("--vehicle", o->vehicle, "Vehicle YAML file")->required();

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <charconv>
 #include <cstdio>
@@ -132,27 +133,87 @@ void write_path_csv(const std::string& path, const Path& poses) {
   write_file_atomically(path, out);
 }
 
-TimedTrajectory read_trajectory_csv(const std::string& path) {
-  const CsvTable table = read_csv(path);
-  size_t idx[10];
-  for (int i = 0; i < 10; ++i) idx[i] = table.index(kTrajectoryColumns[i]);
+namespace {
+
+// Rows of numbers (already checked finite) -> samples; `where(r)` names row r in errors.
+template <class Where>
+TimedTrajectory samples_from_rows(const std::string& path, const std::vector<std::vector<double>>& rows,
+                                  const size_t (&idx)[10], Where&& where) {
   TimedTrajectory traj;
-  traj.samples.reserve(table.rows.size());
-  for (size_t r = 0; r < table.rows.size(); ++r) {
-    const auto& row = table.rows[r];
+  traj.samples.reserve(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const auto& row = rows[r];
     TrajectorySample s;
     s.t = row[idx[0]];
     s.pose = {row[idx[1]], row[idx[2]], row[idx[3]]};
     s.velocity = {row[idx[4]], row[idx[5]], row[idx[6]]};
     s.actuators = {row[idx[7]], row[idx[8]], row[idx[9]]};
-    if (!traj.samples.empty() && s.t <= traj.samples.back().t) {
-      throw std::runtime_error(path + ": line " + std::to_string(table.line_of_row[r]) +
-                               ": time does not increase");
-    }
+    if (!traj.samples.empty() && s.t <= traj.samples.back().t)
+      throw std::runtime_error(path + ": " + where(r) + ": time does not increase");
     traj.samples.push_back(s);
   }
   if (traj.samples.size() < 2) throw std::runtime_error(path + ": a trajectory needs at least two rows");
   return traj;
+}
+
+}  // namespace
+
+TimedTrajectory read_trajectory_csv(const std::string& path) {
+  const CsvTable table = read_csv(path);
+  size_t idx[10];
+  for (int i = 0; i < 10; ++i) idx[i] = table.index(kTrajectoryColumns[i]);
+  return samples_from_rows(path, table.rows, idx,
+                           [&](size_t r) { return "line " + std::to_string(table.line_of_row[r]); });
+}
+
+TimedTrajectory read_trajectory_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("columns") || !j["columns"].is_array() || !j.contains("samples") ||
+      !j["samples"].is_array())
+    throw std::runtime_error(path + ": expected a JSON object with \"columns\" and \"samples\" arrays");
+  std::map<std::string, size_t> column;
+  for (size_t i = 0; i < j["columns"].size(); ++i) {
+    if (!j["columns"][i].is_string()) throw std::runtime_error(path + ": columns[" + std::to_string(i) + "] is not a name");
+    column[j["columns"][i].get<std::string>()] = i;
+  }
+  size_t idx[10];
+  for (int i = 0; i < 10; ++i) {
+    const auto it = column.find(kTrajectoryColumns[i]);
+    if (it == column.end()) throw std::runtime_error(path + ": \"columns\" has no '" + kTrajectoryColumns[i] + "'");
+    idx[i] = it->second;
+  }
+  std::vector<std::vector<double>> rows;
+  rows.reserve(j["samples"].size());
+  for (size_t r = 0; r < j["samples"].size(); ++r) {
+    const nlohmann::json& sample = j["samples"][r];
+    const std::string where = "samples[" + std::to_string(r) + "]";
+    if (!sample.is_array() || sample.size() < column.size())
+      throw std::runtime_error(path + ": " + where + ": expected " + std::to_string(column.size()) + " numbers");
+    std::vector<double> row(sample.size());
+    for (size_t i = 0; i < sample.size(); ++i) {
+      if (!sample[i].is_number()) throw std::runtime_error(path + ": " + where + "[" + std::to_string(i) + "] is not a number");
+      row[i] = sample[i].get<double>();
+      if (!std::isfinite(row[i])) throw std::runtime_error(path + ": " + where + "[" + std::to_string(i) + "] is not finite");
+    }
+    rows.push_back(std::move(row));
+  }
+  return samples_from_rows(path, rows, idx, [](size_t r) { return "samples[" + std::to_string(r) + "]"; });
+}
+
+TimedTrajectory read_trajectory_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  char c = 0;
+  while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
+  }
+  return in && c == '{' ? read_trajectory_json(path) : read_trajectory_csv(path);
 }
 
 void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajectory) {

@@ -342,3 +342,18 @@ TEST(ExecuteCli, ASimulatorOnATakenPortExitsTwoWithAClearLine) {
   EXPECT_NE(run.err.find("--listen " + listen), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("already in use"), std::string::npos) << run.err;
 }
+
+// Issue 22 item 16: the JSON that `timing --format json` writes is a trajectory execute reads.
+TEST(ExecuteCli, RunsTheJsonTrajectoryTimingWrites) {
+  const std::string path_csv = temp("json_path.csv"), traj_json = temp("json_route.json");
+  std::ofstream(path_csv) << "x,y,theta\n1,2,0.5\n2,1.6,0.2\n3,1,-0.5\n";
+  const std::string vehicle = source_path("vehicles/factory-agv.yaml");
+  const auto timed = run_cli("timing --path " + path_csv + " --vehicle " + vehicle + " --out " + traj_json);
+  ASSERT_EQ(timed.exit_code, 0) << timed.err;
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", vehicle, "--lockstep", "--start", "1,2,0.5"}, "json_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty());
+  const auto run = run_cli("execute --trajectory " + traj_json + " --vehicle " + vehicle + " --link " + link + " --lockstep");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("completed"), std::string::npos) << run.out;
+}

@@ -68,6 +68,42 @@ TEST(TrajectoryIo, JsonCarriesVehicleAndLimits) {
   EXPECT_EQ(j["samples"].size(), 101u);
 }
 
+// Issue 22 item 16: read what you write; the JSON reads back exactly, and its errors name the sample.
+TEST(TrajectoryIo, JsonRoundTripAndErrorsNameTheSample) {
+  const Vehicle v = testing::prototype();
+  const TimedTrajectory t = circle(v.geometry);
+  const std::string path = ::testing::TempDir() + "traj_round.json";
+  write_trajectory_json(path, t, v);
+  for (const TimedTrajectory& back : {read_trajectory_json(path), read_trajectory_file(path)}) {
+    ASSERT_EQ(back.samples.size(), t.samples.size());
+    for (size_t i = 0; i < t.samples.size(); ++i) {
+      EXPECT_EQ(back.samples[i].t, t.samples[i].t);
+      EXPECT_EQ(back.samples[i].pose.theta, t.samples[i].pose.theta);
+      EXPECT_EQ(back.samples[i].actuators.phi_dot, t.samples[i].actuators.phi_dot);
+    }
+  }
+  auto error_of = [](const std::string& name, const std::string& text) {
+    const std::string file = ::testing::TempDir() + name;
+    std::ofstream(file) << text;
+    try {
+      read_trajectory_file(file);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string columns = R"("columns":["t","x","y","theta","xdot","ydot","thetadot","phi_dot","psi_f_dot","psi_r_dot"])";
+  EXPECT_NE(error_of("bad1.json", "{\"samples\": []}").find("\"columns\""), std::string::npos);
+  EXPECT_NE(error_of("bad2.json", R"({"columns":["t","x"],"samples":[]})").find("'y'"), std::string::npos);
+  EXPECT_NE(error_of("bad3.json", "{" + columns + R"(,"samples":[[0,0,0,0,0,0,0,0,0,0],[1,0,null,0,0,0,0,0,0,0]]})")
+                .find("samples[1][2] is not a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("bad4.json", "{" + columns + R"(,"samples":[[1,0,0,0,0,0,0,0,0,0],[1,0,0,0,0,0,0,0,0,0]]})")
+                .find("samples[1]: time does not increase"),
+            std::string::npos);
+  EXPECT_NE(error_of("bad5.json", "{\"columns\": [").find("not valid JSON"), std::string::npos);
+}
+
 TEST(TrajectoryIo, PathCsvRoundTripAndErrorsNameTheLine) {
   const std::string path = ::testing::TempDir() + "path.csv";
   write_path_csv(path, {{0, 0, 0}, {1, 2, 3.5}});

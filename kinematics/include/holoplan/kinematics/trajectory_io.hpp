@@ -23,6 +23,13 @@ TimedTrajectory read_trajectory_csv(const std::string& path);
 void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajectory);
 /// JSON: {"vehicle": name, "limits": {...}, "columns": [...], "samples": [[t, x, ...], ...]}.
 void write_trajectory_json(const std::string& path, const TimedTrajectory& trajectory, const Vehicle& vehicle);
+/// Reads what write_trajectory_json writes ("columns" in any order, extra columns ignored). Throws
+/// std::runtime_error naming the file and sample on a missing column, a non-number, non-finite
+/// values or decreasing time.
+TimedTrajectory read_trajectory_json(const std::string& path);
+/// Reads a trajectory in either format: JSON when the file's first non-blank character is '{',
+/// CSV otherwise (the extension is not trusted).
+TimedTrajectory read_trajectory_file(const std::string& path);
 
 /// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomically(const std::string& path, const std::string& contents);
