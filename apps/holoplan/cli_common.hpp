@@ -9,11 +9,12 @@
 
 namespace holoplan::cli {
 
-/// Exit codes shared by all subcommands.
+/// Exit codes shared by all subcommands (the README's CLI section states the same rule).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailure = 1,       ///< an operation failed for a reason that is not the input's fault
-  kExitBadInput = 2,      ///< bad arguments, bad files
+  kExitFailure = 1,       ///< an internal error that is nobody's input's fault
+  kExitBadInput = 2,      ///< bad arguments or options; bad, missing or unreadable files; an output file or
+                          ///< folder that cannot be written or that the tool refuses to write; a port in use
   kExitNoPath = 3,        ///< planning found no path within its limits
   kExitTimingFailed = 4,  ///< time parameterisation failed
   kExitExecutionFailed = 5,  ///< the run started and the vehicle did not complete it
@@ -23,7 +24,26 @@ enum ExitCode : int {
 struct CliError : std::runtime_error {
   CliError(int code, const std::string& message) : std::runtime_error(message), exit_code(code) {}
   int exit_code;
+  bool json_printed = false;  ///< the subcommand already printed its --json object for this error
 };
+
+/// Prints {"status": "error", "exit_code": code, "error": message} as one line on stdout.
+void print_json_error(int code, const std::string& message);
+
+/// Runs `body`; when it throws a CliError and `json` is set, first prints one JSON object
+/// {"status": "error", "exit_code", "error"} on stdout, so that --json always yields an object.
+template <class F>
+void with_json_errors(bool json, F&& body) {
+  try {
+    body();
+  } catch (const CliError& e) {
+    if (json && !e.json_printed) print_json_error(e.exit_code, e.what());
+    throw;
+  } catch (const std::exception& e) {
+    if (json) print_json_error(kExitBadInput, e.what());
+    throw;
+  }
+}
 
 /// Parses "a,b,c" into three finite numbers; `what` names the option in the error.
 std::array<double, 3> parse_triple(const std::string& text, const std::string& what);

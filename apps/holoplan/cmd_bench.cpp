@@ -1,6 +1,7 @@
 // `holoplan bench` and `holoplan bench merge`: planner benchmarks over recorded maps, written as
 // OMPL benchmark logs, a runs CSV, a Markdown summary and plots (see benchmarks/runner/runner.hpp).
 #include "cli_common.hpp"
+#include "output_folder.hpp"
 
 #include <atomic>
 #include <csignal>
@@ -68,6 +69,9 @@ void run_bench(const BenchOptions& o) {
     throw CliError(kExitBadInput, e.what());
   }
   bench::PlannerBackend backend(vehicle, config.timing);
+  // bench resumes into its own --out, so it writes in place; a run that fails (a bad .scen, an
+  // unreadable map) removes what it created in a new or empty folder.
+  InPlaceOutputFolder folder(config.out, "bench", "--out", "bench.json");
   struct sigaction action {};
   action.sa_handler = on_interrupt;
   sigemptyset(&action.sa_mask);
@@ -77,7 +81,10 @@ void run_bench(const BenchOptions& o) {
   bench::BenchOutcome outcome;
   try {
     outcome = bench::run_benchmark(config, backend, g_interrupt, std::cerr);
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    folder.discard();
     throw CliError(kExitBadInput, e.what());
   }
   sigaction(SIGINT, &old_int, nullptr);
@@ -122,9 +129,11 @@ void add_bench_command(CLI::App& app) {
   merge->add_option("shards", *shards, "Shard output folders")->required();
   merge->callback([merge_out, shards] {
     int runs = 0;
+    InPlaceOutputFolder folder(*merge_out, "bench", "--out", "bench.json");
     try {
       runs = bench::merge_benchmarks(*merge_out, *shards, std::cerr);
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::exception& e) {
+      folder.discard();
       throw CliError(kExitBadInput, e.what());
     }
     std::cout << *merge_out << ": " << runs << " runs merged from " << shards->size() << " folders\n";

@@ -2,6 +2,7 @@
 // path under the vehicle's motor and slip limits, start the vehicle simulator, execute over the UDP
 // link, and write the path, the trajectory, the executed log, a summary and pictures to one folder.
 #include "cli_common.hpp"
+#include "output_folder.hpp"
 
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/simulator.hpp"
@@ -56,6 +57,9 @@ auto or_bad_input(F&& f) {
   }
 }
 
+const std::vector<std::string> kDemoFiles = {"path.csv",     "trajectory.csv", "trajectory.json",
+                                             "executed.csv", "plan.png",       "profiles.png"};
+
 void progress(const DemoOptions& o, const std::string& line) {
   if (!o.json) std::cerr << line << "\n";
 }
@@ -70,12 +74,9 @@ void run_demo(const DemoOptions& o) {
   if (!to) throw CliError(kExitBadInput, o.stations + ": no station named '" + o.to + "'");
 
   // Everything is written into a staging folder and moved into place at the end: an aborted demo
-  // leaves no half-written output behind.
-  const fs::path out(o.out);
-  const fs::path staging = out.string() + ".partial";
-  fs::remove_all(staging);
-  fs::create_directories(staging);
-  auto file = [&](const char* name) { return (staging / name).string(); };
+  // leaves no half-written output behind, and the target is checked before any work is done.
+  OutputFolder out(o.out, "demo");
+  auto file = [&](const char* name) { return out.file(name); };
 
   // 1. Plan.
   planner::PlannerContext context(map.grid, planner::vehicle_footprint(vehicle));
@@ -86,7 +87,6 @@ void run_demo(const DemoOptions& o) {
   request.cost.slip_ratio = vehicle.geometry.slip_ratio();
   const planner::PlanResult plan = planner::plan(context, request, planner::StopCondition::after(o.time_limit));
   if (!plan.solved()) {
-    fs::remove_all(staging);
     throw CliError(planner::is_bad_input(plan.status) ? kExitBadInput : kExitNoPath,
                    std::string("planning ") + o.from + " -> " + o.to + " failed (" + planner::to_string(plan.status) +
                        "): " + plan.message);
@@ -104,7 +104,6 @@ void run_demo(const DemoOptions& o) {
   const planner::TimingResult timing = planner::time_path_collision_free(
       timing_request, [&context](const kinematics::Path& poses) { return planner::first_collision(context, poses); });
   if (!timing.ok()) {
-    fs::remove_all(staging);
     throw CliError(kExitTimingFailed, std::string("timing failed (") + planner::to_string(timing.status) + "): " +
                                           timing.message);
   }
@@ -175,17 +174,16 @@ void run_demo(const DemoOptions& o) {
         {"rms_tracking_error_m", run.rms_tracking_error_m},
         {"max_tracking_error_m", run.max_tracking_error_m},
         {"errors_from_ground_truth", run.errors_from_ground_truth}}},
-      {"files", {"path.csv", "trajectory.csv", "trajectory.json", "executed.csv", "plan.png", "profiles.png"}},
+      {"files", kDemoFiles},
   };
   kinematics::write_file_atomically(file("summary.json"), summary.dump(2) + "\n");
-
-  fs::remove_all(out);
-  if (out.has_parent_path()) fs::create_directories(out.parent_path());
-  fs::rename(staging, out);
+  std::vector<std::string> written(kDemoFiles.begin(), kDemoFiles.end());
+  written.push_back("summary.json");
+  out.commit(written);
   if (o.json) {
     std::cout << summary.dump() << "\n";
   } else {
-    std::cout << "demo written to " << out.string() << "/: path.csv trajectory.csv trajectory.json executed.csv "
+    std::cout << "demo written to " << o.out << (o.out.back() == '/' ? "" : "/") << ": path.csv trajectory.csv trajectory.json executed.csv "
               << "plan.png profiles.png summary.json\n";
   }
   if (run.status != executor::ExecutionStatus::Completed) {
@@ -205,12 +203,12 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--vehicle", o->vehicle, "Vehicle file")->capture_default_str();
   cmd->add_option("--from", o->from, "Start station")->capture_default_str();
   cmd->add_option("--to", o->to, "Goal station")->capture_default_str();
-  cmd->add_option("--out", o->out, "Output folder (replaced)")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder: new, empty, or a previous demo output (replaced)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed for the planner and the simulator")->capture_default_str();
   cmd->add_option("--time-limit", o->time_limit, "Planning time limit, s")->capture_default_str();
   cmd->add_flag("--real-time", o->real_time, "Run the simulator in real time instead of lock-step");
   cmd->add_flag("--json", o->json, "Print the summary as one JSON object");
-  cmd->callback([o] { run_demo(*o); });
+  cmd->callback([o] { with_json_errors(o->json, [&] { run_demo(*o); }); });
 }
 
 }  // namespace holoplan::cli

@@ -1,5 +1,6 @@
 // `holoplan map info|generate`: inspect any supported map, generate a crowded factory floor.
 #include "cli_common.hpp"
+#include "output_folder.hpp"
 
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/maps/factory_generator.hpp"
@@ -154,17 +155,18 @@ void map_generate(const GenerateOptions& o) {
   }
   const std::string problem = p.validate();
   if (!problem.empty()) throw CliError(kExitBadInput, problem);
+  // Written beside the target and moved into place whole; only a previous `map generate` output
+  // is replaced.
+  OutputFolder out(o.out, "map generate");
   const maps::FactoryMap f = maps::generate_factory(p);
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec) throw CliError(kExitBadInput, o.out + ": cannot create folder: " + ec.message());
-  const std::string dir = o.out.empty() || o.out.back() == '/' ? o.out : o.out + "/";
   try {
-    maps::save_map_server(f.grid, dir + "factory.yaml");
-    maps::save_stations(f.stations, dir + "stations.yaml", "factory.yaml");
+    maps::save_map_server(f.grid, out.file("factory.yaml"));
+    maps::save_stations(f.stations, out.file("stations.yaml"), "factory.yaml");
   } catch (const std::exception& e) {
-    throw CliError(kExitFailure, e.what());
+    throw CliError(kExitBadInput, "--out " + o.out + ": " + e.what());
   }
+  out.commit({"factory.yaml", "factory.pgm", "stations.yaml"});
+  const std::string dir = o.out.back() == '/' ? o.out : o.out + "/";
   const double n = static_cast<double>(f.grid.cell_count());
   nlohmann::json j = {
       {"map", dir + "factory.yaml"},
@@ -243,7 +245,7 @@ void add_map_commands(CLI::App& app) {
   generate->add_option("--resolution", gen->resolution, "Metres per cell (default 0.05)");
   generate->add_option("--density", gen->density, "0 roomy .. 1 as crowded as the vehicle allows (default 0.7)");
   generate->add_option("--vehicle", gen->vehicle, "Vehicle YAML whose footprint sizes the aisles (default 1.2 x 0.8 m)");
-  generate->add_option("--out", gen->out, "Output folder (created if missing)")->required();
+  generate->add_option("--out", gen->out, "Output folder: new, empty, or a previous map generate output (replaced)")->required();
   generate->callback([gen] { map_generate(*gen); });
 
   auto check = std::make_shared<CheckOptions>();

@@ -1,5 +1,6 @@
 // `holoplan plan`: one SE(2) path on a map, between two stations or two poses, written as path CSV.
 #include "cli_common.hpp"
+#include "output_folder.hpp"
 #include "timing_cli.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -57,6 +58,10 @@ void run_plan(const PlanOptions& o) {
   const bool by_pose = !o.start.empty() || !o.goal.empty();
   if (by_station == by_pose)
     throw CliError(kExitBadInput, "give either --stations with --from and --to, or --start and --goal");
+  // Both outputs are checked before any work and written together at the end, or not at all.
+  OutputFiles outputs;
+  const std::string path_file = o.path_out.empty() ? "" : outputs.add(o.path_out, "--path-out");
+  const std::string trajectory_file = o.timing.out.empty() ? "" : outputs.add(o.timing.out, "--out");
   kinematics::Vehicle vehicle;
   try {
     vehicle = kinematics::load_vehicle_file(o.vehicle);
@@ -127,26 +132,41 @@ void run_plan(const PlanOptions& o) {
                       {"components", info.components}, {"time_s", info.build_time_s}};
       result = roadmap.plan(*context, request, planner::StopCondition::after(o.time_limit));
     } catch (const std::runtime_error& e) {
-      throw CliError(kExitFailure, e.what());
+      throw CliError(kExitBadInput, e.what());  // the roadmap file cannot be read or written
     }
   } else {
     result = planner::plan(*context, request, planner::StopCondition::after(o.time_limit));
   }
-  if (planner::is_bad_input(result.status)) throw CliError(kExitBadInput, result.message);
-  if (!result.solved()) throw CliError(kExitNoPath, result.message);
-  if (!o.path_out.empty()) {
+  if (!result.solved()) {
+    CliError error(planner::is_bad_input(result.status) ? kExitBadInput : kExitNoPath, result.message);
+    if (o.json) {
+      std::cout << nlohmann::json{{"status", planner::to_string(result.status)},
+                                  {"exit_code", error.exit_code},
+                                  {"error", result.message},
+                                  {"planner", result.planner},
+                                  {"planning_time_s", result.planning_time_s},
+                                  {"context_build_time_s", context->build_time_s()}}
+                       .dump()
+                << "\n";
+      error.json_printed = true;
+    }
+    throw error;
+  }
+  if (!path_file.empty()) {
     try {
-      kinematics::write_path_csv(o.path_out, result.path);
+      kinematics::write_path_csv(path_file, result.path);
     } catch (const std::exception& e) {
-      throw CliError(kExitFailure, e.what());
+      throw CliError(kExitBadInput, o.path_out + ": " + e.what());
     }
   }
   nlohmann::json timing;
-  if (!o.timing.out.empty()) {
+  if (!trajectory_file.empty()) {
     timing = run_timing_and_write(result.path, vehicle, o.timing,
-                                  [&context](const kinematics::Path& poses) { return planner::first_collision(*context, poses); });
+                                  [&context](const kinematics::Path& poses) { return planner::first_collision(*context, poses); },
+                                  trajectory_file);
     timing["trajectory_collision_free"] = true;
   }
+  outputs.commit();
   if (o.json) {
     nlohmann::json j = {{"status", planner::to_string(result.status)},
                         {"path_length", result.cost.translation_length},
@@ -205,7 +225,7 @@ void add_plan_command(CLI::App& app) {
                   "Roadmap kind: PRM* (edges checked when built) or LazyPRM* (checked by the queries that use them); "
                   "default LazyPRM* with --planner LazyPRM*, else PRM*");
   cmd->add_flag("--verbose", o->verbose, "Show OMPL's log and the pipeline stages");
-  cmd->callback([o] { run_plan(*o); });
+  cmd->callback([o] { with_json_errors(o->json, [&] { run_plan(*o); }); });
 }
 
 }  // namespace holoplan::cli

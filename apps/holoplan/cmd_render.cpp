@@ -1,6 +1,7 @@
 // `holoplan render`: pictures of a map with its stations, a path, the footprint along a trajectory,
 // executed against planned (--out), and the profiles against the vehicle's limits (--profiles).
 #include "cli_common.hpp"
+#include "output_folder.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -16,6 +17,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <tuple>
 
 namespace holoplan::cli {
@@ -73,16 +75,21 @@ void run_render(const RenderArgs& a) {
   for (const std::string* file : {&a.out, &a.profiles}) {
     if (!file->empty()) load_or_fail([&] { return render::picture_format_of(*file); });
   }
+  // Both pictures are checked before any work and written together at the end, or not at all.
+  OutputFiles outputs;
+  const std::string out_file = a.out.empty() ? "" : outputs.add(a.out, "--out");
+  const std::string profiles_file = a.profiles.empty() ? "" : outputs.add(a.profiles, "--profiles");
 
   std::optional<kin::Vehicle> vehicle;
   if (!a.vehicle.empty()) vehicle = load_or_fail([&] { return kin::load_vehicle_file(a.vehicle); });
   std::optional<kin::Path> path;
   if (!a.path.empty()) path = load_or_fail([&] { return kin::read_path_csv(a.path); });
   std::optional<kin::TimedTrajectory> planned, executed;
-  if (!a.trajectory.empty()) planned = load_or_fail([&] { return kin::read_trajectory_csv(a.trajectory); });
-  if (!a.executed.empty()) executed = load_or_fail([&] { return kin::read_trajectory_csv(a.executed); });
+  if (!a.trajectory.empty()) planned = load_or_fail([&] { return kin::read_trajectory_file(a.trajectory); });
+  if (!a.executed.empty()) executed = load_or_fail([&] { return kin::read_trajectory_file(a.executed); });
 
   nlohmann::json report = nlohmann::json::object();
+  std::ostringstream said;  // printed once everything is written
   if (!a.out.empty()) {
     maps::MapLoadOptions map_options;
     map_options.resolution = a.resolution;
@@ -106,7 +113,7 @@ void run_render(const RenderArgs& a) {
     options.crop = a.crop == "none" ? render::Crop::None : render::Crop::Auto;
     options.title = a.title;
     const auto start = std::chrono::steady_clock::now();
-    const render::SceneLayout layout = load_or_fail([&] { return render::render_scene(scene, options, a.out); });
+    const render::SceneLayout layout = load_or_fail([&] { return render::render_scene(scene, options, out_file); });
     const double took = seconds_since(start);
     report["out"] = {{"file", a.out},
                      {"width_px", layout.view.width_px},
@@ -119,7 +126,7 @@ void run_render(const RenderArgs& a) {
                      {"stations", scene.stations.size()},
                      {"render_s", took}};
     if (!a.as_json) {
-      std::cout << "wrote " << a.out << " (" << layout.view.width_px << "x" << layout.view.height_px << " px, "
+      said << "wrote " << a.out << " (" << layout.view.width_px << "x" << layout.view.height_px << " px, "
                 << layout.view.scale << " px/m, " << took << " s)\n";
     }
   }
@@ -133,15 +140,17 @@ void run_render(const RenderArgs& a) {
     options.title = a.title;
     options.executed = planned && executed ? &*executed : nullptr;
     const auto start = std::chrono::steady_clock::now();
-    load_or_fail([&] { return render::render_profiles(*primary, *vehicle, a.profiles, options); });
+    load_or_fail([&] { return render::render_profiles(*primary, *vehicle, profiles_file, options); });
     const double took = seconds_since(start);
     report["profiles"] = {{"file", a.profiles}, {"width_px", options.width_px}, {"height_px", options.height_px},
                           {"render_s", took}};
     if (!a.as_json) {
-      std::cout << "wrote " << a.profiles << " (" << options.width_px << "x" << options.height_px << " px, " << took
+      said << "wrote " << a.profiles << " (" << options.width_px << "x" << options.height_px << " px, " << took
                 << " s)\n";
     }
   }
+  outputs.commit();
+  std::cout << said.str();
   if (a.as_json) std::cout << report.dump(2) << "\n";
 }
 
@@ -156,8 +165,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--resolution", a->resolution, "Metres per cell for bare images and .map files");
   cmd->add_option("--stations", a->stations, "stations.yaml: markers with heading and name");
   cmd->add_option("--path", a->path, "Path CSV (x,y,theta)");
-  cmd->add_option("--trajectory", a->trajectory, "Planned trajectory CSV (t,x,y,theta,...)");
-  cmd->add_option("--executed", a->executed, "Executed trajectory CSV, drawn against the planned one");
+  cmd->add_option("--trajectory", a->trajectory, "Planned trajectory, CSV (t,x,y,theta,...) or the JSON `timing --format json` writes");
+  cmd->add_option("--executed", a->executed, "Executed trajectory (CSV or JSON), drawn against the planned one");
   cmd->add_option("--vehicle", a->vehicle, "Vehicle YAML: footprint size and limits");
   cmd->add_option("--footprint-interval", a->footprint_interval, "Seconds between drawn footprints (paper: 0.33)");
   cmd->add_option("--footprints-along", a->footprints_along, "Trajectory the footprints follow")
@@ -170,7 +179,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "Map picture to write (.png or .svg)");
   cmd->add_option("--profiles", a->profiles, "Profiles picture to write (.png or .svg)");
   cmd->add_flag("--json", a->as_json, "Print what was written as JSON");
-  cmd->callback([a] { run_render(*a); });
+  cmd->callback([a] { with_json_errors(a->as_json, [&] { run_render(*a); }); });
 }
 
 }  // namespace holoplan::cli

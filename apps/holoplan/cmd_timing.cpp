@@ -1,6 +1,8 @@
 // `holoplan timing`: a path CSV and a vehicle file in, a time-optimal trajectory (CSV or JSON) out.
 #include "timing_cli.hpp"
 
+#include "output_folder.hpp"
+
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/map_loader.hpp"
@@ -31,7 +33,7 @@ void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
 }
 
 nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& vehicle, const TimingCliOptions& o,
-                                    const CollisionCheck& collides) {
+                                    const CollisionCheck& collides, const std::string& write_to) {
   planner::TimingRequest req;
   req.path = path;
   req.vehicle = vehicle;
@@ -61,13 +63,14 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
     case planner::TimingStatus::LimitCheckFailed:
       throw CliError(kExitTimingFailed, "timing failed: " + r.message);
   }
+  const std::string& file = write_to.empty() ? o.out : write_to;
   try {
     if (format == "json")
-      kin::write_trajectory_json(o.out, r.trajectory, vehicle);
+      kin::write_trajectory_json(file, r.trajectory, vehicle);
     else
-      kin::write_trajectory_csv(o.out, r.trajectory);
+      kin::write_trajectory_csv(file, r.trajectory);
   } catch (const std::exception& e) {
-    throw CliError(kExitFailure, e.what());
+    throw CliError(kExitBadInput, "--out " + o.out + ": " + e.what());  // an output that cannot be written
   }
   return nlohmann::json{{"duration", r.duration},
                         {"timing_time_s", r.total_time_s},
@@ -120,7 +123,10 @@ void add_timing_command(CLI::App& app) {
   cmd->add_option("--map", o->map, "Map to check the timed trajectory against (nothing is written when it collides)");
   cmd->add_option("--resolution", o->resolution, "Metres per cell for .map files and bare images (with --map)");
   cmd->add_flag("--json", o->json, "Print a JSON summary on stdout");
-  cmd->callback([o] {
+  auto run = [o] {
+    // The output is checked before the work and moved into place only when everything succeeded.
+    OutputFiles outputs;
+    const std::string out_file = outputs.add(o->timing.out, "--out");
     kin::Vehicle vehicle;
     kin::Path path;
     try {
@@ -152,10 +158,11 @@ void add_timing_command(CLI::App& app) {
     if (checker) collides = [&checker](const kin::Path& poses) { return planner::first_collision(poses, *checker); };
     nlohmann::json summary;
     try {
-      summary = run_timing_and_write(path, vehicle, o->timing, collides);
+      summary = run_timing_and_write(path, vehicle, o->timing, collides, out_file);
     } catch (const CliError& e) {
       throw CliError(e.exit_code, o->path + ": " + e.what());
     }
+    outputs.commit();
     if (checker) summary["trajectory_collision_free"] = true;
     if (o->json) {
       std::cout << summary.dump(2) << "\n";
@@ -166,7 +173,8 @@ void add_timing_command(CLI::App& app) {
               << summary["grid_points"].get<int>() << " grid points, largest limit ratio "
               << summary["max_limit_ratio"].get<double>() << " on " << summary["limiting"].get<std::string>() << ")\n";
     if (!summary["message"].get<std::string>().empty()) std::cout << "note: " << summary["message"].get<std::string>() << "\n";
-  });
+  };
+  cmd->callback([o, run] { with_json_errors(o->json, run); });
 }
 
 }  // namespace holoplan::cli

@@ -1,11 +1,17 @@
 // The holoplan command-line tool: one subcommand per job (see `holoplan --help`).
 #include "cli_common.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <iostream>
 #include <sstream>
 
 namespace holoplan::cli {
+
+void print_json_error(int code, const std::string& message) {
+  std::cout << nlohmann::json{{"status", "error"}, {"exit_code", code}, {"error", message}}.dump() << "\n";
+}
 
 std::array<double, 3> parse_triple(const std::string& text, const std::string& what) {
   std::array<double, 3> out{};

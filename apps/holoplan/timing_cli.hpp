@@ -33,13 +33,15 @@ void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required);
 /// Index of the first pose (or motion between poses) in collision, -1 when all are free.
 using CollisionCheck = planner::FirstCollision;
 
-/// Times `path` for `vehicle`, writes o.out atomically, and returns the summary (duration,
+/// Times `path` for `vehicle`, writes `write_to` (o.out when empty) atomically, and returns the summary (duration,
 /// timing_time_s, solver, grid_points, max_limit_ratio, limiting, reachability_time_s, ipopt_time_s,
 /// ipopt_iterations, samples, ...). With `collides`, the timed poses are checked first (the spline
 /// through the path deviates from it a little). Throws CliError: kExitBadInput for bad options or an
-/// unusable path, kExitTimingFailed when no trajectory meets the limits or the timed one collides
-/// (nothing is written then).
+/// unusable path or an unwritable file, kExitTimingFailed when no trajectory meets the limits or the
+/// timed one collides (nothing is written then). `write_to` is the temporary of an OutputFiles when
+/// the caller commits several outputs together; the format still follows o.out.
 nlohmann::json run_timing_and_write(const kinematics::Path& path, const kinematics::Vehicle& vehicle,
-                                    const TimingCliOptions& o, const CollisionCheck& collides = {});
+                                    const TimingCliOptions& o, const CollisionCheck& collides = {},
+                                    const std::string& write_to = "");
 
 }  // namespace holoplan::cli

@@ -22,3 +22,7 @@ holoplan_add_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nl
 add_dependencies(test_plan_cli holoplan)
 holoplan_add_test(test_plan_roadmap_cli SOURCES test_plan_roadmap_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_plan_roadmap_cli holoplan)
+# Output folders and files (issue 22): the shared helper of the folder- and file-writing commands.
+holoplan_add_test(test_output_folder SOURCES test_output_folder.cpp ${PROJECT_SOURCE_DIR}/apps/holoplan/output_folder.cpp
+  LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(test_output_folder PRIVATE ${PROJECT_SOURCE_DIR}/apps/holoplan)

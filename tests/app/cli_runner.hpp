@@ -3,9 +3,11 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,6 +43,23 @@ inline CliRun run_command(const std::string& command) {
 
 /// Runs `holoplan <args>` (args are passed to the shell as written).
 inline CliRun run_cli(const std::string& args) { return run_command(std::string(HOLOPLAN_CLI) + " " + args); }
+
+/// A new empty folder under the test temp dir, unique per call (mkdtemp), so that tests run in
+/// parallel never share one.
+inline std::string make_temp_dir(const std::string& name) {
+  std::string templ = ::testing::TempDir() + "holoplan_" + name + "_XXXXXX";
+  if (!::mkdtemp(templ.data())) return {};
+  return templ;
+}
+
+/// A folder nobody may create files in: /proc for root (which ignores permission bits), otherwise
+/// a fresh folder with its write permission removed.
+inline std::string read_only_dir(const std::string& name) {
+  if (::geteuid() == 0) return "/proc";
+  const std::string dir = make_temp_dir(name);
+  ::chmod(dir.c_str(), 0555);
+  return dir;
+}
 
 inline std::string source_path(const std::string& relative) { return std::string(HOLOPLAN_SOURCE_DIR) + "/" + relative; }
 

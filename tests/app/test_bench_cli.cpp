@@ -125,5 +125,26 @@ TEST(BenchCli, BadInputExitsWithCodeTwoNamingTheProblem) {
   EXPECT_NE(r.err.find("bench.json"), std::string::npos) << r.err;
 }
 
+// Issue 22 items 1, 2 and 14 for bench: a foreign non-empty --out is refused; a run that fails on a
+// bad .scen leaves nothing in a new --out (it left bench.json, maps/ and runs.csv).
+TEST(BenchCli, ForeignOutIsRefusedAndABadScenLeavesNothing) {
+  const std::string dir = make_temp_dir("bench_outputs");
+  fs::create_directories(dir + "/theirs");
+  std::ofstream(dir + "/theirs/notes.txt") << "mine";
+  CliRun r = run_cli(bench_args(dir + "/theirs/"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a previous output of `holoplan bench`"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(dir + "/theirs/notes.txt"), "mine");
+  fs::create_directories(dir + "/maps");
+  fs::copy_file(std::string(HOLOPLAN_SHARED_DIR) + "/maps/movingai_lacam_random/random-32-32-10.map",
+                dir + "/maps/small.map");
+  std::ofstream(dir + "/maps/small.map.scen") << "version 1\n0\tsmall.map\t32\t32\tnot\ta\tscen\trow\n";
+  r = run_cli("bench --maps " + dir + "/maps/small.map --vehicle " + source_path("vehicles/west-asada-prototype.yaml") +
+              " --planners holoplan --queries scen:2 --time-limit 0.2 --timing none --out " + dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("small.map.scen"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
 }  // namespace
 }  // namespace holoplan::testing

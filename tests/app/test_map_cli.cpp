@@ -213,5 +213,31 @@ TEST(MapCli, BenchRefusesScenFilesThatDoNotFitTheirMap) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 22 items 1 and 2, for `map generate`: a foreign non-empty folder and the working folder are
+// refused; a previous output of map generate is replaced whole.
+TEST(MapCli, GenerateWritesOnlyANewFolderOrReplacesItsOwnOutput) {
+  const std::string root = make_temp_dir("map_generate_out");
+  const std::string args = "map generate --size 20x15 --resolution 0.1 --out ";
+  std::filesystem::create_directories(root + "/theirs");
+  std::ofstream(root + "/theirs/notes.txt") << "mine";
+  CliRun r = run_cli(args + root + "/theirs/");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a previous output of `holoplan map generate`"), std::string::npos) << r.err;
+  EXPECT_EQ(read_all(root + "/theirs/notes.txt"), "mine");
+  r = run_command("cd " + root + "/theirs && " + HOLOPLAN_CLI + " " + args + ".");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("refusing"), std::string::npos) << r.err;
+  ASSERT_EQ(run_cli(args + root + "/gen --seed 1").exit_code, 0);
+  const std::string first = read_all(root + "/gen/factory.pgm");
+  r = run_cli(args + root + "/gen/ --seed 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read_all(root + "/gen/factory.pgm"), first);
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(root)) entries += e.path().filename() == "theirs" ? 0 : 1;
+  EXPECT_EQ(entries, 1u) << "nothing staged or set aside is left";
+  // The bundled floor is marked as map generate's output, so data/README.md's command can rewrite it.
+  EXPECT_NE(read_all(source_path("data/factory/.holoplan-output")).find("\"map generate\""), std::string::npos);
+}
+
 }  // namespace
 }  // namespace holoplan::testing

@@ -5,6 +5,7 @@
 #include "cli_runner.hpp"
 #include "holoplan/planner/planner_registry.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -108,6 +109,47 @@ TEST(PlanCli, UnreachableGoalExitsThreeAndSaysWhatWasTried) {
   const CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --time-limit 0.3");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("tried"), std::string::npos) << r.err;
+}
+
+// Issue 22 item 17: --json prints one object even when there is no path (exit 3) or the input is bad.
+TEST(PlanCli, JsonIsPrintedWhenThereIsNoPathAndOnBadInput) {
+  CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --time-limit 0.3 --json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NE(j["status"], "solved");
+  EXPECT_EQ(j["exit_code"], 3);
+  EXPECT_NE(j["error"].get<std::string>().find("tried"), std::string::npos) << r.out;
+  EXPECT_TRUE(j.contains("planning_time_s"));
+  r = run_cli(movingai_args("/nonexistent/m.map") + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --json");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "error");
+  EXPECT_EQ(j["exit_code"], 2);
+}
+
+// Issue 22 item 14: plan's outputs (--path-out, --out) are written together or not at all.
+TEST(PlanCli, NoOutputIsLeftWhenAnotherCannotBeWrittenOrTheTimingFails) {
+  const std::string dir = make_temp_dir("plan_outputs");
+  const std::string ok = dir + "/ok.csv", traj = dir + "/t.csv";
+  CliRun r = run_cli(factory_args() + " --from dock_1 --to press_1 --path-out " + ok + " --out " +
+                     read_only_dir("plan_ro") + "/t.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  // The timing fails (exit 4): the path is not left either.
+  r = run_cli(factory_args() + " --from dock_1 --to press_1 --path-out " + ok + " --out " + traj + " --start-speed 50");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  // Start == goal: whatever the outcome, both files or none.
+  r = run_cli(factory_args() + " --from dock_1 --to dock_1 --path-out " + ok + " --out " + traj);
+  EXPECT_EQ(std::filesystem::exists(ok), r.exit_code == 0) << r.err;
+  EXPECT_EQ(std::filesystem::exists(traj), r.exit_code == 0) << r.err;
+  std::filesystem::remove(ok);
+  std::filesystem::remove(traj);
+  r = run_cli(factory_args() + " --from dock_1 --to press_1 --path-out " + ok + " --out " + traj);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(ok));
+  EXPECT_TRUE(std::filesystem::exists(traj));
 }
 
 }  // namespace

@@ -156,5 +156,25 @@ TEST_F(RenderCli, BadInputExitsTwoNamingTheFile) {
   EXPECT_FALSE(std::ifstream(file("a.png")).good()) << "nothing written on bad input";
 }
 
+// Issue 22 item 14: --out and --profiles are written together or not at all.
+TEST_F(RenderCli, NoPictureIsLeftWhenTheOtherCannotBeWritten) {
+  const kin::Vehicle vehicle = kin::load_vehicle_file(kVehicle);
+  kin::write_trajectory_csv(file("t.csv"), render::test::constant_velocity(vehicle.geometry, {5.0, 10.0, 0.0},
+                                                                         {0.5, 0.0, 0.1}, 5.0, 0.05));
+  const std::string ro = holoplan::testing::read_only_dir("render_ro");
+  CliRun r = run_cli("render --map " + kMap + " --trajectory " + file("t.csv") + " --vehicle " + kVehicle + " --out " +
+                     file("ok.png") + " --profiles " + ro + "/p.png --json");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--profiles " + ro + "/p.png"), std::string::npos) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["exit_code"], 2) << r.out;  // --json: an object in every case
+  EXPECT_FALSE(std::ifstream(file("ok.png")).good());
+  // The profiles fail after the map picture was drawn (no --vehicle): the map picture is not left.
+  r = run_cli("render --map " + kMap + " --trajectory " + file("t.csv") + " --out " + file("ok.png") + " --profiles " +
+              file("p.png"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(std::ifstream(file("ok.png")).good());
+  EXPECT_FALSE(std::ifstream(file("p.png")).good());
+}
+
 }  // namespace
 }  // namespace holoplan::testing

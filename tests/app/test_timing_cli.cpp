@@ -124,7 +124,7 @@ TEST_F(TimingCli, JerkLimitsThatCannotBeMetExitWithFourAndWriteNothing) {
   const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + file("slow-jerk.yaml", yaml) +
                             " --out " + out + " --json");
   EXPECT_EQ(r.exit_code, 4);
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["exit_code"], 4) << r.out;  // --json: an object in every case
   EXPECT_NE(r.err.find("sprocket_jerk"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
@@ -188,10 +188,48 @@ TEST_F(TimingCli, InfeasibleLimitsExitWithFourAndWriteNothing) {
   const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out +
                          " --start-speed 5 --json");
   EXPECT_EQ(r.exit_code, 4);
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  // Issue 22 item 17: with --json, stdout is one JSON object in every case.
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "error");
+  EXPECT_EQ(j["exit_code"], 4);
+  EXPECT_NE(j["error"].get<std::string>().find("rod_speed"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("timing failed"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("rod_speed"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Issue 22 item 13: an output that cannot be written is bad input (2), found before the work.
+TEST_F(TimingCli, OutIntoAMissingOrReadOnlyFolderExitsTwoNamingTheOption) {
+  for (const std::string& out : {file("missing/traj.csv"), read_only_dir("timing_ro") + "/traj.csv"}) {
+    const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out + " --json");
+    EXPECT_EQ(r.exit_code, 2) << out << ": " << r.err;
+    EXPECT_NE(r.err.find("--out " + out), std::string::npos) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["exit_code"], 2) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);  // path.csv only
+}
+
+// Issue 22 item 16: read what you write; the JSON trajectory is the CSV one.
+TEST_F(TimingCli, TheJsonTrajectoryReadsBackAsTheCsvOneAndRenderDrawsIt) {
+  const std::string csv = file("traj.csv"), json = file("traj.json");
+  ASSERT_EQ(holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + csv).exit_code, 0);
+  ASSERT_EQ(holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + json).exit_code, 0);
+  const kinematics::TimedTrajectory a = kinematics::read_trajectory_csv(csv);
+  const kinematics::TimedTrajectory b = kinematics::read_trajectory_file(json);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    EXPECT_NEAR(a.samples[i].t, b.samples[i].t, 1e-8);
+    EXPECT_NEAR(a.samples[i].pose.x, b.samples[i].pose.x, 1e-8);
+    EXPECT_NEAR(a.samples[i].actuators.psi_r_dot, b.samples[i].actuators.psi_r_dot, 1e-6);
+  }
+  // By content, not by name: a JSON file called .csv still reads.
+  fs::copy_file(json, file("named.csv"));
+  EXPECT_EQ(kinematics::read_trajectory_file(file("named.csv")).samples.size(), a.samples.size());
+  const CliRun r = holoplan("render --trajectory " + json + " --executed " + json + " --vehicle " + vehicle() +
+                            " --profiles " + file("profiles.png"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(file("profiles.png")));
 }
 
 }  // namespace
