@@ -61,7 +61,7 @@ void add_vehicle_commands(CLI::App& app) {
   auto as_json = std::make_shared<bool>(false);
   show->add_option("vehicle", *path, "Vehicle YAML file")->required();
   show->add_flag("--json", *as_json, "Print JSON");
-  show->callback([path, as_json] { show_vehicle(*path, *as_json); });
+  show->callback([path, as_json] { with_json_errors(*as_json, [&] { show_vehicle(*path, *as_json); }); });
 }
 
 void add_kinematics_command(CLI::App& app) {

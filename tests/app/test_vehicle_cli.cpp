@@ -71,5 +71,14 @@ TEST(VehicleCli, BadInputIsExitTwoWithOneClearLine) {
   EXPECT_EQ(run_cli("no-such-command").exit_code, 2);
 }
 
+// Issue 22 item 17: with --json, stdout is one JSON object also when the command fails.
+TEST(VehicleCli, ShowJsonPrintsAnObjectOnBadInput) {
+  const CliRun r = run_cli("vehicle show /no/such/vehicle.yaml --json");
+  EXPECT_EQ(r.exit_code, 2);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["exit_code"], 2);
+  EXPECT_NE(j["error"].get<std::string>().find("/no/such/vehicle.yaml"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace holoplan::testing
