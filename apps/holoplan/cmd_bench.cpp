@@ -71,7 +71,7 @@ void run_bench(const BenchOptions& o) {
   bench::PlannerBackend backend(vehicle, config.timing);
   // bench resumes into its own --out, so it writes in place; a run that fails (a bad .scen, an
   // unreadable map) removes what it created in a new or empty folder.
-  InPlaceOutputFolder folder(config.out, "bench", "--out", "bench.json");
+  InPlaceOutputFolder folder(config.out, "bench", "--out", LegacyOutput{"bench.json", {}});
   struct sigaction action {};
   action.sa_handler = on_interrupt;
   sigemptyset(&action.sa_mask);
@@ -129,7 +129,7 @@ void add_bench_command(CLI::App& app) {
   merge->add_option("shards", *shards, "Shard output folders")->required();
   merge->callback([merge_out, shards] {
     int runs = 0;
-    InPlaceOutputFolder folder(*merge_out, "bench", "--out", "bench.json");
+    InPlaceOutputFolder folder(*merge_out, "bench", "--out", LegacyOutput{"bench.json", {}});
     try {
       runs = bench::merge_benchmarks(*merge_out, *shards, std::cerr);
     } catch (const std::exception& e) {

@@ -75,7 +75,9 @@ void run_demo(const DemoOptions& o) {
 
   // Everything is written into a staging folder and moved into place at the end: an aborted demo
   // leaves no half-written output behind, and the target is checked before any work is done.
-  OutputFolder out(o.out, "demo");
+  std::vector<std::string> written(kDemoFiles.begin(), kDemoFiles.end());
+  written.push_back("summary.json");
+  OutputFolder out(o.out, "demo", "--out", LegacyOutput{"", written});  // an older demo's folder holds only these
   auto file = [&](const char* name) { return out.file(name); };
 
   // 1. Plan.
@@ -177,8 +179,6 @@ void run_demo(const DemoOptions& o) {
       {"files", kDemoFiles},
   };
   kinematics::write_file_atomically(file("summary.json"), summary.dump(2) + "\n");
-  std::vector<std::string> written(kDemoFiles.begin(), kDemoFiles.end());
-  written.push_back("summary.json");
   out.commit(written);
   if (o.json) {
     std::cout << summary.dump() << "\n";

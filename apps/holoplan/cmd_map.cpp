@@ -157,7 +157,8 @@ void map_generate(const GenerateOptions& o) {
   if (!problem.empty()) throw CliError(kExitBadInput, problem);
   // Written beside the target and moved into place whole; only a previous `map generate` output
   // is replaced.
-  OutputFolder out(o.out, "map generate");
+  const std::vector<std::string> written = {"factory.yaml", "factory.pgm", "stations.yaml"};
+  OutputFolder out(o.out, "map generate", "--out", LegacyOutput{"", written});
   const maps::FactoryMap f = maps::generate_factory(p);
   try {
     maps::save_map_server(f.grid, out.file("factory.yaml"));
@@ -165,7 +166,7 @@ void map_generate(const GenerateOptions& o) {
   } catch (const std::exception& e) {
     throw CliError(kExitBadInput, "--out " + o.out + ": " + e.what());
   }
-  out.commit({"factory.yaml", "factory.pgm", "stations.yaml"});
+  out.commit(written);
   const std::string dir = o.out.back() == '/' ? o.out : o.out + "/";
   const double n = static_cast<double>(f.grid.cell_count());
   nlohmann::json j = {

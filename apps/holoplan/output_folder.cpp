@@ -95,6 +95,16 @@ std::string top_component(const std::string& entry) {
   return p.empty() ? std::string() : p.begin()->string();
 }
 
+// Every entry of `folder` is one of `names`.
+bool holds_only(const fs::path& folder, const std::vector<std::string>& names) {
+  if (names.empty()) return false;
+  const std::set<std::string> allowed(names.begin(), names.end());
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder, ec))
+    if (!allowed.count(e.path().filename().string())) return false;
+  return !ec;
+}
+
 // A fresh folder named after `base` beside it ("<parent>/.<name>.<tag>-XXXXXX").
 fs::path make_sibling_folder(const fs::path& base, const std::string& tag) {
   std::string templ = (base.parent_path() / ("." + base.filename().string() + "." + tag + "-XXXXXX")).string();
@@ -105,7 +115,7 @@ fs::path make_sibling_folder(const fs::path& base, const std::string& tag) {
 }  // namespace
 
 void check_output_folder(const std::string& folder, const std::string& command, const std::string& option,
-                         const std::string& also_own) {
+                         const LegacyOutput& legacy) {
   const std::string what = option + " " + folder;
   if (folder.empty()) throw CliError(kExitBadInput, option + ": give a folder name");
   const std::string last = last_component(folder);
@@ -129,7 +139,8 @@ void check_output_folder(const std::string& folder, const std::string& command, 
   if (ec) throw CliError(kExitBadInput, what + ": cannot read the folder: " + ec.message());
   const Manifest m = read_manifest(target);
   if (!m.present) {
-    if (!also_own.empty() && fs::exists(target / also_own)) return;
+    if (!legacy.marker.empty() && fs::exists(target / legacy.marker)) return;
+    if (holds_only(target, legacy.files)) return;
     throw CliError(kExitBadInput, what + ": folder is not empty and is not a previous output of `holoplan " + command +
                                       "` (it has no " + kOutputManifest + "); give a new or empty folder");
   }
@@ -148,9 +159,10 @@ void check_output_folder(const std::string& folder, const std::string& command, 
   }
 }
 
-OutputFolder::OutputFolder(const std::string& target, std::string command, const std::string& option)
-    : target_text_(target), command_(std::move(command)), option_(option) {
-  check_output_folder(target, command_, option_);
+OutputFolder::OutputFolder(const std::string& target, std::string command, const std::string& option,
+                           LegacyOutput legacy)
+    : target_text_(target), command_(std::move(command)), option_(option), legacy_(std::move(legacy)) {
+  check_output_folder(target, command_, option_, legacy_);
   target_ = normalised(target);
   std::error_code ec;
   fs::create_directories(target_.parent_path(), ec);
@@ -172,7 +184,7 @@ OutputFolder::~OutputFolder() {
 void OutputFolder::commit(const std::vector<std::string>& files) {
   const std::string what = option_ + " " + target_text_;
   write_manifest(staging_, command_, &files, option_);
-  check_output_folder(target_text_, command_, option_);  // again: the folder may have changed meanwhile
+  check_output_folder(target_text_, command_, option_, legacy_);  // again: it may have changed meanwhile
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(target_, ec))) {
     fs::rename(staging_, target_, ec);
@@ -180,7 +192,8 @@ void OutputFolder::commit(const std::vector<std::string>& files) {
     committed_ = true;
     return;
   }
-  const Manifest old = read_manifest(target_);
+  Manifest old = read_manifest(target_);
+  if (!old.present && holds_only(target_, legacy_.files)) old.files = legacy_.files;
   const fs::path aside = make_sibling_folder(target_, "holoplan-old");
   if (aside.empty()) throw CliError(kExitBadInput, what + ": cannot write beside it: " + std::strerror(errno));
   fs::rename(target_, aside, ec);
@@ -216,8 +229,8 @@ void OutputFolder::commit(const std::vector<std::string>& files) {
 }
 
 InPlaceOutputFolder::InPlaceOutputFolder(const std::string& target, const std::string& command,
-                                         const std::string& option, const std::string& also_own) {
-  check_output_folder(target, command, option, also_own);
+                                         const std::string& option, const LegacyOutput& legacy) {
+  check_output_folder(target, command, option, legacy);
   target_ = normalised(target);
   std::error_code ec;
   if (fs::exists(target_, ec)) {

@@ -12,14 +12,19 @@ namespace holoplan::cli {
 /// Name of the manifest a folder-writing command leaves in its folder: JSON {"command", "files"}.
 inline constexpr const char* kOutputManifest = ".holoplan-output";
 
+/// How a command recognises its own output written before manifests existed.
+struct LegacyOutput {
+  std::string marker;              ///< a file whose presence marks it (bench.json for bench); empty: none
+  std::vector<std::string> files;  ///< or: it holds only these names (demo, map generate); they are its files
+};
+
 /// Throws CliError(kExitBadInput) naming `option` when `folder` may not be written by `command`:
 /// empty, ".", "..", "/", the home folder or one of its ancestors, the working folder or one of its
 /// ancestors, not a folder, or a non-empty folder that is not a previous output of `command` (its
 /// manifest names another command, or it holds files the manifest does not list). A missing folder
-/// is fine. `also_own` names a file whose presence marks a previous output written before manifests
-/// existed (bench.json for bench).
+/// is fine, and so is a folder `legacy` recognises.
 void check_output_folder(const std::string& folder, const std::string& command, const std::string& option,
-                         const std::string& also_own = "");
+                         const LegacyOutput& legacy = {});
 
 /// A folder one command writes as a whole: built in a staging folder beside the target, which
 /// replaces the target (or a previous output of the same command) only in commit(). Destroying an
@@ -27,7 +32,8 @@ void check_output_folder(const std::string& folder, const std::string& command, 
 class OutputFolder {
  public:
   /// Checks the target (check_output_folder) and creates the staging folder; throws CliError.
-  OutputFolder(const std::string& target, std::string command, const std::string& option = "--out");
+  OutputFolder(const std::string& target, std::string command, const std::string& option = "--out",
+               LegacyOutput legacy = {});
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -39,7 +45,7 @@ class OutputFolder {
 
   /// Writes the manifest listing `files` (relative to the folder), moves a previous output aside,
   /// renames the staging folder into place, and then deletes only the files the old manifest lists
-  /// (and the set-aside folder once empty). Throws CliError(kExitBadInput) when the folder cannot be
+  /// (or, for a legacy output, the names LegacyOutput::files gives), and the set-aside folder once empty. Throws CliError(kExitBadInput) when the folder cannot be
   /// replaced; the target is then as it was.
   void commit(const std::vector<std::string>& files);
 
@@ -47,6 +53,7 @@ class OutputFolder {
   std::string target_text_;
   std::string command_;
   std::string option_;
+  LegacyOutput legacy_;
   std::filesystem::path target_;   ///< absolute, normalised, no trailing slash
   std::filesystem::path staging_;
   bool committed_ = false;
@@ -58,7 +65,7 @@ class OutputFolder {
 class InPlaceOutputFolder {
  public:
   InPlaceOutputFolder(const std::string& target, const std::string& command, const std::string& option,
-                      const std::string& also_own = "");
+                      const LegacyOutput& legacy = {});
   /// Removes the folder (and missing parents) when this object created it, or else the entries that
   /// appeared in a folder that was empty; a folder that already held an output is left as it is.
   void discard();

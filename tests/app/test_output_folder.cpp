@@ -137,6 +137,27 @@ TEST(OutputFolder, AnUncommittedOutputLeavesTheTargetAsItWas) {
   EXPECT_TRUE(fs::is_empty(root));
 }
 
+// A folder written before manifests existed is recognised by its names and replaced; one name more
+// and it is refused.
+TEST(OutputFolder, ALegacyOutputHoldingOnlyTheCommandsNamesIsReplaced) {
+  const fs::path root = make_temp_dir("of_legacy");
+  const LegacyOutput legacy{"", {"a.csv", "b.png"}};
+  fs::create_directories(root / "old");
+  touch(root / "old" / "a.csv");
+  {
+    OutputFolder out((root / "old").string(), "demo", "--out", legacy);
+    touch(out.file("b.png"));
+    out.commit({"b.png"});
+  }
+  EXPECT_EQ(names_in(root / "old"), (std::set<std::string>{"b.png", kOutputManifest}));
+  EXPECT_EQ(names_in(root), std::set<std::string>{"old"});
+  fs::create_directories(root / "mixed");
+  touch(root / "mixed" / "a.csv");
+  touch(root / "mixed" / "c.txt");
+  refusal([&] { OutputFolder out((root / "mixed").string(), "demo", "--out", legacy); });
+  EXPECT_EQ(names_in(root / "mixed"), (std::set<std::string>{"a.csv", "c.txt"}));
+}
+
 TEST(InPlaceOutputFolder, DiscardRemovesOnlyWhatItCreated) {
   const fs::path root = make_temp_dir("of_inplace");
   {
@@ -148,14 +169,14 @@ TEST(InPlaceOutputFolder, DiscardRemovesOnlyWhatItCreated) {
   fs::create_directories(root / "old");
   touch(root / "old" / "bench.json");  // a bench output from before manifests
   {
-    InPlaceOutputFolder f((root / "old").string(), "bench", "--out", "bench.json");
+    InPlaceOutputFolder f((root / "old").string(), "bench", "--out", LegacyOutput{"bench.json", {}});
     f.discard();
   }
   EXPECT_TRUE(fs::exists(root / "old" / "bench.json"));
   EXPECT_TRUE(fs::exists(root / "old" / kOutputManifest));
   fs::create_directories(root / "theirs");
   touch(root / "theirs" / "x");
-  refusal([&] { InPlaceOutputFolder f((root / "theirs").string(), "bench", "--out", "bench.json"); });
+  refusal([&] { InPlaceOutputFolder f((root / "theirs").string(), "bench", "--out", LegacyOutput{"bench.json", {}}); });
 }
 
 TEST(OutputFiles, ChecksEveryTargetUpFrontAndWritesAllOrNone) {
