@@ -187,8 +187,10 @@ void run_demo(const DemoOptions& o) {
               << "plan.png profiles.png summary.json\n";
   }
   if (run.status != executor::ExecutionStatus::Completed) {
-    throw CliError(kExitExecutionFailed, std::string("execution did not complete: ") + executor::to_string(run.stop_reason) +
-                                     (run.message.empty() ? "" : " (" + run.message + ")"));
+    CliError error(kExitExecutionFailed, std::string("execution did not complete: ") + executor::to_string(run.stop_reason) +
+                                             (run.message.empty() ? "" : " (" + run.message + ")"));
+    error.json_printed = o.json;  // the summary above says how the execution ended
+    throw error;
   }
 }
 
