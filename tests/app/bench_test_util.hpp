@@ -12,13 +12,9 @@
 
 namespace holoplan::testing {
 
-/// A fresh empty folder under the test temp dir.
-inline std::string fresh_dir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("holoplan_bench_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
+/// A fresh empty folder under the test temp dir, unique per call: test runs of other build trees
+/// on the same machine neither share nor delete it.
+inline std::string fresh_dir(const std::string& name) { return make_temp_dir("bench_" + name); }
 
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
