@@ -34,6 +34,7 @@ set(HOLOPLAN_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Fold
 
 include(cmake/holoplan_module.cmake)
 
+add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(maps)
 add_subdirectory(planner)

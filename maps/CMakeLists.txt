@@ -14,6 +14,7 @@ holoplan_add_module(maps SOURCES
   src/stations.cpp
   src/factory_generator.cpp
 )
+target_link_libraries(holoplan_maps PUBLIC holoplan::core)
 target_link_libraries(holoplan_maps PRIVATE
   yaml-cpp
   PNG::PNG
@@ -54,6 +55,7 @@ if(HOLOPLAN_BUILD_FUZZERS)
   target_include_directories(fuzz_octomap PRIVATE ${OCTOMAP_INCLUDE_DIRS})
   foreach(fuzzer fuzz_image fuzz_map_server_yaml fuzz_movingai fuzz_movingai_scen fuzz_octomap)
     target_include_directories(${fuzzer} PRIVATE include)
+    target_link_libraries(${fuzzer} PRIVATE holoplan::core)
     target_compile_options(${fuzzer} PRIVATE ${holoplan_fuzz_flags})
     target_link_options(${fuzzer} PRIVATE ${holoplan_fuzz_flags})
   endforeach()

@@ -1,4 +1,5 @@
 # One folder of tests per module; each folder's CMakeLists.txt registers its GoogleTest binaries.
+add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(maps)
 add_subdirectory(planner)
