@@ -77,6 +77,59 @@ TEST(VehicleFile, RejectsBadFilesNamingTheKey) {
   expect_rejected(kGood + "motor: {back_emf_constant: 0.01}\n", "motor.armature_resistance: missing key");
 }
 
+// Issue 22, item 5: h_r barely above R made k = r_s h_r / (h_r - R) explode and the timing write NaN.
+TEST(VehicleFile, Issue22ContactHeightTooCloseToBallRadiusIsRejected) {
+  expect_rejected(replace(kGood, "contact_height: 0.03", "contact_height: 0.0200000001"),
+                  "geometry.contact_height .* too close to geometry.ball_radius .*sprocket gain k");
+  expect_rejected(replace(kGood, "contact_height: 0.03", "contact_height: 0.04"),
+                  "geometry.contact_height .*below the top of the ball");
+}
+
+// Issue 22, item 7: every limit and size has a physically sensible range, not only > 0.
+TEST(VehicleFile, Issue22ValuesOutsideTheirSensibleRangeAreRejected) {
+  expect_rejected(replace(kGood, "rod_speed: 10", "rod_speed: 1e300"),
+                  "limits.rod_speed = 1e\\+300 rad/s is outside the sensible range");
+  expect_rejected(replace(kGood, "rod_radius: 0.01", "rod_radius: 1e-300"),
+                  "geometry.rod_radius = 1e-300 m is outside the sensible range");
+  expect_rejected(replace(kGood, "slip_speed: 0.1", "slip_speed: 1e6"), "limits.slip_speed .* outside");
+  expect_rejected(kGood + "inertia: {mass: 1e30, yaw_inertia: 1}\n", "inertia.mass .* outside");
+  expect_rejected(kGood + "motor: {back_emf_constant: 0.01, armature_resistance: 1e-300, gear_ratio: 10, "
+                          "supply_voltage: 12, current_limit: 2}\n",
+                  "motor.armature_resistance .* outside");
+  expect_rejected(replace(kGood, "rod_accel: 5", "rod_accel: 5, rod_jerk: 1e20"), "limits.rod_jerk .* outside");
+}
+
+// Derived quantities: each limit alone is sensible, the top speed they give is not.
+TEST(VehicleFile, Issue22DerivedTopSpeedsAreChecked) {
+  const std::string fast = replace(replace(kGood, "rod_radius: 0.01", "rod_radius: 0.1"), "rod_speed: 10", "rod_speed: 5000");
+  expect_rejected(fast, "top speed along body x .* outside the sensible range \\[1e-06, 100\\] m/s");
+}
+
+// Issue 22, item 8: a typo, an unknown key or a repeated key was silently accepted.
+TEST(VehicleFile, Issue22UnknownAndDuplicateKeysAreRejectedWithLineAndSuggestion) {
+  expect_rejected(replace(kGood, "slip_speed: 0.1}", "slip_speed: 0.1, rod_jerks: 100}"),
+                  ": line 4: unknown key 'rod_jerks' in limits \\(did you mean 'rod_jerk'\\?\\)");
+  expect_rejected(kGood + "colour: red\n", ": line 5: unknown key 'colour' \\(known keys: name, geometry");
+  expect_rejected(replace(kGood, "wheelbase: 0.2,", "wheelbase: 0.2, wheelbase: 0.3,"),
+                  ": line 3: duplicate key 'wheelbase' in geometry \\(first on line 3\\)");
+  expect_rejected(kGood + "limits: {rod_speed: 1}\n", ": line 5: duplicate key 'limits' \\(first on line 4\\)");
+  expect_rejected(kGood + "motor:\n  back_emf_constant: 0.01\n  armature_resistance: 2\n  gear_ratio: 10\n"
+                          "  supply_voltage: 12\n  current_limit: 2\n  gear_eficiency: 0.7\n",
+                  ": line 11: unknown key 'gear_eficiency' in motor \\(did you mean 'gear_efficiency'\\?\\)");
+  expect_rejected(kGood + "inertia: {mass: 3, yaw: 1}\n", "unknown key 'yaw' in inertia");
+  expect_rejected(kGood + "encoders: {counts: 1}\n", "unknown key 'counts' in encoders");
+}
+
+// Issue 22, item 15: a folder gave "basic_filebuf::underflow".
+TEST(VehicleFile, Issue22FolderIsNamedAsAFolder) {
+  try {
+    load_vehicle_file(::testing::TempDir());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(": is a folder, not a vehicle file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(VehicleFile, MissingFileIsNamed) {
   try {
     load_vehicle_file("/nonexistent/dir/v.yaml");

@@ -8,6 +8,17 @@
 
 namespace holoplan::kinematics {
 
+/// The sensible ranges that Vehicle::validate() enforces besides > 0. They are wide (a desk toy to a
+/// crane) and keep every derived quantity (k, top speeds, slip ratio) finite and meaningful.
+constexpr double kMinLength = 1e-4;       ///< m: the smallest radius, height or size (0.1 mm)
+constexpr double kMaxLength = 100.0;      ///< m: the largest one; also the largest sprocket gain k, m/rad
+constexpr double kMinRate = 1e-6;         ///< the smallest speed, acceleration or jerk limit (rad/s^n or m/s)
+constexpr double kMaxShaftSpeed = 1e4;    ///< rad/s: rod_speed and sprocket_speed
+constexpr double kMaxShaftAccel = 1e6;    ///< rad/s^2: rod_accel and sprocket_accel
+constexpr double kMaxShaftJerk = 1e9;     ///< rad/s^3: rod_jerk and sprocket_jerk
+constexpr double kMaxBodySpeed = 100.0;   ///< m/s: slip_speed and the top speeds along body x and y
+constexpr double kMaxGainRatio = 1000.0;  ///< the largest k / r_s = h_r / (h_r - R): h_r may not be too near R
+
 /// Geometry in the paper's symbols, metres (section 2, Fig. 2-4).
 struct Geometry {
   double rod_radius = 0.0;        ///< r
@@ -65,13 +76,16 @@ struct Vehicle {
   std::optional<Inertia> inertia;
   std::optional<Encoders> encoders;
 
-  /// Empty when valid, else a message naming the first bad field (e.g. "geometry.contact_height ...").
+  /// Empty when valid, else a message naming the first bad field (e.g. "geometry.contact_height ..."):
+  /// every value and every derived quantity is checked against its sensible range (kMinLength ...).
   std::string validate() const;
 };
 
 /// Loads a vehicle YAML file (see vehicles/*.yaml for the keys). Throws std::runtime_error naming the
-/// file and key on any missing key, non-number, NaN/inf, non-positive size or limit, h_r <= R, or a
-/// footprint smaller than the tracks.
+/// file and key on any missing, unknown or repeated key (with the line, and the key meant for a likely
+/// typo), non-number, NaN/inf, value outside its sensible range (see kMinLength ...), h_r <= R or
+/// h_r >= 2R or h_r so near R that k explodes, a derived top speed out of range, or a footprint
+/// smaller than the tracks.
 Vehicle load_vehicle_file(const std::string& path);
 
 }  // namespace holoplan::kinematics
