@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "file_io.hpp"
+#include "holoplan/core/key_check.hpp"
 #include "holoplan/maps/map_error.hpp"
+#include "yaml_keys.hpp"
 
 namespace holoplan::maps {
 namespace {
@@ -76,6 +78,12 @@ MapServerParams parse_map_server_yaml(const std::string& text, const std::string
     throw MapFileError(name, "not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
   }
   if (!root.IsMap()) throw MapFileError(name, "not a map_server YAML: top level is not a mapping");
+  // The keys ROS map_server and nav2's map_server read and map_saver writes; anything else is a typo
+  // or a file of another kind, and silently ignoring it would load a different map than meant.
+  if (const std::string e = core::check_keys(detail::keys_of(root), {"image", "resolution", "origin", "negate",
+                                                                     "occupied_thresh", "free_thresh", "mode"});
+      !e.empty())
+    throw MapFileError(name, e);
   for (const char* key : {"image", "resolution", "origin"})
     if (!root[key]) throw MapFileError(name, std::string("missing key '") + key + "'");
 

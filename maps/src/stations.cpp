@@ -10,10 +10,16 @@
 #include <set>
 
 #include "file_io.hpp"
+#include "holoplan/core/input_ranges.hpp"
+#include "holoplan/core/key_check.hpp"
 #include "holoplan/maps/map_error.hpp"
+#include "yaml_keys.hpp"
 
 namespace holoplan::maps {
 namespace {
+
+// A heading tolerance beyond one turn says nothing more.
+constexpr double kFullTurn = 6.283185307179586;
 
 double finite_number(const YAML::Node& node, const std::string& file, const std::string& where) {
   double v = 0.0;
@@ -48,8 +54,16 @@ bool plain_name(const std::string& s) {
 std::string Station::validate() const {
   if (name.empty()) return "name is empty";
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) return "pose must be finite";
+  if (!core::pose_in_range(pose.x, pose.y, pose.theta)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "pose (%g, %g, %g) is out of range (|x|, |y| <= %g m, |theta| <= %g rad)", pose.x,
+                  pose.y, pose.theta, core::kMaxAbsPosition, core::kMaxAbsHeading);
+    return buf;
+  }
   if (!(position_tolerance >= 0.0) || !std::isfinite(position_tolerance)) return "position_tolerance must be >= 0";
   if (!(heading_tolerance >= 0.0) || !std::isfinite(heading_tolerance)) return "heading_tolerance must be >= 0";
+  if (position_tolerance > core::kMaxAbsPosition) return "position_tolerance must be <= 1e6 m";
+  if (heading_tolerance > kFullTurn) return "heading_tolerance must be <= 2 pi rad";
   return "";
 }
 
@@ -61,10 +75,8 @@ std::vector<Station> parse_stations_yaml(const std::string& text, const std::str
     throw MapFileError(file, "not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
   }
   if (!root.IsMap()) throw MapFileError(file, "top level must be a mapping with key 'stations'");
-  for (const auto& kv : root) {
-    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-    if (key != "stations" && key != "map") throw MapFileError(file, "unknown top-level key '" + key + "'");
-  }
+  if (const std::string e = core::check_keys(detail::keys_of(root), {"stations", "map"}); !e.empty())
+    throw MapFileError(file, e);
   const YAML::Node list = root["stations"];
   if (!list) throw MapFileError(file, "missing key 'stations'");
   if (!list.IsSequence()) throw MapFileError(file, "key 'stations' must be a list");
@@ -81,11 +93,10 @@ std::vector<Station> parse_stations_yaml(const std::string& text, const std::str
     s.name = name.Scalar();
     label = "station '" + s.name + "'";
     if (!names.insert(s.name).second) throw MapFileError(file, label + ": duplicate name");
-    for (const auto& kv : node) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-      if (key != "name" && key != "pose" && key != "position_tolerance" && key != "heading_tolerance")
-        throw MapFileError(file, label + ": unknown key '" + key + "'");
-    }
+    if (const std::string e = core::check_keys(detail::keys_of(node),
+                                               {"name", "pose", "position_tolerance", "heading_tolerance"}, label);
+        !e.empty())
+      throw MapFileError(file, e);
     const YAML::Node pose = node["pose"];
     if (!pose) throw MapFileError(file, label + ": missing key 'pose'");
     if (!pose.IsSequence() || pose.size() != 3)
@@ -99,6 +110,7 @@ std::vector<Station> parse_stations_yaml(const std::string& text, const std::str
       s.heading_tolerance = finite_number(node["heading_tolerance"], file, label + ": key 'heading_tolerance'");
     if (s.position_tolerance < 0.0) throw MapFileError(file, label + ": key 'position_tolerance' must be >= 0");
     if (s.heading_tolerance < 0.0) throw MapFileError(file, label + ": key 'heading_tolerance' must be >= 0");
+    if (const std::string problem = s.validate(); !problem.empty()) throw MapFileError(file, label + ": " + problem);
     out.push_back(std::move(s));
   }
   return out;

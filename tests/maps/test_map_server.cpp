@@ -214,6 +214,29 @@ TEST(MapServer, NumbersOutsideAPhysicalRangeAreRejected) {
   EXPECT_NE(msg.find("larger than 100000 m along a side"), std::string::npos) << msg;
 }
 
+// Issue 22, item 8: unknown and repeated keys were ignored, so a typo loaded a different map than meant.
+TEST(MapServer, Issue22UnknownAndDuplicateKeysAreRejected) {
+  TempDir dir;
+  dir.write("m.pgm", pgm_row({0, 255}));
+  auto error_for = [&](const std::string& yaml) {
+    const std::string path = dir.write("bad.yaml", yaml);
+    return map_error_of([&] { load_map_server(path); });
+  };
+  const std::string file = dir.file("bad.yaml");
+  EXPECT_EQ(error_for("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_tresh: 0.5\n"),
+            file + ": line 4: unknown key 'occupied_tresh' (did you mean 'occupied_thresh'?)");
+  EXPECT_EQ(error_for("image: m.pgm\nresolution: 0.1\nresolution: 5\norigin: [0, 0, 0]\n"),
+            file + ": line 3: duplicate key 'resolution' (first on line 2)");
+  EXPECT_NE(error_for("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\ncolour: red\n")
+                .find("unknown key 'colour' (known keys: image, resolution, origin, negate, occupied_thresh, free_thresh, mode)"),
+            std::string::npos);
+  // Every key that ROS map_server / nav2 map_saver write is accepted.
+  const std::string good = dir.write("good.yaml",
+                                     "image: m.pgm\nmode: trinary\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n");
+  EXPECT_NO_THROW(load_map_server(good));
+}
+
 TEST(MapServer, BadImagesBehindAGoodYaml) {
   TempDir dir;
   dir.write("m.yaml", "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");

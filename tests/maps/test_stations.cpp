@@ -43,7 +43,9 @@ TEST(Stations, OptionalTolerancesDefault) {
 TEST(Stations, ErrorsNameFileStationAndKey) {
   auto error_for = [](const std::string& text) { return map_error_of([&] { parse_stations_yaml(text, "st.yaml"); }); };
   EXPECT_EQ(error_for("map: x.yaml\n"), "st.yaml: missing key 'stations'");
-  EXPECT_EQ(error_for("stations:\n  - name: a\n    pose: [1, 2, 0]\n    speed: 3\n"), "st.yaml: station 'a': unknown key 'speed'");
+  EXPECT_EQ(error_for("stations:\n  - name: a\n    pose: [1, 2, 0]\n    speed: 3\n"),
+            "st.yaml: line 4: unknown key 'speed' in station 'a' (known keys: name, pose, position_tolerance, "
+            "heading_tolerance)");
   EXPECT_EQ(error_for("stations:\n  - name: a\n"), "st.yaml: station 'a': missing key 'pose'");
   EXPECT_EQ(error_for("stations:\n  - name: a\n    pose: [1, 2]\n"), "st.yaml: station 'a': key 'pose' must be a list [x, y, theta]");
   EXPECT_EQ(error_for("stations:\n  - name: a\n    pose: [1, b, 0]\n"), "st.yaml: station 'a': key 'pose' y must be a number");
@@ -56,7 +58,7 @@ TEST(Stations, ErrorsNameFileStationAndKey) {
             "st.yaml: station 'a': duplicate name");
   EXPECT_EQ(error_for("stations:\n  - pose: [1, 2, 0]\n"), "st.yaml: station #1: missing or empty key 'name'");
   EXPECT_EQ(error_for("stations: {a: 1}\n"), "st.yaml: key 'stations' must be a list");
-  EXPECT_EQ(error_for("stations: []\nextra: 1\n"), "st.yaml: unknown top-level key 'extra'");
+  EXPECT_EQ(error_for("stations: []\nextra: 1\n"), "st.yaml: line 2: unknown key 'extra' (known keys: stations, map)");
   EXPECT_NE(error_for("stations: [\n").find("not valid YAML"), std::string::npos);
   EXPECT_NE(map_error_of([] { load_stations("/nonexistent/stations.yaml"); }).find("/nonexistent/stations.yaml"),
             std::string::npos);
@@ -65,6 +67,26 @@ TEST(Stations, ErrorsNameFileStationAndKey) {
   bad[0].name = "has space";
   EXPECT_THROW(save_stations(bad, dir.file("s.yaml")), MapFileError);
   EXPECT_FALSE(std::filesystem::exists(dir.file("s.yaml")));
+}
+
+// Issue 22, item 8: repeated keys were silently accepted (yaml-cpp keeps the first), typos got no hint.
+TEST(Stations, Issue22DuplicateKeysAndTyposAreRejectedWithTheLine) {
+  auto error_for = [](const std::string& text) { return map_error_of([&] { parse_stations_yaml(text, "st.yaml"); }); };
+  EXPECT_EQ(error_for("stations:\n  - name: a\n    pose: [1, 2, 0]\n    pose: [5, 5, 0]\n"),
+            "st.yaml: line 4: duplicate key 'pose' in station 'a' (first on line 3)");
+  EXPECT_EQ(error_for("stations:\n  - name: a\n    pose: [1, 2, 0]\n    position_tolerence: 0.1\n"),
+            "st.yaml: line 4: unknown key 'position_tolerence' in station 'a' (did you mean 'position_tolerance'?)");
+  EXPECT_EQ(error_for("map: a.yaml\nstations: []\nmap: b.yaml\n"), "st.yaml: line 3: duplicate key 'map' (first on line 1)");
+}
+
+// Issue 22, item 7: a pose far beyond any floor (here 1e308 rad) passed as finite.
+TEST(Stations, Issue22PosesOutOfRangeAreRejected) {
+  auto error_for = [](const std::string& text) { return map_error_of([&] { parse_stations_yaml(text, "st.yaml"); }); };
+  EXPECT_NE(error_for("stations:\n  - name: a\n    pose: [1, 2, 1e308]\n").find("st.yaml: station 'a': pose (1, 2, 1e+308) is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_for("stations:\n  - name: a\n    pose: [1e7, 2, 0]\n").find("out of range"), std::string::npos);
+  EXPECT_NE(error_for("stations:\n  - name: a\n    pose: [1, 2, 0]\n    heading_tolerance: 100\n").find("heading_tolerance"),
+            std::string::npos);
 }
 
 TEST(Stations, CheckNamesStationsOutsideOrInCollision) {

@@ -34,7 +34,9 @@ struct MapServerParams {
   std::string validate() const;
 };
 
-/// Parses map_server YAML text; `name` is the file named in errors. Throws MapFileError.
+/// Parses map_server YAML text; `name` is the file named in errors. The keys are those ROS map_server
+/// and nav2 read (image, resolution, origin, negate, occupied_thresh, free_thresh, mode); an unknown or
+/// repeated key is an error with its line. Throws MapFileError.
 MapServerParams parse_map_server_yaml(const std::string& text, const std::string& name);
 
 /// Classifies a decoded image into a grid with the given parameters (image key unused).

@@ -28,9 +28,10 @@ struct Station {
   std::string validate() const;
 };
 
-/// Parses stations YAML text; `name` is the file named in errors. Rejects unknown keys, missing or
-/// wrong-typed keys, non-finite values, negative tolerances and duplicate names (the message names the
-/// file, the station and the key). Throws MapFileError.
+/// Parses stations YAML text; `name` is the file named in errors. Rejects unknown and repeated keys
+/// (with the line and the key a typo is nearest to), missing or wrong-typed keys, non-finite values,
+/// poses out of range (|x|, |y| <= 1e6 m, |theta| <= 1000 rad), tolerances out of range and duplicate
+/// names (the message names the file, the station and the key). Throws MapFileError.
 std::vector<Station> parse_stations_yaml(const std::string& text, const std::string& name);
 
 /// Loads a stations file. Throws MapFileError.
