@@ -94,7 +94,31 @@ void append_number(std::string& out, double v, char end) {
   out.append(buffer, last);
 }
 
+const char* const kPathColumns[] = {"x", "y", "theta"};
+
 }  // namespace
+
+std::string find_non_finite(const Path& poses) {
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const double v[3] = {poses[i].x, poses[i].y, poses[i].theta};
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(v[c])) return "pose " + std::to_string(i + 1) + ": " + kPathColumns[c] + " is not finite";
+  }
+  return {};
+}
+
+std::string find_non_finite(const TimedTrajectory& trajectory) {
+  for (size_t i = 0; i < trajectory.samples.size(); ++i) {
+    const TrajectorySample& s = trajectory.samples[i];
+    const double v[10] = {s.t,          s.pose.x,           s.pose.y,           s.pose.theta,
+                          s.velocity.x_dot, s.velocity.y_dot, s.velocity.theta_dot, s.actuators.phi_dot,
+                          s.actuators.psi_f_dot, s.actuators.psi_r_dot};
+    for (int c = 0; c < 10; ++c)
+      if (!std::isfinite(v[c]))
+        return "sample " + std::to_string(i + 1) + ": " + kTrajectoryColumns[c] + " is not finite";
+  }
+  return {};
+}
 
 void write_file_atomically(const std::string& path, const std::string& contents) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
@@ -124,6 +148,8 @@ Path read_path_csv(const std::string& path) {
 }
 
 void write_path_csv(const std::string& path, const Path& poses) {
+  if (const std::string bad = find_non_finite(poses); !bad.empty())
+    throw std::domain_error(path + ": not written: " + bad);
   std::string out = "x,y,theta\n";
   for (const Pose& p : poses) {
     append_number(out, p.x, ',');
@@ -217,6 +243,8 @@ TimedTrajectory read_trajectory_file(const std::string& path) {
 }
 
 void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajectory) {
+  if (const std::string bad = find_non_finite(trajectory); !bad.empty())
+    throw std::domain_error(path + ": not written: " + bad);
   std::string out;
   for (int i = 0; i < 10; ++i) out += std::string(i ? "," : "") + kTrajectoryColumns[i];
   out += "\n";
@@ -230,6 +258,11 @@ void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajec
 }
 
 void write_trajectory_json(const std::string& path, const TimedTrajectory& trajectory, const Vehicle& vehicle) {
+  if (const std::string bad = find_non_finite(trajectory); !bad.empty())
+    throw std::domain_error(path + ": not written: " + bad);
+  // The vehicle's limits are metadata in the file; validate() keeps them finite.
+  if (const std::string bad = vehicle.validate(); !bad.empty())
+    throw std::domain_error(path + ": not written: vehicle " + bad);
   nlohmann::json j;
   j["vehicle"] = vehicle.name;
   j["limits"] = {{"rod_speed", vehicle.limits.rod_speed},       {"sprocket_speed", vehicle.limits.sprocket_speed},

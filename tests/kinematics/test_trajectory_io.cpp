@@ -12,6 +12,7 @@
 #include <iterator>
 #include <string>
 #include <vector>
+#include <stdlib.h>
 
 namespace holoplan::kinematics {
 namespace {
@@ -151,6 +152,27 @@ TEST(TrajectoryIo, NumbersAreWrittenAsPrintfsNineSignificantDigits) {
   std::ifstream in(path);
   const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(written, expected);
+}
+
+// Issue 22 (class of items 5-7): a NaN heading was written as "-nan" (CSV) or null (JSON).
+TEST(TrajectoryIo, Issue22WritersRefuseNonFiniteValuesAndWriteNothing) {
+  const Vehicle v = testing::prototype();
+  char name[] = "/tmp/holoplan_traj_io_XXXXXX";
+  ASSERT_NE(::mkdtemp(name), nullptr);
+  const std::string dir = name;
+  TimedTrajectory t = circle(v.geometry);
+  t.samples[7].pose.theta = std::nan("");
+  EXPECT_EQ(find_non_finite(t), "sample 8: theta is not finite");
+  EXPECT_THROW(write_trajectory_csv(dir + "/t.csv", t), std::domain_error);
+  EXPECT_THROW(write_trajectory_json(dir + "/t.json", t, v), std::domain_error);
+  t.samples[7].pose.theta = 0.0;
+  t.samples[3].actuators.psi_r_dot = INFINITY;
+  EXPECT_THROW(write_trajectory_csv(dir + "/t.csv", t), std::domain_error);
+  Path poses = {{0, 0, 0}, {1, -INFINITY, 0}};
+  EXPECT_EQ(find_non_finite(poses), "pose 2: y is not finite");
+  EXPECT_THROW(write_path_csv(dir + "/p.csv", poses), std::domain_error);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(TrajectoryIo, FailedWriteLeavesNothingBehind) {

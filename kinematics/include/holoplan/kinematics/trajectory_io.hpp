@@ -3,7 +3,8 @@
 /// Files other tools read: path CSV (`x,y,theta`), trajectory CSV
 /// (`t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot`, more columns may follow) and
 /// trajectory JSON (the same columns, plus the vehicle's name and limits as metadata).
-/// Writers write to a temporary file and rename it, so a failed write leaves nothing behind.
+/// Writers write to a temporary file and rename it, so a failed write leaves nothing behind. They refuse
+/// (std::domain_error, nothing written) to write a non-finite number: a reader would take it for data.
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -30,6 +31,11 @@ TimedTrajectory read_trajectory_json(const std::string& path);
 /// Reads a trajectory in either format: JSON when the file's first non-blank character is '{',
 /// CSV otherwise (the extension is not trusted).
 TimedTrajectory read_trajectory_file(const std::string& path);
+
+/// "" when every number in `poses` (or `trajectory`) is finite, else which one is not
+/// ("sample 12: theta is not finite").
+std::string find_non_finite(const Path& poses);
+std::string find_non_finite(const TimedTrajectory& trajectory);
 
 /// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomically(const std::string& path, const std::string& contents);
