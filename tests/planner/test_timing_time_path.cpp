@@ -434,5 +434,22 @@ TEST(TimePath, BadRequestsSayWhatIsWrong) {
   EXPECT_THROW(solver_from_string("simplex"), std::invalid_argument);
 }
 
+// Issue 22, item 12: a tiny dt ran out of memory (std::bad_alloc) instead of saying why; the sample cap
+// is checked before anything is allocated.
+TEST(TimePath, Issue22TooManySamplesIsAnInvalidRequestBeforeAllocating) {
+  TimingRequest req;
+  req.vehicle = prototype();
+  req.path = straight(1.0);
+  req.solver = Solver::Reachability;
+  req.enforce_jerk = false;
+  req.dt = 1e-12;
+  const TimingResult r = time_path(req);
+  EXPECT_EQ(r.status, TimingStatus::InvalidRequest);
+  EXPECT_NE(r.message.find("more than 10000000 samples"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.trajectory.samples.empty());
+  req.dt = 0.01;
+  EXPECT_EQ(time_path(req).status, TimingStatus::Ok);
+}
+
 }  // namespace
 }  // namespace holoplan::planner

@@ -2,10 +2,12 @@
 
 #include "holoplan/kinematics/jacobian.hpp"
 #include "holoplan/kinematics/slip.hpp"
+#include "holoplan/planner/timing.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace holoplan::planner::timing {
 namespace kin = holoplan::kinematics;
@@ -120,8 +122,14 @@ void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* wor
 }
 
 // Number of whole dt steps in `total` (s); room in `traj` and `world_acceleration` for their samples.
+// Throws std::length_error above kMaxTrajectorySamples, before allocating.
 size_t sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration) {
-  const size_t steps = static_cast<size_t>(std::ceil(total / dt - 1e-9));
+  const double count = std::ceil(total / dt - 1e-9);
+  if (!(count < static_cast<double>(kMaxTrajectorySamples)))
+    throw std::length_error("dt = " + std::to_string(dt) + " s would give more than " +
+                            std::to_string(kMaxTrajectorySamples) + " samples over " + std::to_string(total) +
+                            " s; use a larger dt");
+  const size_t steps = static_cast<size_t>(count);
   traj.samples.reserve(steps + 1);
   if (world_acceleration) {
     world_acceleration->clear();

@@ -440,6 +440,12 @@ TimingResult time_path(const TimingRequest& request) {
   }
 
   result.optimum_duration = profile_duration(profiles);
+  if (!(result.optimum_duration / request.dt <= static_cast<double>(kMaxTrajectorySamples))) {
+    std::ostringstream why;
+    why << "dt = " << request.dt << " s would give more than " << kMaxTrajectorySamples << " samples over the "
+        << result.optimum_duration << " s motion; use a larger dt";
+    return fail(TimingStatus::InvalidRequest, why.str());
+  }
   const bool jerk = request.enforce_jerk && has_jerk_limits(vehicle);
   if (jerk && (request.start_speed > 0.0 || request.end_speed > 0.0))
     return fail(TimingStatus::InvalidRequest,
@@ -473,7 +479,11 @@ TimingResult time_path(const TimingRequest& request) {
     for (int round = 0; round < kMaxJerkRounds; ++round) {
       std::vector<SampleOrigin> origins;
       std::vector<double> slow;
-      result.trajectory = resample(profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
+      try {
+        result.trajectory = resample(profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
+      } catch (const std::length_error& e) {
+        return fail(TimingStatus::InvalidRequest, e.what());
+      }
       result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, true, &slow);
       checked = result.limits.max_ratio <= 1.0 + kCheckTolerance ||
                 uniform_slow_down(result.limits, true) <= 1.0 + kJerkUniformFinish;
@@ -565,6 +575,8 @@ TimingResult time_path(const TimingRequest& request) {
     if (attempt > 0 || !checked) {
       try {
         result.trajectory = resample(profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
+      } catch (const std::length_error& e) {
+        return fail(TimingStatus::InvalidRequest, e.what());
       } catch (const std::exception& e) {
         return fail(TimingStatus::Infeasible, std::string("infeasible: ") + e.what());
       }

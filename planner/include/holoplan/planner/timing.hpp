@@ -38,6 +38,7 @@
 #include "holoplan/planner/timing/profile.hpp"
 
 #include <functional>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -61,10 +62,14 @@ enum class TimingStatus {
 };
 const char* to_string(TimingStatus s);
 
+/// The most samples a timed trajectory may have. A dt that would give more (for the motion's duration)
+/// fails with InvalidRequest before the samples are allocated.
+constexpr std::size_t kMaxTrajectorySamples = 10'000'000;
+
 struct TimingRequest {
   kinematics::Path path;        ///< poses in order, theta unwrapped
   kinematics::Vehicle vehicle;  ///< geometry and limits
-  double dt = 0.01;             ///< s, sample period of the output
+  double dt = 0.01;             ///< s, sample period of the output (at most kMaxTrajectorySamples samples)
   Solver solver = Solver::Ipopt;
   double start_speed = 0.0;  ///< sdot at the first pose, path metres/s (0: start at rest)
   double end_speed = 0.0;    ///< sdot at the last pose, path metres/s (0: stop at rest)
