@@ -45,8 +45,11 @@ void with_json_errors(bool json, F&& body) {
   }
 }
 
-/// Parses "a,b,c" into three finite numbers; `what` names the option in the error.
+/// Parses "a,b,c" into three finite numbers of magnitude <= core::kMaxAbsPosition (1e6; larger ones
+/// overflow or lose all precision in what follows); `what` names the option in the error.
 std::array<double, 3> parse_triple(const std::string& text, const std::string& what);
+/// parse_triple for a pose x,y,theta: also |theta| <= core::kMaxAbsHeading (1e3 rad).
+std::array<double, 3> parse_pose(const std::string& text, const std::string& what);
 
 /// Registration of each subcommand family (one file each in apps/holoplan/).
 void add_vehicle_commands(CLI::App& app);

@@ -1,6 +1,7 @@
 // `holoplan map info|generate`: inspect any supported map, generate a crowded factory floor.
 #include "cli_common.hpp"
 #include "output_folder.hpp"
+#include "finite_json.hpp"
 
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/maps/factory_generator.hpp"
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -116,6 +118,7 @@ void map_info(const MapOptions& o, const std::string& stations_path) {
     j["stations"] = stations.size();
     j["station_issues"] = issues;
   }
+  require_finite_json(j, o.path);
   std::cout << j.dump(2) << "\n";
 }
 
@@ -198,8 +201,8 @@ struct CheckOptions {
 // Free / clearance of the vehicle footprint at one pose, on the grid (distance-field checker); for
 // OctoMap maps also the 3-D box against the octree over the same height band.
 void map_check(const CheckOptions& o) {
-  const std::array<double, 3> pose = parse_triple(o.pose, "--pose");
-  if (!std::isfinite(o.padding) || o.padding < 0.0) throw CliError(kExitBadInput, "--padding must be >= 0");
+  const std::array<double, 3> pose = parse_pose(o.pose, "--pose");
+  if (!(o.padding >= 0.0 && o.padding <= 100.0)) throw CliError(kExitBadInput, "--padding must be in [0, 100] m");
   holoplan::kinematics::Vehicle vehicle;
   try {
     vehicle = holoplan::kinematics::load_vehicle_file(o.vehicle);
@@ -207,6 +210,13 @@ void map_check(const CheckOptions& o) {
     throw CliError(kExitBadInput, e.what());
   }
   const maps::LoadedMap m = load_or_fail(o.map);
+  if (const maps::CellIndex cell = m.grid.cell_of(pose[0], pose[1]); !m.grid.inside(cell.col, cell.row)) {
+    char where[200];
+    std::snprintf(where, sizeof where, "--pose: (%g, %g) is outside the map %s (x %g .. %g m, y %g .. %g m)", pose[0],
+                  pose[1], o.map.path.c_str(), m.grid.origin.x, m.grid.origin.x + m.grid.width * m.grid.resolution,
+                  m.grid.origin.y, m.grid.origin.y + m.grid.height * m.grid.resolution);
+    throw CliError(kExitBadInput, where);
+  }
   maps::Footprint footprint;
   footprint.length = vehicle.geometry.footprint_length;
   footprint.width = vehicle.geometry.footprint_width;
@@ -223,6 +233,7 @@ void map_check(const CheckOptions& o) {
     band.height = o.map.z_max - o.map.z_min;
     j["octree_free"] = maps::FclOctreeChecker(m.octree_path, footprint, band).is_free(p);
   }
+  require_finite_json(j, o.map.path);
   std::cout << j.dump(2) << "\n";
 }
 

@@ -1,6 +1,7 @@
 // `holoplan plan`: one SE(2) path on a map, between two stations or two poses, written as path CSV.
 #include "cli_common.hpp"
 #include "output_folder.hpp"
+#include "finite_json.hpp"
 #include "timing_cli.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -19,6 +20,9 @@
 
 namespace holoplan::cli {
 namespace {
+
+constexpr double kMaxCostWeight = 1e6;  ///< largest --slip-weight and --clearance-weight
+constexpr double kMaxPadding = 100.0;   ///< m, largest --padding
 
 struct PlanOptions {
   std::string map, vehicle, stations, from, to, start, goal;
@@ -54,6 +58,12 @@ void run_plan(const PlanOptions& o) {
     throw CliError(kExitBadInput, "--planner: unknown planner '" + o.planner + "' (valid: " +
                                       planner::planner_names_joined() + ")");
   if (!(o.time_limit > 0.0)) throw CliError(kExitBadInput, "--time-limit must be > 0");
+  // Weights beyond these make the cost overflow; a padding beyond them leaves no free pose on any floor.
+  if (!(o.slip_weight >= 0.0 && o.slip_weight <= kMaxCostWeight))
+    throw CliError(kExitBadInput, "--slip-weight must be in [0, 1e6]");
+  if (!(o.clearance_weight >= 0.0 && o.clearance_weight <= kMaxCostWeight))
+    throw CliError(kExitBadInput, "--clearance-weight must be in [0, 1e6]");
+  if (!(o.padding >= 0.0 && o.padding <= kMaxPadding)) throw CliError(kExitBadInput, "--padding must be in [0, 100] m");
   const bool by_station = !o.stations.empty() || !o.from.empty() || !o.to.empty();
   const bool by_pose = !o.start.empty() || !o.goal.empty();
   if (by_station == by_pose)
@@ -93,7 +103,7 @@ void run_plan(const PlanOptions& o) {
     request.goal = station_pose(stations, o.to, o.stations);
   } else {
     if (o.start.empty() || o.goal.empty()) throw CliError(kExitBadInput, "--start and --goal go together");
-    const auto s = parse_triple(o.start, "--start"), g = parse_triple(o.goal, "--goal");
+    const auto s = parse_pose(o.start, "--start"), g = parse_pose(o.goal, "--goal");
     request.start = {s[0], s[1], s[2]};
     request.goal = {g[0], g[1], g[2]};
   }
@@ -152,6 +162,8 @@ void run_plan(const PlanOptions& o) {
     }
     throw error;
   }
+  if (const std::string bad = kinematics::find_non_finite(result.path); !bad.empty())
+    throw CliError(kExitBadInput, "the planned path's " + bad + " (nothing written; are the poses in range?)");
   if (!path_file.empty()) {
     try {
       kinematics::write_path_csv(path_file, result.path);
@@ -180,6 +192,7 @@ void run_plan(const PlanOptions& o) {
                         {"poses", result.path.size()}};
     if (!timing.is_null()) j["timing"] = timing;
     if (!roadmap_info.is_null()) j["roadmap"] = roadmap_info;
+    require_finite_json(j, "plan");
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "solved with " << result.planner << " in " << result.planning_time_s << " s: length "

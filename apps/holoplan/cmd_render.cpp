@@ -25,6 +25,9 @@ namespace kin = holoplan::kinematics;
 
 namespace {
 
+// The accepted --footprint-interval, s: from a millisecond to an hour.
+constexpr double kMinFootprintInterval = 1e-3, kMaxFootprintInterval = 3600.0;
+
 struct RenderArgs {
   std::string map, stations, path, trajectory, executed, vehicle, out, profiles, size, crop = "auto", title;
   std::string footprints_along = "planned";
@@ -69,8 +72,10 @@ void run_render(const RenderArgs& a) {
   if (a.out.empty() && a.profiles.empty()) throw CliError(kExitBadInput, "give --out FILE and/or --profiles FILE");
   if (!a.out.empty() && a.map.empty()) throw CliError(kExitBadInput, "--out needs --map");
   if (!a.size.empty() && a.width != 0) throw CliError(kExitBadInput, "give --size or --width, not both");
-  if (!(a.footprint_interval > 0.0) || !std::isfinite(a.footprint_interval)) {
-    throw CliError(kExitBadInput, "--footprint-interval must be positive, got " + std::to_string(a.footprint_interval));
+  if (!(a.footprint_interval >= kMinFootprintInterval && a.footprint_interval <= kMaxFootprintInterval)) {
+    std::ostringstream s;
+    s << "--footprint-interval must be in [0.001, 3600] s, got " << a.footprint_interval;
+    throw CliError(kExitBadInput, s.str());
   }
   for (const std::string* file : {&a.out, &a.profiles}) {
     if (!file->empty()) load_or_fail([&] { return render::picture_format_of(*file); });
@@ -87,6 +92,17 @@ void run_render(const RenderArgs& a) {
   std::optional<kin::TimedTrajectory> planned, executed;
   if (!a.trajectory.empty()) planned = load_or_fail([&] { return kin::read_trajectory_file(a.trajectory); });
   if (!a.executed.empty()) executed = load_or_fail([&] { return kin::read_trajectory_file(a.executed); });
+  for (const auto* t : {&planned, &executed}) {
+    if (!*t || !vehicle) continue;
+    const double duration = (*t)->samples.back().t - (*t)->samples.front().t;
+    if (!(duration / a.footprint_interval <= render::kMaxFootprints))
+    {
+      std::ostringstream s;
+      s << "--footprint-interval " << a.footprint_interval << " s would draw more than " << render::kMaxFootprints
+        << " footprints over the " << duration << " s trajectory";
+      throw CliError(kExitBadInput, s.str());
+    }
+  }
 
   nlohmann::json report = nlohmann::json::object();
   std::ostringstream said;  // printed once everything is written

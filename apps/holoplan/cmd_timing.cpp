@@ -10,6 +10,7 @@
 #include "holoplan/planner/plan.hpp"
 #include "holoplan/planner/timing.hpp"
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -20,7 +21,16 @@ namespace kin = holoplan::kinematics;
 void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
   CLI::Option* out = cmd.add_option("--out", o.out, "Trajectory file to write (.csv or .json)");
   if (out_required) out->required();
-  cmd.add_option("--dt", o.dt, "Sample period of the trajectory, s")->check(CLI::PositiveNumber);
+  cmd.add_option("--dt", o.dt, "Sample period of the trajectory, s (1e-4 .. 10; at most 1e7 samples)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            const double dt = std::strtod(text.c_str(), &end);
+            if (text.empty() || *end != '\0' || !(dt >= kMinDt && dt <= kMaxDt))
+              return "must be in [1e-4, 10] s, got '" + text + "'";
+            return std::string();
+          },
+          "SECONDS"));
   cmd.add_option("--format", o.format, "csv or json (default: from the --out extension)")
       ->check(CLI::IsMember({"csv", "json"}));
   cmd.add_option("--solver", o.solver, "ipopt, reachability, baseline (the paper's straight trapezoid) or trapezoid")
@@ -37,6 +47,7 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   planner::TimingRequest req;
   req.path = path;
   req.vehicle = vehicle;
+  if (!(o.dt >= kMinDt && o.dt <= kMaxDt)) throw CliError(kExitBadInput, "--dt must be in [1e-4, 10] s");
   req.dt = o.dt;
   req.start_speed = o.start_speed;
   req.end_speed = o.end_speed;
@@ -64,6 +75,8 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
       throw CliError(kExitTimingFailed, "timing failed: " + r.message);
   }
   const std::string& file = write_to.empty() ? o.out : write_to;
+  if (const std::string bad = kin::find_non_finite(r.trajectory); !bad.empty())
+    throw CliError(kExitTimingFailed, "timing failed: the trajectory's " + bad + " (nothing written)");
   try {
     if (format == "json")
       kin::write_trajectory_json(file, r.trajectory, vehicle);

@@ -1,7 +1,9 @@
 // `holoplan vehicle show` and `holoplan kinematics`: the vehicle's derived numbers and one twist mapped
 // to actuator rates, slip speed and centre of rotation.
 #include "cli_common.hpp"
+#include "finite_json.hpp"
 
+#include "holoplan/core/input_ranges.hpp"
 #include "holoplan/kinematics/feasible_twist.hpp"
 #include "holoplan/kinematics/slip.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -38,6 +40,7 @@ void show_vehicle(const std::string& path, bool as_json) {
       {"top_speed_diagonal_m_s", diagonal},
       {"top_omega_rad_s", kin::max_rotation_rate(v)},
   };
+  require_finite_json(j, path);
   if (as_json) {
     std::cout << j.dump(2) << "\n";
     return;
@@ -77,7 +80,8 @@ void add_kinematics_command(CLI::App& app) {
   cmd->add_option("--frame", o->frame, "Frame of --twist")->check(CLI::IsMember({"body", "world"}));
   cmd->callback([o] {
     const kin::Vehicle v = load_vehicle_or_fail(o->vehicle);
-    if (!std::isfinite(o->theta)) throw CliError(kExitBadInput, "--theta must be finite");
+    if (!std::isfinite(o->theta) || std::abs(o->theta) > core::kMaxAbsHeading)
+      throw CliError(kExitBadInput, "--theta must be a finite heading with |theta| <= 1000 rad");
     const auto t = parse_triple(o->twist, "--twist");
     const kin::BodyTwist body = o->frame == "world" ? kin::to_body(kin::WorldTwist{t[0], t[1], t[2]}, o->theta)
                                                     : kin::BodyTwist{t[0], t[1], t[2]};
@@ -93,6 +97,7 @@ void add_kinematics_command(CLI::App& app) {
     } else {
       j["icr"] = nullptr;
     }
+    require_finite_json(j, "--twist");
     std::cout << j.dump() << "\n";
   });
 }

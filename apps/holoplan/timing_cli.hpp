@@ -14,6 +14,10 @@
 
 namespace holoplan::cli {
 
+/// The accepted --dt, s. The timing also refuses a dt that would give more than
+/// planner::kMaxTrajectorySamples samples for the motion's duration.
+constexpr double kMinDt = 1e-4, kMaxDt = 10.0;
+
 struct TimingCliOptions {
   std::string out;            ///< trajectory file to write
   std::string format;         ///< "csv" or "json"; empty: from the extension of `out` (csv unless .json)

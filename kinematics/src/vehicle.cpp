@@ -124,6 +124,7 @@ std::string Vehicle::validate() const {
         !e.empty())
       return e;
   std::ostringstream s;
+  s.precision(12);  // h_r and R may differ in the tenth digit
   if (g.contact_height <= g.ball_radius) {
     s << "geometry.contact_height (h_r = " << g.contact_height << ") must be greater than geometry.ball_radius (R = "
       << g.ball_radius << "), or the sprocket gain r_s h_r / (h_r - R) is undefined";

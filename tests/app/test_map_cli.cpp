@@ -117,6 +117,13 @@ TEST(MapCli, BadInputExitsTwoWithOneLineNamingTheProblem) {
       {"map check " + source_path("data/factory/factory.yaml") + " --vehicle " + dir + "/none.yaml --pose 1,1,0", "none.yaml"},
       {"map check " + source_path("data/factory/factory.yaml") + " --vehicle " + source_path("vehicles/factory-agv.yaml") +
            " --pose 1,1", "--pose"},
+      // Issue 22, item 7: a pose far outside the map gave exit 0 with nulls in the JSON.
+      {"map check " + source_path("data/factory/factory.yaml") + " --vehicle " + source_path("vehicles/factory-agv.yaml") +
+           " --pose 1e308,1e308,0", "--pose: '1e308' is out of range"},
+      {"map check " + source_path("data/factory/factory.yaml") + " --vehicle " + source_path("vehicles/factory-agv.yaml") +
+           " --pose 500,1,0", "--pose: (500, 1) is outside the map"},
+      {"map check " + source_path("data/factory/factory.yaml") + " --vehicle " + source_path("vehicles/factory-agv.yaml") +
+           " --pose 1,1,5000", "--pose: heading"},
   };
   for (const Case& c : cases) {
     const CliRun r = run_cli(c.args);

@@ -5,6 +5,7 @@
 #include "cli_runner.hpp"
 #include "holoplan/planner/planner_registry.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -150,6 +151,33 @@ TEST(PlanCli, NoOutputIsLeftWhenAnotherCannotBeWrittenOrTheTimingFails) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(ok));
   EXPECT_TRUE(std::filesystem::exists(traj));
+}
+
+// Issue 22, item 6: --start 7.6,1,1e308 gave exit 0 with -nan headings in the path CSV.
+TEST(PlanCli, Issue22PosesOutOfRangeAreRefusedAndNothingIsWritten) {
+  char name[] = "/tmp/holoplan_plan_cli_XXXXXX";
+  ASSERT_NE(::mkdtemp(name), nullptr);
+  const std::string out = std::string(name) + "/path.csv";
+  const std::string args = "plan --map " + source_path("data/factory/factory.yaml") + " --vehicle " +
+                           source_path("vehicles/factory-agv.yaml") + " --path-out " + out;
+  CliRun r = run_cli(args + " --start 7.6,1,1e308 --goal 7.6,1,0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--start: '1e308' is out of range"), std::string::npos) << r.err;
+  r = run_cli(args + " --start 7.6,1,5000 --goal 7.6,1,0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--start: heading 5000"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("out of range"), std::string::npos) << r.err;
+  r = run_cli(args + " --start 7.6,1,0 --goal 1e300,1,0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--goal: '1e300' is out of range"), std::string::npos) << r.err;
+  // The same class: options whose huge values gave a null cost in the JSON or an error naming no option.
+  for (const char* option : {"--clearance-weight", "--slip-weight", "--padding"}) {
+    r = run_cli(args + " --start 7.6,1,0 --goal 7.6,2,0 --json " + option + " 1e308");
+    EXPECT_EQ(r.exit_code, 2) << option;
+    EXPECT_NE(r.err.find(std::string(option) + " must be in"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove_all(name);
 }
 
 }  // namespace

@@ -176,5 +176,30 @@ TEST_F(RenderCli, NoPictureIsLeftWhenTheOtherCannotBeWritten) {
   EXPECT_FALSE(std::ifstream(file("p.png")).good());
 }
 
+// Issue 22, item 12: --footprint-interval 1e-9 ran away (gigabytes of footprints); the range and the
+// footprint count are checked before drawing.
+TEST_F(RenderCli, Issue22FootprintIntervalIsCheckedUpFront) {
+  kin::TimedTrajectory t;
+  for (int i = 0; i <= 100; ++i) {
+    kin::TrajectorySample s;
+    s.t = 1.0 * i;
+    s.pose = {5.0 + 0.01 * i, 2.0, 0.0};
+    s.velocity = {0.01, 0.0, 0.0};
+    t.samples.push_back(s);
+  }
+  kin::write_trajectory_csv(file("t.csv"), t);
+  const std::string args = "render --map " + kMap + " --vehicle " + kVehicle + " --trajectory " + file("t.csv") + " --out " + file("a.png");
+  CliRun r = run_cli(args + " --footprint-interval 1e-9");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--footprint-interval must be in [0.001, 3600] s"), std::string::npos) << r.err;
+  r = run_cli(args + " --footprint-interval 0.005");  // 100 s / 5 ms = 20000 footprints
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--footprint-interval 0.005"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than 10000 footprints"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::ifstream(file("a.png")).good()) << "nothing written on bad input";
+  r = run_cli(args + " --footprint-interval 0.5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 }  // namespace
 }  // namespace holoplan::testing

@@ -8,6 +8,7 @@
 
 #include "cli_runner.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -230,6 +231,35 @@ TEST_F(TimingCli, TheJsonTrajectoryReadsBackAsTheCsvOneAndRenderDrawsIt) {
                             " --profiles " + file("profiles.png"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(file("profiles.png")));
+}
+
+// Issue 22, item 5: contact_height barely above ball_radius: exit 0, "duration -nan s", a row of inf/nan.
+TEST_F(TimingCli, Issue22NearSingularContactHeightIsBadInputAndWritesNothing) {
+  std::ifstream in(vehicle());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "contact_height: 0.085";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "contact_height: 0.0600000001");
+  const std::string bad_vehicle = file("near.yaml", text);
+  const std::string out = file("traj.csv");
+  const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + bad_vehicle + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad_vehicle + ": geometry.contact_height"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("too close to geometry.ball_radius"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Issue 22, items 12 and 15: --dt 1e-9 died with std::bad_alloc, --dt 0 with "vector::reserve".
+TEST_F(TimingCli, Issue22DtOutOfRangeIsRefusedUpFrontNamingTheOption) {
+  const std::string out = file("traj.csv");
+  for (const char* dt : {"1e-9", "0", "-1", "1e9", "nan"}) {
+    const CliRun r = holoplan("timing --path " + path_csv() + " --vehicle " + vehicle() + " --out " + out + " --dt " + dt);
+    EXPECT_EQ(r.exit_code, 2) << dt;
+    EXPECT_NE(r.err.find("--dt"), std::string::npos) << dt << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

@@ -3,7 +3,11 @@
 
 #include "cli_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 namespace holoplan::testing {
 namespace {
@@ -78,6 +82,57 @@ TEST(VehicleCli, ShowJsonPrintsAnObjectOnBadInput) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["exit_code"], 2);
   EXPECT_NE(j["error"].get<std::string>().find("/no/such/vehicle.yaml"), std::string::npos) << r.out;
+}
+
+// Issue 22, item 7: a huge twist gave exit 0 with nulls in the JSON.
+TEST(VehicleCli, Issue22TwistsOutOfRangeAreRefusedAndLargeOnesStayFinite) {
+  const std::string v = source_path("vehicles/factory-agv.yaml");
+  CliRun r = run_cli("kinematics --vehicle " + v + " --twist 1e308,1e308,1e308");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--twist: '1e308' is out of range"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = run_cli("kinematics --vehicle " + v + " --twist 1e6,-1e6,1e6");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("null"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["within_limits"].get<bool>());
+  EXPECT_TRUE(std::isfinite(j["limit_ratio"].get<double>()));
+  r = run_cli("kinematics --vehicle " + v + " --twist 0,0,0 --frame world --theta 1e308");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--theta"), std::string::npos) << r.err;
+}
+
+// Issue 22, item 15: `vehicle show DIR` said "basic_filebuf::underflow"; an unknown command said only
+// that a subcommand is required.
+TEST(VehicleCli, Issue22MessagesNameTheFolderAndTheUnknownCommand) {
+  const std::string dir = source_path("vehicles");
+  CliRun r = run_cli("vehicle show " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "holoplan: " + dir + ": is a folder, not a vehicle file\n");
+  r = run_cli("no-such-command");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "holoplan: unknown command 'no-such-command' (see holoplan --help)\n");
+  r = run_cli("vehicle sh0w x.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "holoplan vehicle: unknown command 'sh0w' (see holoplan vehicle --help)\n");
+  r = run_cli("kinematics --vehicle");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// Issue 22, item 8: a typo in a vehicle file was silently accepted (its jerk limit not enforced).
+TEST(VehicleCli, Issue22VehicleFileTypoIsOneLineWithTheKeyMeant) {
+  char name[] = "/tmp/holoplan_vehicle_cli_XXXXXX";
+  ASSERT_NE(::mkdtemp(name), nullptr);
+  const std::string file = std::string(name) + "/v.yaml";
+  std::ofstream(file) << "name: t\ngeometry: {rod_radius: 0.01, ball_radius: 0.02, contact_height: 0.03, sprocket_radius: 0.01,\n"
+                         "  wheelbase: 0.2, track_length: 0.2, footprint: [0.3, 0.25]}\n"
+                         "limits: {rod_speed: 10, sprocket_speed: 10, rod_accel: 5, sprocket_accel: 5, slip_speed: 0.1,\n"
+                         "  rod_jerks: 50}\n";
+  const CliRun r = run_cli("vehicle show " + file);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "holoplan: " + file + ": line 5: unknown key 'rod_jerks' in limits (did you mean 'rod_jerk'?)\n");
+  std::filesystem::remove_all(name);
 }
 
 }  // namespace

@@ -73,6 +73,15 @@ void validate_scene(const Scene& scene) {
     throw std::invalid_argument("scene: footprint_interval_s must be positive, got " +
                                 std::to_string(scene.footprint_interval_s));
   }
+  for (const kin::TimedTrajectory* t : {scene.planned, scene.executed}) {
+    if (!t || t->samples.empty() || !scene.footprint) continue;
+    const double duration = t->samples.back().t - t->samples.front().t;
+    if (!(duration / scene.footprint_interval_s <= kMaxFootprints)) {
+      throw std::invalid_argument("scene: footprint_interval_s = " + std::to_string(scene.footprint_interval_s) +
+                                  " s would draw more than " + std::to_string(static_cast<long>(kMaxFootprints)) +
+                                  " footprints over the " + std::to_string(duration) + " s trajectory");
+    }
+  }
 }
 
 // Map-frame box of the grid cells in [c0, c1) x [r0, r1) (honours the origin's yaw).

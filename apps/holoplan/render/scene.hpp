@@ -49,6 +49,10 @@ struct FootprintBox {
 /// footprints are drawn at the path's first and last pose.
 enum class FootprintSource { Planned, Executed };
 
+/// The most footprints one picture draws along a trajectory; a smaller footprint_interval_s for the
+/// trajectory's duration is refused (the picture would be a smear, and its drawing would not end).
+constexpr double kMaxFootprints = 10000;
+
 /// What to draw. Pointers are borrowed, never owned; null means "not in this picture".
 struct Scene {
   const maps::OccupancyGrid* grid = nullptr;
