@@ -1,5 +1,7 @@
 #include "holoplan/kinematics/trajectory_io.hpp"
 
+#include "holoplan/core/input_ranges.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cctype>
@@ -96,6 +98,9 @@ void append_number(std::string& out, double v, char end) {
 
 const char* const kPathColumns[] = {"x", "y", "theta"};
 
+// The largest |t| a trajectory file may hold, s (some 30 years).
+constexpr double kMaxAbsTime = 1e9;
+
 }  // namespace
 
 std::string find_non_finite(const Path& poses) {
@@ -138,12 +143,29 @@ void write_file_atomically(const std::string& path, const std::string& contents)
   }
 }
 
+namespace {
+
+// Throws naming the file and `where` (its line or sample) when `p` is beyond any floor (core::pose_in_range).
+void check_pose_range(const std::string& file, const std::string& where, const Pose& p) {
+  if (core::pose_in_range(p.x, p.y, p.theta)) return;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, ": pose (%g, %g, %g) is out of range (|x|, |y| <= %g m, |theta| <= %g rad)", p.x, p.y,
+                p.theta, core::kMaxAbsPosition, core::kMaxAbsHeading);
+  throw std::runtime_error(file + ": " + where + buf);
+}
+
+}  // namespace
+
 Path read_path_csv(const std::string& path) {
   const CsvTable table = read_csv(path);
   const size_t ix = table.index("x"), iy = table.index("y"), ith = table.index("theta");
   Path poses;
   poses.reserve(table.rows.size());
-  for (const auto& row : table.rows) poses.push_back({row[ix], row[iy], row[ith]});
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    const auto& row = table.rows[r];
+    poses.push_back({row[ix], row[iy], row[ith]});
+    check_pose_range(path, "line " + std::to_string(table.line_of_row[r]), poses.back());
+  }
   return poses;
 }
 
@@ -174,6 +196,10 @@ TimedTrajectory samples_from_rows(const std::string& path, const std::vector<std
     s.pose = {row[idx[1]], row[idx[2]], row[idx[3]]};
     s.velocity = {row[idx[4]], row[idx[5]], row[idx[6]]};
     s.actuators = {row[idx[7]], row[idx[8]], row[idx[9]]};
+    check_pose_range(path, where(r), s.pose);
+    if (std::abs(s.t) > kMaxAbsTime)
+      throw std::runtime_error(path + ": " + where(r) + ": time " + std::to_string(s.t) +
+                               " s is out of range (|t| <= 1e9 s)");
     if (!traj.samples.empty() && s.t <= traj.samples.back().t)
       throw std::runtime_error(path + ": " + where(r) + ": time does not increase");
     traj.samples.push_back(s);

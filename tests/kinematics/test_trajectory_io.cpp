@@ -175,6 +175,31 @@ TEST(TrajectoryIo, Issue22WritersRefuseNonFiniteValuesAndWriteNothing) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 22, item 7 (class): a finite but absurd pose in a path file gave a NaN duration downstream.
+TEST(TrajectoryIo, Issue22PosesAndTimesOutOfRangeAreRejectedWithTheLine) {
+  char name[] = "/tmp/holoplan_traj_io_range_XXXXXX";
+  ASSERT_NE(::mkdtemp(name), nullptr);
+  const std::string dir = name;
+  auto error_of = [](auto&& read) {
+    try {
+      read();
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::ofstream(dir + "/p.csv") << "x,y,theta\n0,0,0\n1e300,0,0\n";
+  EXPECT_EQ(error_of([&] { read_path_csv(dir + "/p.csv"); }),
+            dir + "/p.csv: line 3: pose (1e+300, 0, 0) is out of range (|x|, |y| <= 1e+06 m, |theta| <= 1000 rad)");
+  std::ofstream(dir + "/h.csv") << "x,y,theta\n0,0,5000\n1,0,5000\n";
+  EXPECT_NE(error_of([&] { read_path_csv(dir + "/h.csv"); }).find("line 2: pose (0, 0, 5000) is out of range"),
+            std::string::npos);
+  std::ofstream(dir + "/t.csv") << "t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot\n"
+                                   "0,0,0,0,0,0,0,0,0,0\n1e300,0,0,0,0,0,0,0,0,0\n";
+  EXPECT_NE(error_of([&] { read_trajectory_csv(dir + "/t.csv"); }).find("line 3: time"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(TrajectoryIo, FailedWriteLeavesNothingBehind) {
   EXPECT_THROW(write_path_csv("/nonexistent/dir/p.csv", {{0, 0, 0}}), std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists("/nonexistent/dir/p.csv"));

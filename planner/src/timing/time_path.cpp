@@ -440,6 +440,8 @@ TimingResult time_path(const TimingRequest& request) {
   }
 
   result.optimum_duration = profile_duration(profiles);
+  if (!std::isfinite(result.optimum_duration))
+    return fail(TimingStatus::InvalidRequest, "the motion's duration is not finite (are the poses in range?)");
   if (!(result.optimum_duration / request.dt <= static_cast<double>(kMaxTrajectorySamples))) {
     std::ostringstream why;
     why << "dt = " << request.dt << " s would give more than " << kMaxTrajectorySamples << " samples over the "

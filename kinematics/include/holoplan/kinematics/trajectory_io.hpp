@@ -14,12 +14,14 @@
 namespace holoplan::kinematics {
 
 /// Reads a path CSV with header `x,y,theta` (extra columns ignored). Throws std::runtime_error naming
-/// the file and line on a missing column, a non-number or a non-finite value.
+/// the file and line on a missing column, a non-number, a non-finite value or a pose out of range
+/// (|x|, |y| <= 1e6 m, |theta| <= 1000 rad; core/input_ranges.hpp).
 Path read_path_csv(const std::string& path);
 void write_path_csv(const std::string& path, const Path& poses);
 
 /// Reads a trajectory CSV (header names as above, in any order; extra columns ignored). Throws
-/// std::runtime_error naming the file and line on a bad row, non-finite values or decreasing time.
+/// std::runtime_error naming the file and line on a bad row, non-finite values, a pose out of range (as
+/// for paths), |t| > 1e9 s or decreasing time.
 TimedTrajectory read_trajectory_csv(const std::string& path);
 void write_trajectory_csv(const std::string& path, const TimedTrajectory& trajectory);
 /// JSON: {"vehicle": name, "limits": {...}, "columns": [...], "samples": [[t, x, ...], ...]}.
