@@ -43,7 +43,18 @@ double s_curve_time(double d, double v, double a, double j) {
   return 4.0 * std::cbrt(d / (2.0 * j));
 }
 
-class ClosedForm : public ::testing::TestWithParam<Solver> {};
+class ClosedForm : public ::testing::TestWithParam<Solver> {
+ protected:
+  // The /ipopt cases must be Ipopt's own result: time_path falls back to reachability when Ipopt fails
+  // or its grid is too coarse, and says so only in `solver` (text, until issue 17 makes it an enum),
+  // so a fallback would otherwise pass as ok(). Ipopt's result is "ipopt", with " + reachability
+  // slow-downs for jerk" when the jerk stage slowed parts of it; every fallback starts "reachability".
+  void expect_solved_by_the_parameter(const TimingResult& r) const {
+    if (GetParam() != Solver::Ipopt) return;
+    EXPECT_TRUE(r.solver == "ipopt" || r.solver == "ipopt + reachability slow-downs for jerk") << r.solver;
+    EXPECT_GT(r.ipopt_iterations, 0);
+  }
+};
 
 TEST_P(ClosedForm, StraightAlongBodyX) {
   for (const kin::Vehicle& v : {prototype(), factory_agv()}) {
@@ -53,6 +64,7 @@ TEST_P(ClosedForm, StraightAlongBodyX) {
       SCOPED_TRACE(v.name + " d = " + std::to_string(d));
       const TimingResult r = run(straight(d), v, GetParam());
       ASSERT_TRUE(r.ok()) << r.message;
+      expect_solved_by_the_parameter(r);
       EXPECT_NEAR(r.duration / bang_coast_bang(d, speed, accel), 1.0, 1e-3);
       EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
     }
@@ -66,6 +78,7 @@ TEST_P(ClosedForm, StraightAlongBodyYOnTheSprockets) {
   // Heading pi/2: body y is world -x.
   const TimingResult r = run(straight(d, 1.5707963267948966, 3.141592653589793), v, GetParam());
   ASSERT_TRUE(r.ok()) << r.message;
+  expect_solved_by_the_parameter(r);
   EXPECT_NEAR(r.duration / bang_coast_bang(d, k * v.limits.sprocket_speed, k * v.limits.sprocket_accel), 1.0, 1e-3);
 }
 
@@ -77,6 +90,7 @@ TEST_P(ClosedForm, SpinInPlace) {
       SCOPED_TRACE(v.name + " angle = " + std::to_string(angle));
       const TimingResult r = run(spin(angle), v, GetParam());
       ASSERT_TRUE(r.ok()) << r.message;
+      expect_solved_by_the_parameter(r);
       EXPECT_NEAR(r.duration / bang_coast_bang(std::abs(angle), omega, alpha), 1.0, 1e-3);
     }
   }
@@ -89,6 +103,7 @@ TEST_P(ClosedForm, SpinInPlaceLimitedBySprocketSpeedWhenSlipIsAllowed) {
   const double alpha = v.limits.sprocket_accel * 2.0 * v.geometry.sprocket_gain() / v.geometry.wheelbase;
   const TimingResult r = run(spin(6.0, 5), v, GetParam());
   ASSERT_TRUE(r.ok()) << r.message;
+  expect_solved_by_the_parameter(r);
   EXPECT_NEAR(r.duration / bang_coast_bang(6.0, omega, alpha), 1.0, 1e-3);
   EXPECT_NEAR(r.limits.speed, 1.0, 1e-6);  // sprocket speed, not slip, is the binding limit
   EXPECT_LT(r.limits.slip, 0.5);
@@ -105,6 +120,7 @@ TEST_P(ClosedForm, CurrentLimitedAccelerationAlongBodyX) {
   const double speed = v.geometry.rod_radius * v.limits.rod_speed;
   const TimingResult r = run(straight(1.0), v, GetParam(), true);
   ASSERT_TRUE(r.ok()) << r.message;
+  expect_solved_by_the_parameter(r);
   EXPECT_NEAR(r.duration / bang_coast_bang(1.0, speed, wanted_accel), 1.0, 1e-3);
   EXPECT_NEAR(r.limits.current, 1.0, 1e-3);
 }
@@ -118,6 +134,7 @@ TEST_P(ClosedForm, SupplyVoltageCapsTheCruiseSpeed) {
   ASSERT_LT(cruise, v.geometry.rod_radius * v.limits.rod_speed);
   const TimingResult r = run(straight(2.0), v, GetParam(), true);
   ASSERT_TRUE(r.ok()) << r.message;
+  expect_solved_by_the_parameter(r);
   double top = 0.0;
   for (const auto& s : r.trajectory.samples) top = std::max(top, std::hypot(s.velocity.x_dot, s.velocity.y_dot));
   EXPECT_NEAR(top / cruise, 1.0, 2e-3);
@@ -136,6 +153,7 @@ TEST_P(ClosedForm, JerkLimitedSCurveAlongBodyX) {
     SCOPED_TRACE("d = " + std::to_string(d));
     const TimingResult t = run(straight(d), v, GetParam(), false, true);
     ASSERT_TRUE(t.ok()) << t.message;
+    expect_solved_by_the_parameter(t);
     EXPECT_TRUE(t.limits.jerk_enforced);
     EXPECT_NEAR(t.duration / s_curve_time(d, speed, accel, jerk), 1.0, 1e-3) << t.message;
     EXPECT_NEAR(t.optimum_duration / bang_coast_bang(d, speed, accel), 1.0, 1e-3);
@@ -149,6 +167,7 @@ TEST_P(ClosedForm, JerkLimitedSCurveAlongBodyX) {
     SCOPED_TRACE("d = " + std::to_string(d));
     const TimingResult t = run(straight(d), v, GetParam(), false, true);
     ASSERT_TRUE(t.ok()) << t.message;
+    expect_solved_by_the_parameter(t);
     EXPECT_GE(t.duration, s_curve_time(d, speed, accel, jerk) * (1.0 - 1e-3));
     EXPECT_LE(t.duration, 1.5 * s_curve_time(d, speed, accel, jerk));
     EXPECT_LE(t.max_limit_ratio, 1.0 + 1e-6);
