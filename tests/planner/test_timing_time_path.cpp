@@ -3,7 +3,14 @@
 // bad requests. The jerk-free tests run with enforce_jerk off (factory-agv has jerk limits).
 #include "holoplan/planner/timing.hpp"
 
+#include "holoplan/kinematics/jacobian.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
+#include "holoplan/planner/timing/constraint.hpp"
+#include "holoplan/planner/timing/grid.hpp"
+#include "holoplan/planner/timing/path_spline.hpp"
+#include "holoplan/planner/timing/reachability.hpp"
+
+#include "../../planner/src/timing/ipopt_solver.hpp"  // Ipopt alone, without time_path's fallbacks
 
 #include "timing_paths_for_tests.hpp"
 
@@ -13,6 +20,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace holoplan::planner {
 namespace {
@@ -50,8 +59,44 @@ std::vector<Case> cases() {
           {"planner_like", planner_like(rng)}};
 }
 
-// Independent of the solvers' own rows: recompute every limit from the samples with kinematics only.
-void expect_samples_within_limits(const kin::TimedTrajectory& t, const kin::Vehicle& v) {
+// The DC-motor model of the vehicle file recomputed from the samples alone, over each sample step: the
+// world acceleration is the step's velocity difference / h; the force on the body is M T(theta) qddot
+// (M = diag(m, m, I_z), T(theta) the world-to-body rotation at the step's mid heading); the shaft torques
+// are J^T F (virtual work, J: actuator rates -> body twist); the two rod motors share the rod torque;
+// i = tau / (N eta K_t) and V = R i + K_e N omega, omega the mean actuator rate over the step.
+// Returns the largest |i| / current_limit and |V| / supply_voltage.
+std::pair<double, double> sample_motor_ratios(const kin::TimedTrajectory& t, const kin::Vehicle& v) {
+  const kin::MotorModel& m = *v.motor;
+  const kin::Inertia& in = *v.inertia;
+  const Eigen::Matrix3d j = kin::jacobian(v.geometry);
+  const double share[3] = {0.5, 1.0, 1.0};
+  double current = 0.0, voltage = 0.0;
+  for (size_t k = 0; k + 1 < t.samples.size(); ++k) {
+    const kin::TrajectorySample& a = t.samples[k];
+    const kin::TrajectorySample& b = t.samples[k + 1];
+    const double h = b.t - a.t;
+    const double ax = (b.velocity.x_dot - a.velocity.x_dot) / h, ay = (b.velocity.y_dot - a.velocity.y_dot) / h;
+    const double alpha = (b.velocity.theta_dot - a.velocity.theta_dot) / h;
+    const double theta = 0.5 * (a.pose.theta + b.pose.theta);
+    const double force[3] = {in.mass * (std::cos(theta) * ax + std::sin(theta) * ay),
+                             in.mass * (-std::sin(theta) * ax + std::cos(theta) * ay), in.yaw_inertia * alpha};
+    const double rate[3] = {0.5 * (a.actuators.phi_dot + b.actuators.phi_dot),
+                            0.5 * (a.actuators.psi_f_dot + b.actuators.psi_f_dot),
+                            0.5 * (a.actuators.psi_r_dot + b.actuators.psi_r_dot)};
+    for (int c = 0; c < 3; ++c) {
+      const double tau = j(0, c) * force[0] + j(1, c) * force[1] + j(2, c) * force[2];
+      const double i = tau * share[c] / (m.gear_ratio * m.gear_efficiency * m.back_emf_constant);
+      current = std::max(current, std::abs(i) / m.current_limit);
+      voltage = std::max(voltage, std::abs(m.armature_resistance * i + m.back_emf_constant * m.gear_ratio * rate[c]) /
+                                      m.supply_voltage);
+    }
+  }
+  return {current, voltage};
+}
+
+// Independent of the solvers' own rows: recompute every limit from the samples with kinematics and the
+// motor model only (`motor`: the motor limits were enforced).
+void expect_samples_within_limits(const kin::TimedTrajectory& t, const kin::Vehicle& v, bool motor) {
   const double tol = 1.0 + 1e-6;
   for (size_t k = 0; k < t.samples.size(); ++k) {
     const kin::TrajectorySample& s = t.samples[k];
@@ -70,6 +115,12 @@ void expect_samples_within_limits(const kin::TimedTrajectory& t, const kin::Vehi
       ASSERT_LE(std::abs(n.actuators.psi_r_dot - s.actuators.psi_r_dot) / h, v.limits.sprocket_accel * tol);
     }
   }
+  if (!motor || !v.motor || !v.inertia) return;
+  // Step means of the acceleration at the step's mid heading: the heading's turn within a 10 ms step
+  // moves them off the sample values by far less than this tolerance.
+  const auto [current, voltage] = sample_motor_ratios(t, v);
+  EXPECT_LE(current, 1.0 + 1e-3);
+  EXPECT_LE(voltage, 1.0 + 1e-3);
 }
 
 TEST(TimePath, IpoptMatchesReachabilityWithinHalfAPercent) {
@@ -86,9 +137,44 @@ TEST(TimePath, IpoptMatchesReachabilityWithinHalfAPercent) {
           << "ipopt " << i.duration << " s, reachability " << r.duration << " s";
       EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
       EXPECT_LE(i.max_limit_ratio, 1.0 + 1e-6);
-      expect_samples_within_limits(r.trajectory, v);
-      expect_samples_within_limits(i.trajectory, v);
+      expect_samples_within_limits(r.trajectory, v, false);
+      expect_samples_within_limits(i.trajectory, v, false);
     }
+  }
+}
+
+// Ipopt alone, cold-started far from the optimum, against reachability on the same grid (the optimum
+// of the same discretisation). The check above cannot catch an Ipopt that does nothing: time_path
+// warm-starts it at reachability's profile and replaces any result more than 0.5 % slower than the
+// fine grid's by reachability. Here every row is in the NLP and Ipopt starts at a crawl.
+TEST(TimePath, ColdStartedIpoptReachesTheReachabilityOptimumOnTheSameGrid) {
+  const kin::Vehicle v = factory_agv();
+  const auto constraints = timing::vehicle_constraints(v, false);
+  for (const Case& c : cases()) {
+    const std::string name = c.name;
+    if (name == "spin_and_slide" || name == "planner_like") continue;  // corners: time_path splits them
+    SCOPED_TRACE(name);
+    const timing::PathSpline spline(c.path, v.geometry.slip_ratio());
+    const timing::TimingGrid grid =
+        timing::make_timing_grid(spline, timing::with_knots(spline, timing::adaptive_grid(spline, 150)), constraints);
+    timing::ReachabilitySolver reachability;
+    std::vector<double> optimum;
+    ASSERT_TRUE(reachability.solve(grid, optimum).ok);
+    const double optimum_duration = timing::profile_duration(grid.s, optimum);
+
+    std::vector<double> cold(grid.size(), 0.01 * *std::min_element(grid.max_b.begin() + 1, grid.max_b.end() - 1));
+    cold.front() = grid.b_start;
+    cold.back() = grid.b_end;
+    timing::IpoptSettings settings;
+    settings.max_cpu_time = 60.0;  // a safety net only (sanitizer builds are slow)
+    settings.max_iterations = 3000;
+    const std::vector<char> every_row(static_cast<size_t>(4 * grid.size() * grid.rows_per_point), 1);
+    const timing::IpoptOutcome o = timing::solve_with_ipopt({&grid}, {cold}, settings, &every_row);
+    ASSERT_TRUE(o.ok) << o.status;
+    ASSERT_EQ(o.b.size(), 1u);
+    EXPECT_GT(o.iterations, 5);
+    EXPECT_GT(timing::profile_duration(grid.s, cold), 2.5 * optimum_duration);  // the start is far off
+    EXPECT_NEAR(timing::profile_duration(grid.s, o.b[0]) / optimum_duration, 1.0, 1e-4);
   }
 }
 
@@ -102,7 +188,7 @@ TEST(TimePath, WhenIpoptsLargestGridIsTooCoarseTheFineGridsProfileIsReturned) {
   EXPECT_EQ(i.ipopt_iterations, 0);  // not run: it could not have got within 0.5 %
   EXPECT_LE(i.duration, 1.005 * r.duration);
   EXPECT_LE(i.max_limit_ratio, 1.0 + 1e-6);
-  expect_samples_within_limits(i.trajectory, factory_agv());
+  expect_samples_within_limits(i.trajectory, factory_agv(), true);
 }
 
 TEST(TimePath, MotorModelIpoptMatchesReachabilityAndKeepsTheMotorLimits) {
@@ -118,7 +204,7 @@ TEST(TimePath, MotorModelIpoptMatchesReachabilityAndKeepsTheMotorLimits) {
     EXPECT_NEAR(i.duration / r.duration, 1.0, 0.005);
     EXPECT_LE(i.limits.current, 1.0 + 1e-6);
     EXPECT_LE(i.limits.voltage, 1.0 + 1e-6);
-    expect_samples_within_limits(i.trajectory, v);
+    expect_samples_within_limits(i.trajectory, v, true);
   }
 }
 
@@ -131,7 +217,7 @@ TEST(TimePath, NoisyPolylineStillMeetsEveryLimit) {
     const TimingResult r = run(path, factory_agv(), s);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
-    expect_samples_within_limits(r.trajectory, factory_agv());
+    expect_samples_within_limits(r.trajectory, factory_agv(), true);
   }
 }
 
@@ -154,14 +240,30 @@ TEST(TimePath, RegressionNoSubnormalValuesInTheTrajectory) {
 
 TEST(TimePath, MotorModelOnlyEverSlowsTheMotion) {
   const kin::Vehicle v = prototype();
-  const kin::Path path = s_curve(1.0, 0.3, 50);
-  const TimingResult without = run(path, v, Solver::Reachability, false);
   kin::Vehicle weak = v;
   weak.motor->current_limit = 0.01;
-  const TimingResult with = run(path, weak, Solver::Reachability, true);
-  ASSERT_TRUE(without.ok() && with.ok()) << with.message;
-  EXPECT_GT(with.duration, without.duration * 1.01);
-  EXPECT_NEAR(with.limits.current, 1.0, 0.01);
+  // The S-curve's current binds at a sprocket motor, the straight line's at the rod motors.
+  const Case paths[] = {{"s_curve", s_curve(1.0, 0.3, 50)}, {"along body x", straight(1.0)},
+                        {"along body y", straight(1.0, 1.5707963267948966, 3.141592653589793)}};
+  for (const Case& c : paths) {
+    SCOPED_TRACE(c.name);
+    const TimingResult without = run(c.path, v, Solver::Reachability, false);
+    const TimingResult with = run(c.path, weak, Solver::Reachability, true);
+    ASSERT_TRUE(without.ok() && with.ok()) << with.message;
+    EXPECT_GT(with.duration, without.duration * 1.01);
+    EXPECT_NEAR(with.limits.current, 1.0, 0.01);
+    // The samples' own currents say the same: the limit binds and holds.
+    expect_samples_within_limits(with.trajectory, weak, true);
+    EXPECT_NEAR(sample_motor_ratios(with.trajectory, weak).first, 1.0, 0.01);
+  }
+  // The supply voltage caps the cruise (back-EMF): the samples' voltage binds and holds.
+  kin::Vehicle low = v;
+  low.motor->supply_voltage = 6.0;
+  const TimingResult capped = run(straight(2.0), low, Solver::Reachability, true);
+  ASSERT_TRUE(capped.ok()) << capped.message;
+  EXPECT_NEAR(capped.limits.voltage, 1.0, 0.01);
+  expect_samples_within_limits(capped.trajectory, low, true);
+  EXPECT_NEAR(sample_motor_ratios(capped.trajectory, low).second, 1.0, 0.01);
 }
 
 TEST(TimePath, SamplesStartAndEndAtThePathEndsAtRest) {
@@ -300,11 +402,11 @@ TEST(TimePath, BaselinesAreFeasibleAndSlowerThanOptimal) {
     ASSERT_TRUE(trapezoid.ok()) << trapezoid.message;
     EXPECT_GE(trapezoid.duration, best.duration * (1.0 - 1e-3));
     EXPECT_LE(trapezoid.max_limit_ratio, 1.0 + 1e-6);
-    expect_samples_within_limits(trapezoid.trajectory, v);
+    expect_samples_within_limits(trapezoid.trajectory, v, true);
     const TimingResult paper = run(c.path, v, Solver::Baseline);
     ASSERT_TRUE(paper.ok()) << paper.message;
     EXPECT_LE(paper.max_limit_ratio, 1.0 + 1e-6);
-    expect_samples_within_limits(paper.trajectory, v);
+    expect_samples_within_limits(paper.trajectory, v, true);
     // The straight line ends where the path ends.
     EXPECT_NEAR(paper.trajectory.samples.back().pose.x, c.path.back().x, 1e-9);
     EXPECT_NEAR(paper.trajectory.samples.back().pose.theta, c.path.back().theta, 1e-9);
@@ -347,7 +449,7 @@ TEST(TimePath, JerkLimitedTrajectoriesKeepEveryLimitIncludingJerk) {
       EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
       EXPECT_LE(r.limits.jerk, 1.0 + 1e-6);
       EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
-      expect_samples_within_limits(r.trajectory, v);
+      expect_samples_within_limits(r.trajectory, v, true);
       EXPECT_GE(r.duration, r.optimum_duration);
       EXPECT_NE(r.message.find("longer than the jerk-free optimum"), std::string::npos) << r.message;
       // The jerk-free profile of the same request breaks the jerk limits many times over.
