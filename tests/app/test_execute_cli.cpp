@@ -1,7 +1,9 @@
 // `holoplan sim` and `holoplan execute` as processes: lock-step runs, logs, bad input, and what
-// happens when either end of the link is killed. Times are printed, not asserted.
+// happens when either end of the link is killed. Times are printed; the executor's exit after its
+// simulator is killed is also bounded (a safety behaviour).
 #include <gtest/gtest.h>
 
+#include "../sanitizer_margin.hpp"
 #include "cli_runner.hpp"
 #include "holoplan/executor/maneuvers.hpp"
 #include "holoplan/executor/simulator.hpp"
@@ -177,6 +179,9 @@ TEST(ExecuteCli, SimulatorKilledMidRunStopsTheExecutorWithANonZeroExit) {
   const double latency = std::chrono::duration<double>(Clock::now() - killed).count();
   std::printf("[sim killed] executor exited %d, %.0f ms after the simulator was killed\n", code, latency * 1e3);
   EXPECT_EQ(code, 5);  // the run started and did not complete
+  // The executor's stale timeout (0.1 s) plus a few 10 ms control cycles, the JSON and the process's exit:
+  // well under 0.5 s on a loaded machine; a regression that stops the vehicle seconds late fails here.
+  EXPECT_LE(latency, 0.5 * holoplan::testing::latency_margin());
   const nlohmann::json j = nlohmann::json::parse(slurp(exec.out));
   EXPECT_EQ(j["stop_reason"], "telemetry_stale");
   EXPECT_EQ(j["status"], "aborted");

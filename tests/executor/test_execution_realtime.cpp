@@ -1,11 +1,16 @@
-// Real-time runs over loopback at 100 Hz, kept short. Times are printed, not asserted.
+// Real-time runs over loopback at 100 Hz, kept short. Latencies and the period jitter are printed and
+// bounded from above with a margin for a loaded 2-core machine (and more under the sanitizers): they are
+// safety behaviours, so a vehicle that stops in seconds instead of a tenth of one fails here.
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 
+#include "../sanitizer_margin.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +24,8 @@ namespace {
 kin::Vehicle prototype() {
   return kin::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/west-asada-prototype.yaml");
 }
+// One control period at the default 100 Hz.
+constexpr double kPeriod = 0.01;
 kin::TimedTrajectory short_move(const kin::Vehicle& v) {
   return ex::rest_to_rest_move(v, {0, 0, 0}, {0.25, 0.15, 0.5}, ex::ManeuverParams{});
 }
@@ -41,6 +48,11 @@ TEST(ExecutionRealTime, ShortLoopbackRunAt100Hz) {
   EXPECT_LE(r.rms_tracking_error_m, 0.020);
   EXPECT_LE(r.max_reference_ratio, 1.0);
   EXPECT_GT(r.telemetry_received, r.cycles);  // the simulator streams at 1 kHz
+  // Loose: half the cycles wake within 2 ms of their period (a wrong rate or drifting sleeps miss by a
+  // period), and 99 % within 3 periods.
+  const double margin = holoplan::testing::latency_margin();
+  EXPECT_LE(r.period_jitter_p50_s, 0.002 * margin);
+  EXPECT_LE(r.period_jitter_p99_s, 3 * kPeriod * margin);
 }
 
 TEST(ExecutionRealTime, SimulatorGoneMidRunStopsTheExecutor) {
@@ -58,7 +70,13 @@ TEST(ExecutionRealTime, SimulatorGoneMidRunStopsTheExecutor) {
               r.message.c_str(), latency * 1e3, r.stale_detect_latency_s * 1e3);
   EXPECT_EQ(r.status, ex::ExecutionStatus::Aborted);
   EXPECT_EQ(r.stop_reason, ex::StopReason::TelemetryStale);
-  EXPECT_GE(r.stale_detect_latency_s, ex::ExecutorParams{}.stale_timeout_s);
+  const double timeout = ex::ExecutorParams{}.stale_timeout_s;
+  EXPECT_GE(r.stale_detect_latency_s, timeout);
+  // Detected within a few periods of the timeout, and the executor returns (after at most three
+  // zero-command cycles when the link is gone) a few periods later still.
+  const double margin = holoplan::testing::latency_margin();
+  EXPECT_LE(r.stale_detect_latency_s, timeout + 10 * kPeriod * margin);
+  EXPECT_LE(latency, timeout + 20 * kPeriod * margin);
 }
 
 TEST(ExecutionRealTime, StopRequestBringsTheVehicleToRest) {
@@ -68,9 +86,16 @@ TEST(ExecutionRealTime, StopRequestBringsTheVehicleToRest) {
   std::atomic<bool> stop{false};
   auto run = std::async(std::launch::async, [&] { return ex::execute(traj, v, ex::ExecutorParams{}, sim.endpoint(), &stop); });
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const auto requested = std::chrono::steady_clock::now();
   stop = true;
   const ex::ExecutionResult r = run.get();
+  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - requested).count();
+  std::printf("[stop request] %s; executor returned %.0f ms after the request\n", r.message.c_str(), latency * 1e3);
   EXPECT_EQ(r.stop_reason, ex::StopReason::Interrupted) << r.message;
+  // Seen within a cycle, then a ramp down at the acceleration limits from at most the top speed and
+  // 0.1 s at rest: the longest ramp plus the rest plus a few periods.
+  const double ramp = std::max(v.limits.rod_speed / v.limits.rod_accel, v.limits.sprocket_speed / v.limits.sprocket_accel);
+  EXPECT_LE(latency, (ramp + 0.1 + 10 * kPeriod) * holoplan::testing::latency_margin());
   ASSERT_FALSE(r.log.empty());
   EXPECT_GT(std::hypot(r.log.back().truth.x, r.log.back().truth.y), 0.01);  // it was moving
   // At rest after the stop: the true pose no longer changes.
