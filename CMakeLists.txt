@@ -15,7 +15,9 @@ option(HOLOPLAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(HOLOPLAN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 
 include(GNUInstallDirs)
-set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+# Relative to the installed file, so that `cmake --install --prefix ANY` works: the libraries find each
+# other ($ORIGIN) and the CLI finds them ($ORIGIN/../lib).
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 if(HOLOPLAN_SANITIZE)
