@@ -6,9 +6,10 @@ add_subdirectory(planner)
 add_subdirectory(executor)
 add_subdirectory(app)
 
-# find_package(holoplan) works after cmake --install (skipped under sanitizers: the example is built plain).
+# find_package(holoplan) works after cmake --install, and every example built against it runs and prints the
+# right numbers (install_test.sh; its exit code decides). Skipped under sanitizers: the examples are built plain.
 if(NOT HOLOPLAN_SANITIZE)
   add_test(NAME install_and_find_package
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "rod_front")
+  set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 300)
 endif()
