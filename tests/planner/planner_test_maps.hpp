@@ -88,4 +88,30 @@ inline bool path_free_independently(const kinematics::Path& path, const maps::Oc
   return true;
 }
 
+/// The OMPL baseline (ompl-baseline) validates its states with the FCL checker and its motions at
+/// OMPL's default resolution only: states every 1 % of the SE(2) space's maximum extent (the map's
+/// diagonal + 0.5 pi, SE2StateSpace's weights 1 and 0.5), so its motions may clip obstacles, but only
+/// by a bounded depth. Any pose on a motion lies within half a step (translation <= step / 2, rotation
+/// <= step) of a checked state, so a point of the footprint at most its circumscribed radius rho from
+/// the centre moves by delta <= step (1/2 + rho). Checks that every one of `waypoints` (the planner's
+/// states) is free and that every pose of the dense `path` and every 1 cm / 0.5 degree between them is
+/// free for the footprint shrunk by delta on every side (when anything is left of it: on small maps).
+/// False when either fails.
+inline bool baseline_path_free_to_its_resolution(const kinematics::Path& waypoints, const kinematics::Path& path,
+                                                 const maps::OccupancyGrid& grid, const maps::Footprint& footprint) {
+  maps::FclGridChecker fcl(grid, footprint);
+  for (const kinematics::Pose& q : waypoints)
+    if (!fcl.is_free({q.x, q.y, q.theta})) return false;
+  const double pi = 3.14159265358979323846;
+  const double step = 0.01 * (std::hypot(grid.width, grid.height) * grid.resolution + 0.5 * pi);
+  const double rho = std::hypot(footprint.half_length(), footprint.half_width());
+  const double delta = step * (0.5 + rho);
+  maps::Footprint core = footprint;
+  core.padding = 0.0;
+  core.length = 2.0 * (footprint.half_length() - delta);
+  core.width = 2.0 * (footprint.half_width() - delta);
+  if (core.length <= 0.0 || core.width <= 0.0) return true;
+  return path_free_independently(path, grid, core);
+}
+
 }  // namespace holoplan::planner::testing

@@ -25,22 +25,32 @@ kinematics::Vehicle factory_vehicle() {
   return kinematics::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml");
 }
 
-// Runs `request` with every planner name; each must return (no abort) with a sensible status, and a
-// solved path must be collision-free and end at the goal heading.
-void expect_every_planner_returns(PlannerContext& ctx, PlanRequest request, double time_limit_s) {
+// Runs `request` with every planner name; each must return (no abort) with a sensible status (Solved
+// only, when `must_solve`), and a solved path must end exactly at the goal pose and be collision-free
+// (the baseline's motions to OMPL's own motion-check resolution, testing::baseline_path_free_to_its_resolution).
+void expect_every_planner_returns(PlannerContext& ctx, PlanRequest request, double time_limit_s, bool must_solve) {
   for (const std::string& name : planner_names()) {
     request.planner = name;
     const PlanResult r = plan(ctx, request, StopCondition::after(time_limit_s));
     SCOPED_TRACE(name + ": " + r.message);
-    EXPECT_TRUE(r.status == PlanStatus::Solved || r.status == PlanStatus::Timeout) << to_string(r.status);
+    if (must_solve) {
+      EXPECT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
+    } else {
+      EXPECT_TRUE(r.status == PlanStatus::Solved || r.status == PlanStatus::Timeout) << to_string(r.status);
+    }
     if (!r.solved()) continue;
     ASSERT_FALSE(r.path.empty());
-    // The hand-written baseline checks poses only (motions may clip corners) and is not post-processed.
-    if (name != kBaselinePlanner) {
+    if (name == kBaselinePlanner) {
+      EXPECT_TRUE(testing::baseline_path_free_to_its_resolution(r.waypoints, r.path, ctx.grid(), ctx.footprint()));
+    } else {
       EXPECT_LT(first_collision(ctx, r.path), 0);
     }
-    EXPECT_NEAR(std::remainder(r.path.back().theta - request.goal.theta, 2 * kPi), 0.0, 1e-9);
+    EXPECT_NEAR(r.path.front().x, request.start.x, 1e-9);
+    EXPECT_NEAR(r.path.front().y, request.start.y, 1e-9);
+    EXPECT_NEAR(std::remainder(r.path.front().theta - request.start.theta, 2 * kPi), 0.0, 1e-9);
     EXPECT_NEAR(r.path.back().x, request.goal.x, 1e-9);
+    EXPECT_NEAR(r.path.back().y, request.goal.y, 1e-9);
+    EXPECT_NEAR(std::remainder(r.path.back().theta - request.goal.theta, 2 * kPi), 0.0, 1e-9);
   }
 }
 
@@ -62,7 +72,7 @@ TEST(OmplPlanners, EveryPlannerReturnsOnTheFactoryQueryWithGoalHeadingPi) {
   request.start = from->pose;
   request.goal = to->pose;
   request.cost.slip_ratio = vehicle.geometry.slip_ratio();
-  expect_every_planner_returns(ctx, request, 0.3);
+  expect_every_planner_returns(ctx, request, 0.3, false);  // some planners need longer
 }
 
 // Headings on and beyond the seam at both ends: pi, -pi, 3 pi, -pi + 1e-15.
@@ -75,8 +85,9 @@ TEST(OmplPlanners, EveryPlannerReturnsWithHeadingsOnTheSeam) {
   for (const auto& h : headings) {
     SCOPED_TRACE("headings " + std::to_string(h[0]) + " -> " + std::to_string(h[1]));
     request.start = {2, 5, h[0]};
-    request.goal = {6, 3, h[1]};  // same side of the wall: every planner should solve it quickly
-    expect_every_planner_returns(ctx, request, 0.2);
+    request.goal = {6, 3, h[1]};  // same side of the wall: every planner solves it quickly
+    request.first_solution_only = true;  // the optimising planners return at once too
+    expect_every_planner_returns(ctx, request, 2.0, true);
   }
 }
 

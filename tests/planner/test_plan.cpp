@@ -12,6 +12,7 @@
 namespace holoplan::planner {
 namespace {
 
+using testing::baseline_path_free_to_its_resolution;
 using testing::path_free_independently;
 using testing::small_footprint;
 using testing::wall_map;
@@ -134,7 +135,9 @@ TEST(Plan, EveryPlannerNameRunsAndStaysCollisionFree) {
     EXPECT_EQ(res.planner, name);
     EXPECT_GT(res.cost.translation_length, 17.0) << name;
     // The baseline checks with FCL at OMPL's discrete resolution; the others with the swept check.
-    if (name != kBaselinePlanner) {
+    if (name == kBaselinePlanner) {
+      EXPECT_TRUE(baseline_path_free_to_its_resolution(res.waypoints, res.path, grid, small_footprint())) << name;
+    } else {
       EXPECT_TRUE(path_free_independently(res.path, grid, small_footprint())) << name;
     }
   }
