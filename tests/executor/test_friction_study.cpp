@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 namespace ex = holoplan::executor;
@@ -37,9 +39,9 @@ ex::ExecutionResult run(const kin::Vehicle& v, const kin::TimedTrajectory& traj,
   ex::SimulatorThread sim(v, sp);
   return ex::execute(traj, v, ep, sim.endpoint());
 }
-// RMS of the true tracking error over each fig10 part, from the log.
-std::string per_part(const ex::Maneuver& m, const ex::ExecutionResult& r) {
-  std::string out;
+// RMS of the true tracking error over each fig10 part, from the log, in the manoeuvre's order.
+std::map<std::string, double> per_part_rms(const ex::Maneuver& m, const ex::ExecutionResult& r) {
+  std::map<std::string, double> out;
   for (const ex::ManeuverPart& p : m.parts) {
     double sum = 0;
     int n = 0;
@@ -48,8 +50,16 @@ std::string per_part(const ex::Maneuver& m, const ex::ExecutionResult& r) {
       sum += std::pow(s.reference.x - s.truth.x, 2) + std::pow(s.reference.y - s.truth.y, 2);
       ++n;
     }
+    out[p.name] = n ? std::sqrt(sum / n) : 0.0;
+  }
+  return out;
+}
+std::string per_part(const ex::Maneuver& m, const ex::ExecutionResult& r) {
+  const std::map<std::string, double> rms = per_part_rms(m, r);
+  std::string out;
+  for (const ex::ManeuverPart& p : m.parts) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, " %s %.1f mm", p.name.c_str(), n ? 1e3 * std::sqrt(sum / n) : 0.0);
+    std::snprintf(buf, sizeof buf, " %s %.1f mm", p.name.c_str(), 1e3 * rms.at(p.name));
     out += buf;
   }
   return out;
@@ -71,9 +81,29 @@ TEST(FrictionStudy, AbsoluteSensorKeepsFig10WithinTwentyMillimetres) {
                 fused.final_heading_error_rad * 57.29578);
     std::printf("  per part RMS: open loop%s\n  dead reckoning%s\n  with sensor%s\n", per_part(m, open).c_str(),
                 per_part(m, dr).c_str(), per_part(m, fused).c_str());
+    // The paper's Fig. 10 in the open-loop run: translations accurate, rotation less so, the circle
+    // (translation while turning) worst, and the heading off by degrees at the end.
+    const std::map<std::string, double> rms = per_part_rms(m, open);
+    const double translations = std::max({rms.at("forwards_back"), rms.at("side_to_side"), rms.at("diamond")});
+    EXPECT_LE(translations, 0.005);
+    EXPECT_GT(rms.at("rotation"), 2.0 * translations);
+    EXPECT_GT(rms.at("circle"), rms.at("rotation"));
+    EXPECT_GT(open.final_heading_error_rad, 0.1);
+    // Closing the loop on the encoders does not help against friction-induced slip (they cannot see
+    // it): the rotation and the circle stay as bad; the absolute sensor removes the drift.
+    const std::map<std::string, double> dr_rms = per_part_rms(m, dr);
+    EXPECT_GT(dr_rms.at("circle"), 0.5 * rms.at("circle"));
+    EXPECT_GT(dr.final_heading_error_rad, 0.1);
+    EXPECT_LT(fused.final_heading_error_rad, 0.25 * open.final_heading_error_rad);
     EXPECT_EQ(fused.status, ex::ExecutionStatus::Completed) << fused.message;
     EXPECT_LE(fused.rms_tracking_error_m, 0.020);
     EXPECT_LT(fused.rms_tracking_error_m, dr.rms_tracking_error_m);
     EXPECT_GT(fused.pose_measurements_used, 100u);
   }
+  // Without friction variation the open loop follows fig10 closely: the drift above is the friction's.
+  const ex::ExecutionResult steady = run(v, m.trajectory, 0.0, 0.0, false, 1);
+  std::printf("friction 0: open loop rms %.4f final %.4f m %.2f deg\n", steady.rms_tracking_error_m,
+              steady.final_position_error_m, steady.final_heading_error_rad * 57.29578);
+  EXPECT_LT(steady.final_heading_error_rad, 0.01);
+  EXPECT_LT(per_part_rms(m, steady).at("circle"), 0.005);
 }
