@@ -153,7 +153,12 @@ TEST(FootprintChecker, ClearanceIsCappedAtMaxClearance) {
 
 // Central differences of the clearance at poses where it is smooth (the nearest feature does not
 // change within the step), checked against the analytic gradient.
-void expect_gradient_matches(const FootprintChecker& checker, const Pose2& p) {
+struct GradientCheck {
+  bool compared = false;     // false: a kink, skipped
+  bool translation = false;  // compared with a finite difference in x-y of at least 0.1 (not a flat spot)
+  bool rotation = false;     // compared with a finite difference in theta of at least 0.01 m/rad
+};
+GradientCheck expect_gradient_matches(const FootprintChecker& checker, const Pose2& p) {
   const Clearance c = checker.clearance(p);
   const double h = 1e-6;
   auto value = [&](double dx, double dy, double dt) {
@@ -165,10 +170,11 @@ void expect_gradient_matches(const FootprintChecker& checker, const Pose2& p) {
   // Skip kinks: a one-sided difference that disagrees with the other side.
   const double fx_r = (value(h, 0, 0) - c.distance) / h, fx_l = (c.distance - value(-h, 0, 0)) / h;
   const double ft_r = (value(0, 0, h) - c.distance) / h, ft_l = (c.distance - value(0, 0, -h)) / h;
-  if (std::fabs(fx_r - fx_l) > 1e-4 || std::fabs(ft_r - ft_l) > 1e-4) return;
+  if (std::fabs(fx_r - fx_l) > 1e-4 || std::fabs(ft_r - ft_l) > 1e-4) return {};
   EXPECT_NEAR(c.d_dx, fx, 1e-5) << p.x << ", " << p.y << ", " << p.theta;
   EXPECT_NEAR(c.d_dy, fy, 1e-5) << p.x << ", " << p.y << ", " << p.theta;
   EXPECT_NEAR(c.d_dtheta, ft, 1e-5) << p.x << ", " << p.y << ", " << p.theta;
+  return {true, std::hypot(fx, fy) >= 0.1, std::fabs(ft) >= 0.01};
 }
 
 TEST(FootprintChecker, ClearanceGradientMatchesFiniteDifferences) {
@@ -176,7 +182,7 @@ TEST(FootprintChecker, ClearanceGradientMatchesFiniteDifferences) {
   for (const Case& c : kCases) {
     const OccupancyGrid g = random_grid(rng, c.width, c.height, c.resolution, c.density, c.origin);
     const FootprintChecker checker(g, c.footprint);
-    int free = 0, colliding = 0;
+    int free = 0, colliding = 0, translation = 0, rotation = 0;
     for (int i = 0; i < 4000; ++i) {
       const Pose2 p = random_pose(rng, g, 0.0);
       const bool is_free = checker.is_free(p);
@@ -184,10 +190,15 @@ TEST(FootprintChecker, ClearanceGradientMatchesFiniteDifferences) {
       // Colliding poses: only those overlapping blocked cells near the footprint's edge are smooth
       // enough; the test skips kinks either way.
       (is_free ? free : colliding)++;
-      expect_gradient_matches(checker, p);
+      const GradientCheck check = expect_gradient_matches(checker, p);
+      translation += check.translation;
+      rotation += check.rotation;
     }
     EXPECT_GT(free, 50);
     EXPECT_GT(colliding, 50);
+    // Most comparisons are of gradients that are not zero: a gradient that is always zero would fail.
+    EXPECT_GT(translation, 3 * (free + colliding) / 4);
+    EXPECT_GT(rotation, (free + colliding) / 2);
   }
 }
 
