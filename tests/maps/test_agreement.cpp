@@ -10,10 +10,12 @@
 // FCL ~20x slower); the environment variable HOLOPLAN_AGREEMENT_POSES overrides either.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 #include <iostream>
+#include <ostream>
 #include <random>
 #include <string>
 
@@ -109,12 +111,24 @@ void report(const std::string& name, const Tally& t) {
   EXPECT_LT(t.free, t.poses - t.poses / 20) << name << ": too few colliding poses to be a test";
 }
 
+// A test name from a map's path: its file name with every character other than a letter or digit
+// as '_' (gtest allows only those).
+std::string name_from_path(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') + 1);
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return name;
+}
+
 struct GridCase {
   const char* path;
   double resolution;  // for Moving AI; 0 = from the file
   Footprint footprint;
   bool unknown_is_occupied;
 };
+// gtest prints a parameter without a printer as its bytes, the path's pointer among them, and CTest
+// puts that print into the test's name: the map's path instead keeps the name the same every run.
+void PrintTo(const GridCase& c, std::ostream* os) { *os << c.path; }
 
 class GridAgreement : public ::testing::TestWithParam<GridCase> {};
 
@@ -142,7 +156,8 @@ INSTANTIATE_TEST_SUITE_P(
         GridCase{"ros_aws_small_warehouse_005/map.yaml", 0.0, {1.2, 0.8, 0.0}, false},
         GridCase{"movingai_mapf/Berlin_1_256.map", 1.0, {0.5, 0.5, 0.0}, true},
         GridCase{"movingai_mapf/room-64-64-8.map", 1.0, {1.5, 0.7, 0.0}, true},
-        GridCase{"movingai_mapf/maze-128-128-2.map", 0.5, {0.8, 0.3, 0.0}, true}));
+        GridCase{"movingai_mapf/maze-128-128-2.map", 0.5, {0.8, 0.3, 0.0}, true}),
+    [](const ::testing::TestParamInfo<GridCase>& info) { return name_from_path(info.param.path); });
 
 // The generated factory floor the project plans on: aisles sized for the 1.2 m x 0.8 m vehicle, so
 // most poses are near an obstacle and the split-box path of FootprintChecker is exercised.
@@ -168,6 +183,7 @@ struct OctoCase {
   Footprint footprint;
   double z_min, z_max;  // mid-leaf: (k + 1/2) * leaf size
 };
+void PrintTo(const OctoCase& c, std::ostream* os) { *os << c.path; }
 
 class OctomapAgreement : public ::testing::TestWithParam<OctoCase> {};
 
@@ -243,7 +259,8 @@ TEST_P(OctomapAgreement, SliceCheckerAndFclOcTreeAgreeOnFree) {
 INSTANTIATE_TEST_SUITE_P(RealOctomaps, OctomapAgreement,
                          ::testing::Values(OctoCase{"octomap_geb079/geb079.bt", {0.6, 0.4, 0.0}, 0.2, 1.0},
                                            OctoCase{"octomap_fr078_octopy/fr_078_tidyup.bt", {0.5, 0.5, 0.0},
-                                                    0.225, 0.975}));
+                                                    0.225, 0.975}),
+                         [](const ::testing::TestParamInfo<OctoCase>& info) { return name_from_path(info.param.path); });
 
 }  // namespace
 }  // namespace holoplan::maps
