@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 namespace holoplan::testing {
@@ -18,19 +19,32 @@ std::string factory_args() {
          source_path("vehicles/factory-agv.yaml") + " --stations " + source_path("data/factory/stations.yaml");
 }
 
-// A 20 x 10 Moving AI map with a closed box on the right (goal inside it is unreachable).
-std::string boxed_map() {
-  const std::string path = ::testing::TempDir() + "plan_cli_boxed.map";
-  std::ofstream out(path);
-  out << "type octile\nheight 10\nwidth 20\nmap\n";
-  for (int row = 0; row < 10; ++row) {
-    std::string line(20, '.');
-    if (row == 2 || row == 8) line.replace(12, 7, "@@@@@@@");
-    if (row > 2 && row < 8) line[12] = line[18] = '@';
-    out << line << "\n";
+// A 20 x 10 Moving AI map with a closed box on the right (goal inside it is unreachable), in a fresh
+// folder of its own (mkdtemp), removed with it: several of these tests run at once under ctest -j.
+class BoxedMap {
+ public:
+  BoxedMap() {
+    std::string dir = ::testing::TempDir() + "plan_cli_boxed_XXXXXX";
+    if (::mkdtemp(dir.data()) == nullptr) throw std::runtime_error("mkdtemp " + dir + " failed");
+    dir_ = dir;
+    path_ = dir + "/boxed.map";
+    std::ofstream out(path_);
+    out << "type octile\nheight 10\nwidth 20\nmap\n";
+    for (int row = 0; row < 10; ++row) {
+      std::string line(20, '.');
+      if (row == 2 || row == 8) line.replace(12, 7, "@@@@@@@");
+      if (row > 2 && row < 8) line[12] = line[18] = '@';
+      out << line << "\n";
+    }
   }
-  return path;
-}
+  ~BoxedMap() { std::filesystem::remove_all(dir_); }
+  BoxedMap(const BoxedMap&) = delete;
+  BoxedMap& operator=(const BoxedMap&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string dir_, path_;
+};
 
 std::string movingai_args(const std::string& map) {
   return "plan --map " + map + " --resolution 1 --vehicle " + source_path("vehicles/movingai-0.5m.yaml");
@@ -71,7 +85,8 @@ TEST(PlanCli, OutTimesThePathWhereItsSplineWouldTouchAWall) {
 
 TEST(PlanCli, PosesWithAnOmplPlanner) {
   const std::string csv = ::testing::TempDir() + "plan_cli_rrt.csv";
-  const CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 10.5,8.5,0 --planner RRTConnect --seed 3 --path-out " + csv);
+  const BoxedMap boxed;
+  const CliRun r = run_cli(movingai_args(boxed.path()) + " --start 1.5,1.5,0 --goal 10.5,8.5,0 --planner RRTConnect --seed 3 --path-out " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("RRTConnect"), std::string::npos);
 }
@@ -79,7 +94,8 @@ TEST(PlanCli, PosesWithAnOmplPlanner) {
 // OMPL's class names work too (no * for the shell to glob), and the output names the planner run.
 TEST(PlanCli, OmplClassNamesAreAcceptedForTheStarredPlanners) {
   const std::string csv = ::testing::TempDir() + "plan_cli_rrtstar.csv";
-  const CliRun r = run_cli(movingai_args(boxed_map()) +
+  const BoxedMap boxed;
+  const CliRun r = run_cli(movingai_args(boxed.path()) +
                            " --start 1.5,1.5,0 --goal 10.5,8.5,0 --planner RRTstar --time-limit 0.3 --seed 3 --json --path-out " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["planner"], "RRT*");
@@ -90,7 +106,8 @@ TEST(PlanCli, OmplClassNamesAreAcceptedForTheStarredPlanners) {
 }
 
 TEST(PlanCli, BadInputExitsTwoAndNamesIt) {
-  const std::string map = boxed_map();
+  const BoxedMap boxed;
+  const std::string& map = boxed.path();
   CliRun r = run_cli(movingai_args(map) + " --start 12.5,5.5,0 --goal 1.5,1.5,0");  // start on the box wall
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("start"), std::string::npos) << r.err;
@@ -107,7 +124,8 @@ TEST(PlanCli, BadInputExitsTwoAndNamesIt) {
 }
 
 TEST(PlanCli, UnreachableGoalExitsThreeAndSaysWhatWasTried) {
-  const CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --time-limit 0.3");
+  const BoxedMap boxed;
+  const CliRun r = run_cli(movingai_args(boxed.path()) + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --time-limit 0.3");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("tried"), std::string::npos) << r.err;
 }
