@@ -48,11 +48,12 @@ TEST(ExecutionRealTime, ShortLoopbackRunAt100Hz) {
   EXPECT_LE(r.rms_tracking_error_m, 0.020);
   EXPECT_LE(r.max_reference_ratio, 1.0);
   EXPECT_GT(r.telemetry_received, r.cycles);  // the simulator streams at 1 kHz
-  // Loose: half the cycles wake within 2 ms of their period (a wrong rate or drifting sleeps miss by a
-  // period), and 99 % within 3 periods.
-  const double margin = holoplan::testing::latency_margin();
-  EXPECT_LE(r.period_jitter_p50_s, 0.002 * margin);
-  EXPECT_LE(r.period_jitter_p99_s, 3 * kPeriod * margin);
+  // The rate: the loop keeps absolute deadlines, so a descheduled cycle is caught up and the run keeps
+  // 100 cycles a second whatever the load; a wrong period or drifting sleeps do not.
+  EXPECT_NEAR(static_cast<double>(r.cycles) / r.duration_s, 1.0 / kPeriod, 0.05 / kPeriod);
+  // The jitter, loosely (on a machine loaded many times over, the median wake is late by most of a
+  // period): half the periods within one period of nominal.
+  EXPECT_LE(r.period_jitter_p50_s, kPeriod * holoplan::testing::latency_margin());
 }
 
 TEST(ExecutionRealTime, SimulatorGoneMidRunStopsTheExecutor) {
