@@ -132,7 +132,8 @@ TEST(PlanCli, UnreachableGoalExitsThreeAndSaysWhatWasTried) {
 
 // Issue 22 item 17: --json prints one object even when there is no path (exit 3) or the input is bad.
 TEST(PlanCli, JsonIsPrintedWhenThereIsNoPathAndOnBadInput) {
-  CliRun r = run_cli(movingai_args(boxed_map()) + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --time-limit 0.3 --json");
+  const BoxedMap boxed;
+  CliRun r = run_cli(movingai_args(boxed.path()) + " --start 1.5,1.5,0 --goal 15.5,4.5,0 --time-limit 0.3 --json");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_NE(j["status"], "solved");
