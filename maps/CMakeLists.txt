@@ -10,6 +10,7 @@ holoplan_add_module(maps SOURCES
   src/octomap_io.cpp
   src/octomap_slice.cpp
   src/map_loader.cpp
+  src/unknown_space.cpp
   src/map_writer.cpp
   src/stations.cpp
   src/factory_generator.cpp

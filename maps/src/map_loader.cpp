@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "file_io.hpp"
 #include "holoplan/maps/map_error.hpp"
@@ -21,7 +22,13 @@ const char* to_string(MapFormat format) {
   return "?";
 }
 
+UnknownSpace default_unknown_space(MapFormat format) {
+  return format == MapFormat::Octomap ? UnknownSpace::Observed : UnknownSpace::Occupied;
+}
+
 std::string MapLoadOptions::validate() const {
+  if (!std::isfinite(max_unknown_hole_area) || !(max_unknown_hole_area >= 0.0 && max_unknown_hole_area <= kMaxMapExtent))
+    return "largest unknown hole area must be in [0, " + detail::number_text(kMaxMapExtent) + "] m^2";
   if (!std::isfinite(resolution) ||
       (resolution != 0.0 && !(resolution >= kMinMapResolution && resolution <= kMaxMapResolution)))
     return "resolution must be 0 (not given) or in [" + detail::number_text(kMinMapResolution) + ", " +
@@ -35,7 +42,6 @@ LoadedMap load_map(const std::string& path, const MapLoadOptions& options) {
   const std::string ext = detail::lower_extension(path);
   LoadedMap out;
   out.source_path = path;
-  out.unknown_is_occupied = options.unknown_is_occupied;
   auto need_resolution = [&](const char* what) {
     if (!(options.resolution > 0.0))
       throw MapFileError(path, std::string(what) + " needs a resolution in metres per cell (> 0)");
@@ -62,6 +68,16 @@ LoadedMap load_map(const std::string& path, const MapLoadOptions& options) {
                                  "' (expected .yaml/.yml, .pgm/.png, .map, .bt or .ot)");
   }
   out.format_name = to_string(out.format);
+  out.unknown = options.unknown.value_or(default_unknown_space(out.format));
+  out.unknown_is_occupied = out.unknown != UnknownSpace::Free;
+  if (out.unknown == UnknownSpace::Observed && out.grid.count(CellState::Unknown) > 0) {
+    OccupancyGrid bridged = out.grid;
+    out.bridged_cells = bridge_unknown_holes(bridged, options.max_unknown_hole_area);
+    if (out.bridged_cells > 0) {
+      out.raw_grid = std::move(out.grid);
+      out.grid = std::move(bridged);
+    }
+  }
   return out;
 }
 

@@ -61,7 +61,7 @@ TEST(MapLoader, OptionsAndErrors) {
   bad.resolution = -1.0;
   EXPECT_THROW(load_map(map, bad), std::invalid_argument);
   MapLoadOptions unknown_free;
-  unknown_free.unknown_is_occupied = false;
+  unknown_free.unknown = UnknownSpace::Free;
   EXPECT_FALSE(load_map(shared_maps("ros_nav2_bringup/depot.yaml"), unknown_free).unknown_is_occupied);
   // Upper-case extensions dispatch too.
   TempDir dir;

@@ -2,8 +2,11 @@
 #include <octomap/OcTree.h>
 
 #include <fstream>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 
+#include "holoplan/maps/map_loader.hpp"
 #include "holoplan/maps/octomap_slice.hpp"
 #include "io_test_util.hpp"
 
@@ -187,6 +190,90 @@ TEST(OctomapSlice, SliceResolutionAndCellCap) {
   band.resolution = 0.001;  // 38960 x 14960 cells
   const std::string msg = map_error_of([&] { load_octomap_slice(shared_maps("octomap_geb079/geb079.bt"), band); });
   EXPECT_NE(msg.find("exceeds the limit of 2^26"), std::string::npos) << msg;
+}
+
+// A scanned floor at 0.1 m, 6 m x 4 m, seen at z = 0.55 m: outer walls, a wall at x = 3 m with a
+// 0.4 m doorway nobody saw (y 1.8-2.2 m); room A (x < 3 m) observed free but for a 0.2 m x 0.2 m
+// speckle hole at (1.0-1.2, 1.0-1.2) m and a gap in the outer wall at (0, 0.5) m; room B (x > 3 m)
+// never seen.
+void write_two_rooms(const std::string& path) {
+  octomap::OcTree tree(0.1);
+  auto at = [](int c, int r) { return octomap::point3d(0.1f * c + 0.05f, 0.1f * r + 0.05f, 0.55f); };
+  for (int c = 0; c < 60; ++c)
+    for (int r = 0; r < 40; ++r) {
+      const bool outer = c == 0 || r == 0 || c == 59 || r == 39;
+      const bool door = c == 30 && r >= 18 && r <= 21;
+      const bool speckle = (c == 10 || c == 11) && (r == 10 || r == 11);
+      if ((c == 0 && r == 5) || door || speckle || (c > 30 && !outer)) continue;
+      tree.updateNode(at(c, r), outer || c == 30);
+    }
+  ASSERT_TRUE(tree.writeBinary(path));
+}
+
+LoadedMap load_two_rooms(const TempDir& dir, std::optional<UnknownSpace> unknown) {
+  write_two_rooms(dir.file("rooms.bt"));
+  MapLoadOptions options;
+  options.unknown = unknown;
+  return load_map(dir.file("rooms.bt"), options);
+}
+
+// Issue 23: the speckle is bridged under `observed` (the default for scans); the unseen room behind
+// its unknown doorway, and the hole at the border, stay unknown and blocking.
+TEST(OctomapUnknown, ObservedBridgesSpeckleAndKeepsUnseenRoomClosed) {
+  TempDir dir;
+  for (const std::optional<UnknownSpace> unknown : {std::optional<UnknownSpace>{}, std::optional{UnknownSpace::Observed}}) {
+    const LoadedMap m = load_two_rooms(dir, unknown);
+    EXPECT_EQ(m.unknown, UnknownSpace::Observed);
+    EXPECT_TRUE(m.unknown_is_occupied);
+    EXPECT_EQ(m.bridged_cells, 4u);
+    EXPECT_EQ(state_at(m.grid, 1.05, 1.05), CellState::Free);
+    EXPECT_EQ(state_at(m.grid, 1.15, 1.15), CellState::Free);
+    EXPECT_EQ(state_at(m.file_grid(), 1.05, 1.05), CellState::Unknown);  // the file's slice is kept
+    EXPECT_EQ(state_at(m.grid, 3.05, 2.05), CellState::Unknown);          // doorway
+    EXPECT_EQ(state_at(m.grid, 4.55, 2.05), CellState::Unknown);          // unseen room
+    EXPECT_EQ(state_at(m.grid, 0.05, 0.55), CellState::Unknown);          // on the border
+  }
+}
+
+TEST(OctomapUnknown, FreeOpensEverythingOccupiedNothing) {
+  TempDir dir;
+  const LoadedMap open = load_two_rooms(dir, UnknownSpace::Free);
+  EXPECT_FALSE(open.unknown_is_occupied);
+  EXPECT_EQ(open.bridged_cells, 0u);
+  const LoadedMap closed = load_two_rooms(dir, UnknownSpace::Occupied);
+  EXPECT_TRUE(closed.unknown_is_occupied);
+  EXPECT_EQ(closed.bridged_cells, 0u);
+  EXPECT_TRUE(same_cells(open.grid, closed.grid));  // the grid is the file's; only the flag differs
+  EXPECT_EQ(state_at(closed.grid, 1.05, 1.05), CellState::Unknown);
+  for (const auto& [x, y] : {std::pair{1.05, 1.05}, {3.05, 2.05}, {4.55, 2.05}, {0.05, 0.55}}) {
+    const CellIndex c = open.grid.cell_of(x, y);
+    EXPECT_FALSE(open.grid.blocked(c.col, c.row, open.unknown_is_occupied)) << x << ", " << y;
+    EXPECT_TRUE(closed.grid.blocked(c.col, c.row, closed.unknown_is_occupied)) << x << ", " << y;
+  }
+}
+
+// The hole size is an option: below the speckle's 0.04 m^2 nothing is bridged.
+TEST(OctomapUnknown, HoleLargerThanTheSizeStaysUnknown) {
+  TempDir dir;
+  write_two_rooms(dir.file("rooms.bt"));
+  MapLoadOptions options;
+  options.max_unknown_hole_area = 0.03;
+  const LoadedMap m = load_map(dir.file("rooms.bt"), options);
+  EXPECT_EQ(m.bridged_cells, 0u);
+  EXPECT_EQ(state_at(m.grid, 1.05, 1.05), CellState::Unknown);
+  options.max_unknown_hole_area = -1.0;
+  EXPECT_THROW(load_map(dir.file("rooms.bt"), options), std::invalid_argument);
+}
+
+// Map_server maps keep unknown = occupied unless told; the real scans default to observed.
+TEST(OctomapUnknown, DefaultsByFormat) {
+  EXPECT_EQ(default_unknown_space(MapFormat::MapServer), UnknownSpace::Occupied);
+  EXPECT_EQ(default_unknown_space(MapFormat::Image), UnknownSpace::Occupied);
+  EXPECT_EQ(default_unknown_space(MapFormat::Octomap), UnknownSpace::Observed);
+  const LoadedMap geb = load_map(shared_maps("octomap_geb079/geb079.bt"));
+  EXPECT_EQ(geb.unknown, UnknownSpace::Observed);
+  EXPECT_GT(geb.bridged_cells, 0u);
+  EXPECT_EQ(geb.file_grid().count(CellState::Unknown), geb.grid.count(CellState::Unknown) + geb.bridged_cells);
 }
 
 }  // namespace
