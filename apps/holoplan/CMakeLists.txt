@@ -9,7 +9,8 @@ add_executable(holoplan
   cmd_demo.cpp
   cmd_bench.cpp
   cmd_render.cpp
-  output_folder.cpp)
+  output_folder.cpp
+  map_cli.cpp)
 target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::planner holoplan::executor
   CLI11::CLI11 nlohmann_json::nlohmann_json
   holoplan_render holoplan_bench)

@@ -1,6 +1,7 @@
 // `holoplan bench` and `holoplan bench merge`: planner benchmarks over recorded maps, written as
 // OMPL benchmark logs, a runs CSV, a Markdown summary and plots (see benchmarks/runner/runner.hpp).
 #include "cli_common.hpp"
+#include "map_cli.hpp"
 #include "output_folder.hpp"
 
 #include <atomic>
@@ -28,6 +29,7 @@ struct BenchOptions {
   std::vector<std::string> maps, stations, planners;
   std::string vehicle, queries = "auto", shard = "1/1", timing = "ipopt", out;
   double time_limit = 1.0, resolution = 1.0;
+  UnknownSwitch unknown;
   int runs = 1, max_runs = 0;
   std::uint32_t seed = 1;
   bool no_progress = false;
@@ -43,6 +45,8 @@ bench::BenchConfig to_config(const BenchOptions& o) {
   c.runs = o.runs;
   c.seed = o.seed;
   c.resolution = o.resolution;
+  c.unknown = o.unknown.value;
+  c.max_unknown_hole_area = o.unknown.max_hole_area;
   c.out = o.out;
   c.max_runs = o.max_runs;
   c.progress = !o.no_progress;
@@ -113,6 +117,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Base seed (default 1)");
   cmd->add_option("--shard", o->shard, "Run only shard I of N (I/N, 1-based); join shards with `bench merge`");
   cmd->add_option("--resolution", o->resolution, "Metres per cell for .map and bare images without @RES (default 1)");
+  add_unknown_options(*cmd, o->unknown);
   cmd->add_option("--timing", o->timing, "Timing solver after each solved run: ipopt|reachability|trapezoid|none");
   cmd->add_option("--out", o->out, "Output folder; re-running with the same folder resumes");
   cmd->add_option("--max-runs", o->max_runs, "Stop after this many new runs, as if interrupted (0 = no limit)");

@@ -2,6 +2,7 @@
 // path under the vehicle's motor and slip limits, start the vehicle simulator, execute over the UDP
 // link, and write the path, the trajectory, the executed log, a summary and pictures to one folder.
 #include "cli_common.hpp"
+#include "map_cli.hpp"
 #include "output_folder.hpp"
 
 #include "holoplan/executor/execution.hpp"
@@ -35,6 +36,7 @@ struct DemoOptions {
   std::string out = "out/demo";
   std::uint32_t seed = 1;
   double time_limit = 5.0;
+  UnknownSwitch unknown;
   bool real_time = false;
   bool json = false;
 };
@@ -66,7 +68,9 @@ void progress(const DemoOptions& o, const std::string& line) {
 
 void run_demo(const DemoOptions& o) {
   const kinematics::Vehicle vehicle = or_bad_input([&] { return kinematics::load_vehicle_file(bundled(o.vehicle)); });
-  const maps::LoadedMap map = or_bad_input([&] { return maps::load_map(bundled(o.map)); });
+  maps::MapLoadOptions map_options;
+  apply_unknown_options(o.unknown, map_options);
+  const maps::LoadedMap map = or_bad_input([&] { return maps::load_map(bundled(o.map), map_options); });
   const auto stations = or_bad_input([&] { return maps::load_stations(bundled(o.stations)); });
   const maps::Station* from = maps::find_station(stations, o.from);
   const maps::Station* to = maps::find_station(stations, o.to);
@@ -81,7 +85,9 @@ void run_demo(const DemoOptions& o) {
   auto file = [&](const char* name) { return out.file(name); };
 
   // 1. Plan.
-  planner::PlannerContext context(map.grid, planner::vehicle_footprint(vehicle));
+  planner::ContextOptions context_options;
+  context_options.unknown_is_occupied = map.unknown_is_occupied;
+  planner::PlannerContext context(map.grid, planner::vehicle_footprint(vehicle), context_options);
   planner::PlanRequest request;
   request.start = from->pose;
   request.goal = to->pose;
@@ -208,6 +214,7 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Output folder: new, empty, or a previous demo output (replaced)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed for the planner and the simulator")->capture_default_str();
   cmd->add_option("--time-limit", o->time_limit, "Planning time limit, s")->capture_default_str();
+  add_unknown_options(*cmd, o->unknown);
   cmd->add_flag("--real-time", o->real_time, "Run the simulator in real time instead of lock-step");
   cmd->add_flag("--json", o->json, "Print the summary as one JSON object");
   cmd->callback([o] { with_json_errors(o->json, [&] { run_demo(*o); }); });

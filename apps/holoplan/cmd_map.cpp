@@ -1,5 +1,6 @@
 // `holoplan map info|generate`: inspect any supported map, generate a crowded factory floor.
 #include "cli_common.hpp"
+#include "map_cli.hpp"
 #include "output_folder.hpp"
 #include "finite_json.hpp"
 
@@ -32,7 +33,8 @@ struct MapOptions {
   double resolution = 0.0;
   double z_min = maps::OctomapSliceParams{}.z_min;
   double z_max = maps::OctomapSliceParams{}.z_max;
-  bool unknown_free = false;
+  UnknownSwitch unknown;
+  bool unknown_free = false;  ///< deprecated alias of --unknown free
 };
 
 void add_map_options(CLI::App* cmd, MapOptions& o) {
@@ -41,7 +43,8 @@ void add_map_options(CLI::App* cmd, MapOptions& o) {
   cmd->add_option("--resolution", o.resolution, "Metres per cell for .map and bare images; grid resolution for OctoMap");
   cmd->add_option("--z-min", o.z_min, "OctoMap: bottom of the vehicle's height band (m)");
   cmd->add_option("--z-max", o.z_max, "OctoMap: top of the vehicle's height band (m)");
-  cmd->add_flag("--unknown-free", o.unknown_free, "Treat unknown cells as free (default: occupied)");
+  add_unknown_options(*cmd, o.unknown);
+  cmd->add_flag("--unknown-free", o.unknown_free, "Deprecated: --unknown free");
 }
 
 // The map options, checked with the option's name before anything is read.
@@ -66,7 +69,10 @@ maps::LoadedMap load_or_fail(const MapOptions& o) {
   check_map_options(o);
   maps::MapLoadOptions options;
   options.resolution = o.resolution;
-  options.unknown_is_occupied = !o.unknown_free;
+  if (o.unknown_free && !o.unknown.value.empty() && o.unknown.value != "free")
+    throw CliError(kExitBadInput, "--unknown-free contradicts --unknown " + o.unknown.value);
+  apply_unknown_options(o.unknown, options);
+  if (o.unknown_free) options.unknown = maps::UnknownSpace::Free;
   options.octomap.z_min = o.z_min;
   options.octomap.z_max = o.z_max;
   const std::string problem = options.validate();
@@ -97,6 +103,8 @@ nlohmann::json map_json(const maps::LoadedMap& m) {
       {"free_fraction", static_cast<double>(g.count(maps::CellState::Free)) / n},
       {"unknown_fraction", static_cast<double>(g.count(maps::CellState::Unknown)) / n},
       {"unknown_is_occupied", m.unknown_is_occupied},
+      {"unknown", maps::to_string(m.unknown)},
+      {"bridged_fraction", static_cast<double>(m.bridged_cells) / n},
   };
   if (!m.octree_path.empty()) j["octree"] = m.octree_path;
   return j;

@@ -1,5 +1,6 @@
 // `holoplan plan`: one SE(2) path on a map, between two stations or two poses, written as path CSV.
 #include "cli_common.hpp"
+#include "map_cli.hpp"
 #include "output_folder.hpp"
 #include "finite_json.hpp"
 #include "timing_cli.hpp"
@@ -30,6 +31,7 @@ struct PlanOptions {
   double time_limit = 1.0;
   std::uint32_t seed = 1;
   double resolution = 0.0;
+  UnknownSwitch unknown;
   double slip_weight = 1.0;
   double clearance_weight = 0.0;
   double padding = 0.0;
@@ -80,6 +82,7 @@ void run_plan(const PlanOptions& o) {
   }
   maps::MapLoadOptions load;
   load.resolution = o.resolution;
+  apply_unknown_options(o.unknown, load);
   maps::LoadedMap map;
   try {
     if (const std::string p = load.validate(); !p.empty()) throw CliError(kExitBadInput, p);
@@ -190,6 +193,12 @@ void run_plan(const PlanOptions& o) {
                         {"planner", result.planner},
                         {"stages", result.stages},
                         {"poses", result.path.size()}};
+    std::vector<maps::Point2> points;
+    for (const auto& p : result.path) points.push_back({p.x, p.y});
+    const UnknownReport through = unknown_report(map, points);
+    j["unknown"] = maps::to_string(map.unknown);
+    j["unknown_length_m"] = through.length_m;
+    j["unknown_share"] = through.share;
     if (!timing.is_null()) j["timing"] = timing;
     if (!roadmap_info.is_null()) j["roadmap"] = roadmap_info;
     require_finite_json(j, "plan");
@@ -225,6 +234,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--time-limit", o->time_limit, "Seconds (default 1)");
   cmd->add_option("--seed", o->seed, "Random seed (OMPL planners)");
   cmd->add_option("--resolution", o->resolution, "Metres per cell for .map files and bare images");
+  add_unknown_options(*cmd, o->unknown);
   cmd->add_option("--slip-weight", o->slip_weight, "Weight of the slip distance l_t/2 |rotation| (default 1)");
   cmd->add_option("--clearance-weight", o->clearance_weight, "Weight of the clearance term (default 0)");
   cmd->add_option("--padding", o->padding, "Safety padding around the footprint, m (default 0)");

@@ -1,6 +1,7 @@
 // `holoplan render`: pictures of a map with its stations, a path, the footprint along a trajectory,
 // executed against planned (--out), and the profiles against the vehicle's limits (--profiles).
 #include "cli_common.hpp"
+#include "map_cli.hpp"
 #include "output_folder.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -32,6 +33,7 @@ struct RenderArgs {
   std::string map, stations, path, trajectory, executed, vehicle, out, profiles, size, crop = "auto", title;
   std::string footprints_along = "planned";
   double resolution = 0.0;
+  UnknownSwitch unknown;
   double footprint_interval = 0.33;
   int width = 0;
   bool as_json = false;
@@ -109,9 +111,11 @@ void run_render(const RenderArgs& a) {
   if (!a.out.empty()) {
     maps::MapLoadOptions map_options;
     map_options.resolution = a.resolution;
+    apply_unknown_options(a.unknown, map_options);
     const maps::LoadedMap map = load_or_fail([&] { return maps::load_map(a.map, map_options); });
     render::Scene scene;
-    scene.grid = &map.grid;
+    const maps::OccupancyGrid shown = planning_view(map);
+    scene.grid = &shown;
     if (!a.stations.empty()) {
       scene.stations = render::station_marks(load_or_fail([&] { return maps::load_stations(a.stations); }));
     }
@@ -179,6 +183,7 @@ void add_render_command(CLI::App& app) {
                 "motor, slip and twist profiles against the limits (--profiles); PNG or SVG");
   cmd->add_option("--map", a->map, "Map file (.yaml, .pgm/.png, .map, .bt/.ot)");
   cmd->add_option("--resolution", a->resolution, "Metres per cell for bare images and .map files");
+  add_unknown_options(*cmd, a->unknown);
   cmd->add_option("--stations", a->stations, "stations.yaml: markers with heading and name");
   cmd->add_option("--path", a->path, "Path CSV (x,y,theta)");
   cmd->add_option("--trajectory", a->trajectory, "Planned trajectory, CSV (t,x,y,theta,...) or the JSON `timing --format json` writes");

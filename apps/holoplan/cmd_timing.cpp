@@ -1,6 +1,7 @@
 // `holoplan timing`: a path CSV and a vehicle file in, a time-optimal trajectory (CSV or JSON) out.
 #include "timing_cli.hpp"
 
+#include "map_cli.hpp"
 #include "output_folder.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -125,6 +126,7 @@ void add_timing_command(CLI::App& app) {
   struct Options {
     std::string path, vehicle, map;
     double resolution = 0.0;
+    UnknownSwitch unknown;
     TimingCliOptions timing;
     bool json = false;
   };
@@ -135,6 +137,7 @@ void add_timing_command(CLI::App& app) {
   add_timing_options(*cmd, o->timing, true);
   cmd->add_option("--map", o->map, "Map to check the timed trajectory against (nothing is written when it collides)");
   cmd->add_option("--resolution", o->resolution, "Metres per cell for .map files and bare images (with --map)");
+  add_unknown_options(*cmd, o->unknown);
   cmd->add_flag("--json", o->json, "Print a JSON summary on stdout");
   auto run = [o] {
     // The output is checked before the work and moved into place only when everything succeeded.
@@ -157,6 +160,7 @@ void add_timing_command(CLI::App& app) {
     if (!o->map.empty()) {
       maps::MapLoadOptions load;
       load.resolution = o->resolution;
+      apply_unknown_options(o->unknown, load);
       try {
         if (const std::string p = load.validate(); !p.empty()) throw std::invalid_argument(p);
         map = maps::load_map(o->map, load);

@@ -239,7 +239,7 @@ std::string find_scen(const std::string& map_path) {
 }
 
 BenchMap load_bench_map(const MapSpec& spec, const std::string& stations_path, double footprint_length,
-                        double footprint_width) {
+                        double footprint_width, const std::string& unknown, double max_unknown_hole_area) {
   BenchMap m;
   m.spec = spec;
   if (spec.factory) {
@@ -254,8 +254,11 @@ BenchMap load_bench_map(const MapSpec& spec, const std::string& stations_path, d
   } else {
     maps::MapLoadOptions options;
     options.resolution = spec.resolution;
+    if (!unknown.empty()) options.unknown = maps::parse_unknown_space(unknown);
+    options.max_unknown_hole_area = max_unknown_hole_area;
     maps::LoadedMap loaded = maps::load_map(spec.file, options);
     m.format = loaded.format_name;
+    m.unknown_is_occupied = loaded.unknown_is_occupied;
     m.grid = std::move(loaded.grid);
     m.scen_path = find_scen(spec.file);
     if (!m.scen_path.empty()) m.scen = maps::load_movingai_scen_for_map(m.scen_path, spec.file, m.grid);

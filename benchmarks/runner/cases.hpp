@@ -48,6 +48,7 @@ struct BenchMap {
   MapSpec spec;
   std::string format;                     ///< "map_server", "image", "movingai", "octomap", "factory"
   maps::OccupancyGrid grid;
+  bool unknown_is_occupied = true;        ///< whether the unknown cells left in `grid` block
   std::vector<maps::Station> stations;    ///< from the factory or a stations file
   std::string scen_path;                  ///< the .scen beside a .map ("" when none)
   std::vector<maps::ScenarioQuery> scen;
@@ -57,9 +58,11 @@ struct BenchMap {
 std::string find_scen(const std::string& map_path);
 
 /// Loads a map (or generates the factory, sized for the footprint). `stations_path` ("" = none)
-/// adds stations. Throws maps::MapFileError / std::runtime_error naming the file.
+/// adds stations. `unknown` is --unknown ("" = the format's default). Throws maps::MapFileError /
+/// std::runtime_error naming the file.
 BenchMap load_bench_map(const MapSpec& spec, const std::string& stations_path, double footprint_length,
-                        double footprint_width);
+                        double footprint_width, const std::string& unknown = "",
+                        double max_unknown_hole_area = 0.25);
 
 /// The queries for `map`: deterministic for the same map, spec, checker and seed. Every start and
 /// goal pose is free for `checker`; random ones are drawn in the largest 4-connected region of

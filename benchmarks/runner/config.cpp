@@ -1,5 +1,8 @@
 #include "runner/config.hpp"
 
+#include "holoplan/maps/map_error.hpp"
+#include "holoplan/maps/unknown_space.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -92,6 +95,10 @@ std::string BenchConfig::validate() const {
   if (queries.count < 1) return "--queries: the count must be at least 1";
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) return "--shard: I must be between 1 and N";
   if (!(resolution > 0.0) || !std::isfinite(resolution)) return "--resolution: must be positive";
+  if (!unknown.empty() && !maps::parse_unknown_space(unknown))
+    return "--unknown: must be " + std::string(maps::unknown_space_names()) + ", got '" + unknown + "'";
+  if (!(max_unknown_hole_area >= 0.0 && max_unknown_hole_area <= maps::kMaxMapExtent))
+    return "--unknown-max-hole: must be an area in m^2 >= 0";
   if (!stations.empty() && stations.size() != 1 && stations.size() != maps.size())
     return "--stations: give one file for all maps or one per map (" + std::to_string(maps.size()) + ")";
   if (out.empty()) return "--out: required";
@@ -118,6 +125,9 @@ std::string BenchConfig::identity_json() const {
       {"resolution", resolution},
       {"timing", to_string(timing)},
   };
+  // Written only when given, so that folders from before the switch still resume.
+  if (!unknown.empty()) j["unknown"] = unknown;
+  if (max_unknown_hole_area != BenchConfig{}.max_unknown_hole_area) j["unknown_max_hole_m2"] = max_unknown_hole_area;
   return j.dump();
 }
 
@@ -134,6 +144,8 @@ BenchConfig config_from_identity(const std::string& identity) {
   c.seed = j.at("seed").get<std::uint32_t>();
   c.resolution = j.at("resolution").get<double>();
   c.timing = timing_mode_from_string(j.at("timing").get<std::string>());
+  c.unknown = j.value("unknown", std::string());
+  c.max_unknown_hole_area = j.value("unknown_max_hole_m2", BenchConfig{}.max_unknown_hole_area);
   return c;
 }
 

@@ -47,6 +47,8 @@ struct BenchConfig {
   int shard_index = 0;                  ///< 0-based
   int shard_count = 1;
   double resolution = 1.0;              ///< m per cell for .map and bare images without "@RES"
+  std::string unknown;                  ///< --unknown: occupied|free|observed; "" = each format's default
+  double max_unknown_hole_area = 0.25;  ///< --unknown-max-hole, m^2 (maps::kDefaultMaxUnknownHoleArea)
   TimingMode timing = TimingMode::Ipopt;
   std::string out;                      ///< output folder
   int max_runs = 0;                     ///< stop (as if interrupted) after this many new runs; 0 = no limit

@@ -35,7 +35,9 @@ PlannerBackend::PlannerBackend(const kinematics::Vehicle& vehicle, TimingMode ti
 PlannerBackend::~PlannerBackend() = default;
 
 double PlannerBackend::prepare(const BenchMap& map) {
-  context_ = std::make_unique<planner::PlannerContext>(map.grid, planner::vehicle_footprint(vehicle_));
+  planner::ContextOptions options;
+  options.unknown_is_occupied = map.unknown_is_occupied;
+  context_ = std::make_unique<planner::PlannerContext>(map.grid, planner::vehicle_footprint(vehicle_), options);
   bound_.reset();
   return context_->build_time_s();
 }

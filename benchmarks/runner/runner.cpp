@@ -154,7 +154,7 @@ BenchOutcome run_benchmark(const BenchConfig& config, Backend& backend, const st
     bar.show("loading " + spec.id);
     const auto load_start = std::chrono::steady_clock::now();
     const BenchMap map = load_bench_map(spec, stations_for(config, i), vehicle.geometry.footprint_length,
-                                        vehicle.geometry.footprint_width);
+                                        vehicle.geometry.footprint_width, config.unknown, config.max_unknown_hole_area);
     const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     const double build_s = backend.prepare(map);
     if (known_queries[i] < 0) {

@@ -26,3 +26,8 @@ add_dependencies(test_plan_roadmap_cli holoplan)
 holoplan_add_test(test_output_folder SOURCES test_output_folder.cpp ${PROJECT_SOURCE_DIR}/apps/holoplan/output_folder.cpp
   LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(test_output_folder PRIVATE ${PROJECT_SOURCE_DIR}/apps/holoplan)
+# Unknown space (issue 23): the --unknown switch on every command that reads a map.
+find_package(octomap REQUIRED)
+holoplan_add_test(test_unknown_cli SOURCES test_unknown_cli.cpp LIBS nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES})
+target_include_directories(test_unknown_cli PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+add_dependencies(test_unknown_cli holoplan)
