@@ -2,8 +2,10 @@
 //   movingai : path length vs the published 8-connected optimum (0.5 m square footprint, 1 m cells)
 //   ros      : path length vs the inscribed-disc lower bound on the recorded ROS maps
 //   factory  : time per station-to-station query on a 4-million-cell generated factory floor
+//   octomap  : the shared OctoMap scans under each --unknown setting (issue 23): share planned, length
+//              vs the disc lower bound of the same slice, share of the length over unknown cells
 // each side by side with the hand-written OMPL baseline (--baseline).
-//   bench_planner_goals [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W]
+//   bench_planner_goals [--set movingai|ros|factory|octomap|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W]
 //                       [--only MAP (maps whose file name contains MAP)]
 #include <algorithm>
 #include <chrono>
@@ -22,6 +24,7 @@
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/map_loader.hpp"
 #include "holoplan/maps/movingai.hpp"
+#include "holoplan/maps/unknown_space.hpp"
 #include "holoplan/planner/lower_bound.hpp"
 #include "holoplan/planner/plan.hpp"
 #include "holoplan/planner/planner_registry.hpp"
@@ -63,7 +66,7 @@ double quantile(std::vector<double> v, double q) {
 }
 
 Sample run_one(hp::PlannerContext& ctx, const std::string& planner, const hm::Pose2& s, const hm::Pose2& g,
-               double slip_ratio, const Options& o, double reference) {
+               double slip_ratio, const Options& o, double reference, hp::PlanResult* result = nullptr) {
   hp::PlanRequest r;
   r.start = s;
   r.goal = g;
@@ -81,6 +84,7 @@ Sample run_one(hp::PlannerContext& ctx, const std::string& planner, const hm::Po
   out.length = res.cost.translation_length;
   out.rotation = res.cost.rotation;
   out.reference = reference;
+  if (result) *result = res;
   if (!out.solved && std::getenv("HOLOPLAN_BENCH_VERBOSE"))
     std::printf("  unsolved %s: --start %g,%g,%g --goal %g,%g,%g: %s\n", planner.c_str(), s.x, s.y, s.theta, g.x, g.y,
                 g.theta, res.message.c_str());
@@ -295,6 +299,90 @@ void factory(const Options& o) {
   std::printf("  mean rotation per query %.3f rad\n", rot / std::max<std::size_t>(1, mine.size()));
 }
 
+// Pairs of poses free and connected (for the footprint's inscribed disc) when unknown counts as free,
+// then planned under each setting on the slice of that setting.
+void octomap(const Options& o) {
+  const std::string dir = std::string(HOLOPLAN_SHARED_DIR) + "/maps/";
+  const std::vector<std::string> scans = {"octomap_geb079/geb079.bt", "octomap_fr078_octopy/fr_078_tidyup.bt",
+                                          "octomap_fr079_3d_map_server/scene.ot"};
+  const holoplan::kinematics::Vehicle v =
+      holoplan::kinematics::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/octomap-0.3m.yaml");
+  std::printf("\n## OctoMap scans (0.3 m x 0.3 m footprint, band 0.1-1.0 m, largest bridged hole %.2f m^2; pairs free and "
+              "disc-connected with unknown free, >= 1 m apart; L/lb = length / disc lower bound of the same slice; "
+              "unknown = share of the planned length over cells the scan left unknown)\n\n",
+              hm::kDefaultMaxUnknownHoleArea);
+  std::printf("| map | --unknown | pairs | poses free | connected | planned | planned / connected | med L/lb | max L/lb | "
+              "unknown share | max unknown share | over unbridged unknown |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& scan : scans) {
+    if (scan.find(o.only) == std::string::npos) continue;
+    auto load = [&](hm::UnknownSpace u) {
+      hm::MapLoadOptions lo;
+      lo.unknown = u;
+      return hm::load_map(dir + scan, lo);
+    };
+    auto context = [&](const hm::LoadedMap& m) {
+      hp::ContextOptions co;
+      co.unknown_is_occupied = m.unknown_is_occupied;
+      return std::make_unique<hp::PlannerContext>(m.grid, hp::vehicle_footprint(v), co);
+    };
+    const hm::LoadedMap open = load(hm::UnknownSpace::Free);
+    const auto open_ctx = context(open);
+    const hp::DiscLowerBound open_bound(*open_ctx);
+    std::mt19937_64 rng(23);
+    std::vector<std::pair<hm::Pose2, hm::Pose2>> pairs;
+    const hm::OccupancyGrid& g = open.grid;
+    for (int tries = 0; static_cast<int>(pairs.size()) < o.per_map && tries < 100000; ++tries) {
+      auto pick = [&] {
+        std::uniform_int_distribution<int> c(0, g.width - 1), r(0, g.height - 1);
+        const hm::Point2 p = g.cell_center(c(rng), r(rng));
+        return hm::Pose2{p.x, p.y, 0.0};
+      };
+      const hm::Pose2 s = pick(), e = pick();
+      if (!open_ctx->checker().is_free(s) || !open_ctx->checker().is_free(e)) continue;
+      const hp::LowerBound lb = open_bound.query(s, e);
+      if (lb.connected && lb.length >= 1.0) pairs.emplace_back(s, e);
+    }
+    for (const hm::UnknownSpace u : {hm::UnknownSpace::Occupied, hm::UnknownSpace::Observed, hm::UnknownSpace::Free}) {
+      const hm::LoadedMap m = u == hm::UnknownSpace::Free ? open : load(u);
+      const auto ctx = u == hm::UnknownSpace::Free ? nullptr : context(m);
+      hp::PlannerContext& c = ctx ? *ctx : *open_ctx;
+      const hp::DiscLowerBound bound(c);
+      int poses_free = 0, connected = 0, planned = 0, planned_connected = 0;
+      double unknown_m = 0.0, total_m = 0.0, max_share = 0.0, unbridged_m = 0.0;
+      std::vector<double> ratio;
+      for (const auto& [s, e] : pairs) {
+        if (!c.checker().is_free(s) || !c.checker().is_free(e)) continue;
+        ++poses_free;
+        const hp::LowerBound lb = bound.query(s, e);
+        connected += lb.connected;
+        hp::PlanResult res;
+        const Sample sample = run_one(c, "holoplan", s, e, v.geometry.slip_ratio(), o, lb.length, &res);
+        if (!sample.solved) {
+          if (lb.connected && std::getenv("HOLOPLAN_BENCH_VERBOSE"))
+            std::printf("  unplanned %s %s: --start %g,%g,0 --goal %g,%g,0\n", scan.c_str(), hm::to_string(u), s.x, s.y, e.x, e.y);
+          continue;
+        }
+        ++planned;
+        planned_connected += lb.connected;
+        if (lb.connected && lb.length > 0) ratio.push_back(sample.length / lb.length);
+        std::vector<hm::Point2> points;
+        for (const auto& p : res.path) points.push_back({p.x, p.y});
+        const double over_unknown = hm::length_over(m.file_grid(), hm::CellState::Unknown, points);
+        unknown_m += over_unknown;
+        total_m += sample.length;
+        max_share = std::max(max_share, sample.length > 0 ? over_unknown / sample.length : 0.0);
+        // Where unknown blocks, the path must not cross an unknown cell the slice rule left unknown.
+        if (m.unknown_is_occupied) unbridged_m += hm::length_over(m.grid, hm::CellState::Unknown, points);
+      }
+      const std::string label = scan.substr(scan.find('/') + 1);
+      std::printf("| %s | %s | %zu | %d | %d | %d | %d/%d | %.4f | %.4f | %.1f%% | %.1f%% | %.3f m |\n", label.c_str(),
+                  hm::to_string(u), pairs.size(), poses_free, connected, planned, planned_connected, connected,
+                  quantile(ratio, 0.5), ratio.empty() ? NAN : *std::max_element(ratio.begin(), ratio.end()),
+                  total_m > 0 ? 100.0 * unknown_m / total_m : 0.0, 100.0 * max_share, unbridged_m);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -309,7 +397,7 @@ int main(int argc, char** argv) {
     else if (a == "--slip-weight") o.slip_weight = std::stod(next());
     else if (a == "--only") o.only = next();
     else {
-      std::fprintf(stderr, "usage: %s [--set movingai|ros|factory|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W] [--only MAP]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--set movingai|ros|factory|octomap|all] [--per-map N] [--baseline] [--time-limit S] [--slip-weight W] [--only MAP]\n", argv[0]);
       return 2;
     }
   }
@@ -317,5 +405,6 @@ int main(int argc, char** argv) {
   if (o.set == "movingai" || o.set == "all") movingai(o, a, b);
   if (o.set == "ros" || o.set == "all") ros(o);
   if (o.set == "factory" || o.set == "all") factory(o);
+  if (o.set == "octomap" || o.set == "all") octomap(o);
   return 0;
 }
