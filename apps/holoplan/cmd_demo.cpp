@@ -37,6 +37,7 @@ struct DemoOptions {
   std::uint32_t seed = 1;
   double time_limit = 5.0;
   UnknownSwitch unknown;
+  BandSwitch band;
   bool real_time = false;
   bool json = false;
 };
@@ -70,6 +71,7 @@ void run_demo(const DemoOptions& o) {
   const kinematics::Vehicle vehicle = or_bad_input([&] { return kinematics::load_vehicle_file(bundled(o.vehicle)); });
   maps::MapLoadOptions map_options;
   apply_unknown_options(o.unknown, map_options);
+  apply_band_options(o.band, map_options);
   const maps::LoadedMap map = or_bad_input([&] { return maps::load_map(bundled(o.map), map_options); });
   const auto stations = or_bad_input([&] { return maps::load_stations(bundled(o.stations)); });
   const maps::Station* from = maps::find_station(stations, o.from);
@@ -215,6 +217,7 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed for the planner and the simulator")->capture_default_str();
   cmd->add_option("--time-limit", o->time_limit, "Planning time limit, s")->capture_default_str();
   add_unknown_options(*cmd, o->unknown);
+  add_band_options(*cmd, o->band);
   cmd->add_flag("--real-time", o->real_time, "Run the simulator in real time instead of lock-step");
   cmd->add_flag("--json", o->json, "Print the summary as one JSON object");
   cmd->callback([o] { with_json_errors(o->json, [&] { run_demo(*o); }); });

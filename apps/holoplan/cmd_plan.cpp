@@ -32,6 +32,7 @@ struct PlanOptions {
   std::uint32_t seed = 1;
   double resolution = 0.0;
   UnknownSwitch unknown;
+  BandSwitch band;
   double slip_weight = 1.0;
   double clearance_weight = 0.0;
   double padding = 0.0;
@@ -83,6 +84,7 @@ void run_plan(const PlanOptions& o) {
   maps::MapLoadOptions load;
   load.resolution = o.resolution;
   apply_unknown_options(o.unknown, load);
+  apply_band_options(o.band, load);
   maps::LoadedMap map;
   try {
     if (const std::string p = load.validate(); !p.empty()) throw CliError(kExitBadInput, p);
@@ -235,6 +237,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Random seed (OMPL planners)");
   cmd->add_option("--resolution", o->resolution, "Metres per cell for .map files and bare images");
   add_unknown_options(*cmd, o->unknown);
+  add_band_options(*cmd, o->band);
   cmd->add_option("--slip-weight", o->slip_weight, "Weight of the slip distance l_t/2 |rotation| (default 1)");
   cmd->add_option("--clearance-weight", o->clearance_weight, "Weight of the clearance term (default 0)");
   cmd->add_option("--padding", o->padding, "Safety padding around the footprint, m (default 0)");

@@ -34,6 +34,7 @@ struct RenderArgs {
   std::string footprints_along = "planned";
   double resolution = 0.0;
   UnknownSwitch unknown;
+  BandSwitch band;
   double footprint_interval = 0.33;
   int width = 0;
   bool as_json = false;
@@ -112,6 +113,7 @@ void run_render(const RenderArgs& a) {
     maps::MapLoadOptions map_options;
     map_options.resolution = a.resolution;
     apply_unknown_options(a.unknown, map_options);
+    apply_band_options(a.band, map_options);
     const maps::LoadedMap map = load_or_fail([&] { return maps::load_map(a.map, map_options); });
     render::Scene scene;
     const maps::OccupancyGrid shown = planning_view(map);
@@ -184,6 +186,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--map", a->map, "Map file (.yaml, .pgm/.png, .map, .bt/.ot)");
   cmd->add_option("--resolution", a->resolution, "Metres per cell for bare images and .map files");
   add_unknown_options(*cmd, a->unknown);
+  add_band_options(*cmd, a->band);
   cmd->add_option("--stations", a->stations, "stations.yaml: markers with heading and name");
   cmd->add_option("--path", a->path, "Path CSV (x,y,theta)");
   cmd->add_option("--trajectory", a->trajectory, "Planned trajectory, CSV (t,x,y,theta,...) or the JSON `timing --format json` writes");

@@ -127,6 +127,7 @@ void add_timing_command(CLI::App& app) {
     std::string path, vehicle, map;
     double resolution = 0.0;
     UnknownSwitch unknown;
+    BandSwitch band;
     TimingCliOptions timing;
     bool json = false;
   };
@@ -138,6 +139,7 @@ void add_timing_command(CLI::App& app) {
   cmd->add_option("--map", o->map, "Map to check the timed trajectory against (nothing is written when it collides)");
   cmd->add_option("--resolution", o->resolution, "Metres per cell for .map files and bare images (with --map)");
   add_unknown_options(*cmd, o->unknown);
+  add_band_options(*cmd, o->band);
   cmd->add_flag("--json", o->json, "Print a JSON summary on stdout");
   auto run = [o] {
     // The output is checked before the work and moved into place only when everything succeeded.
@@ -161,6 +163,7 @@ void add_timing_command(CLI::App& app) {
       maps::MapLoadOptions load;
       load.resolution = o->resolution;
       apply_unknown_options(o->unknown, load);
+      apply_band_options(o->band, load);
       try {
         if (const std::string p = load.validate(); !p.empty()) throw std::invalid_argument(p);
         map = maps::load_map(o->map, load);

@@ -2,6 +2,8 @@
 #include "map_cli.hpp"
 
 #include <cmath>
+#include <sstream>
+#include <utility>
 
 #include "cli_common.hpp"
 #include "holoplan/maps/map_error.hpp"
@@ -39,6 +41,27 @@ void add_unknown_options(CLI::App& cmd, UnknownSwitch& s) {
                   return std::string("must be a number");
                 }
               }, "M2", "hole-area"));
+}
+
+void add_band_options(CLI::App& cmd, BandSwitch& s) {
+  cmd.add_option("--z-min", s.z_min, "OctoMap: bottom of the vehicle's height band (m, default 0.1)");
+  cmd.add_option("--z-max", s.z_max, "OctoMap: top of the vehicle's height band (m, default 1.0)");
+}
+
+void apply_band_options(const BandSwitch& s, maps::MapLoadOptions& options) {
+  auto text = [](double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  };
+  for (const auto& [name, z] : {std::pair<const char*, double>{"--z-min", s.z_min}, {"--z-max", s.z_max}})
+    if (!(std::fabs(z) <= maps::kMaxMapExtent))
+      throw CliError(kExitBadInput, std::string(name) + " must be a height within " + text(maps::kMaxMapExtent) +
+                                        " m of the floor, got " + text(z));
+  if (!(s.z_min < s.z_max))
+    throw CliError(kExitBadInput, "--z-min (" + text(s.z_min) + ") must be below --z-max (" + text(s.z_max) + ")");
+  options.octomap.z_min = s.z_min;
+  options.octomap.z_max = s.z_max;
 }
 
 maps::OccupancyGrid planning_view(const maps::LoadedMap& map) {

@@ -19,6 +19,19 @@ struct UnknownSwitch {
 /// Registers both options on `cmd`; a bad value fails the parse (exit 2) naming the option.
 void add_unknown_options(CLI::App& cmd, UnknownSwitch& s);
 
+/// `--z-min` / `--z-max`: the vehicle's height band over the floor for OctoMap slices, metres.
+struct BandSwitch {
+  double z_min = maps::OctomapSliceParams{}.z_min;
+  double z_max = maps::OctomapSliceParams{}.z_max;
+};
+
+/// Registers --z-min and --z-max on `cmd` (map info/check register their own).
+void add_band_options(CLI::App& cmd, BandSwitch& s);
+
+/// Puts the band into `options`. Throws CliError(kExitBadInput) naming the option when a height is out
+/// of range or the band is inverted or empty.
+void apply_band_options(const BandSwitch& s, maps::MapLoadOptions& options);
+
 /// The grid as the planner sees it, for pictures: `map.grid`, with its unknown cells drawn free
 /// when they do not block (--unknown free).
 maps::OccupancyGrid planning_view(const maps::LoadedMap& map);

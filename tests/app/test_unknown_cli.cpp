@@ -151,5 +151,23 @@ TEST_F(UnknownCli, BadValuesExit2NamingTheOption) {
   EXPECT_FALSE(fs::exists(file("b")));
 }
 
+// The height band is a map option too, on the commands without their own (map info/check have them):
+// an inverted or out-of-range band names the option, a band above the scan names the band.
+TEST_F(UnknownCli, HeightBandOnTheCommandsThatSliceAScan) {
+  const std::string plan = "plan --map " + map_ + " --vehicle " + vehicle() + kAcrossSpeckle;
+  EXPECT_EQ(run_cli(plan + " --z-min 0.2 --z-max 0.9").exit_code, 0);
+  const CliRun inverted = run_cli(plan + " --z-min 0.9 --z-max 0.2");
+  EXPECT_EQ(inverted.exit_code, 2);
+  EXPECT_NE(inverted.err.find("--z-min"), std::string::npos) << inverted.err;
+  const CliRun far = run_cli("render --map " + map_ + " --out " + file("r.png") + " --z-max 1e6");
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("--z-max"), std::string::npos) << far.err;
+  const CliRun above = run_cli(plan + " --z-min 5 --z-max 6");  // the scan's voxels end at 0.6 m
+  EXPECT_EQ(above.exit_code, 2);
+  EXPECT_NE(above.err.find("height band"), std::string::npos) << above.err;
+  for (const std::string command : {"timing --help", "render --help", "demo --help"})
+    EXPECT_NE(run_cli(command).out.find("--z-min"), std::string::npos) << command;
+}
+
 }  // namespace
 }  // namespace holoplan::testing
