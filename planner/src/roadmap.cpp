@@ -263,7 +263,9 @@ std::optional<Roadmap> Roadmap::load(const PlannerContext& context, const std::s
 
 Roadmap Roadmap::load_or_build(const PlannerContext& context, const std::string& map_file, const std::string& file,
                                const RoadmapOptions& options) {
-  const std::string key = roadmap_key(map_file, context.grid(), context.footprint(), options);
+  std::string key = roadmap_key(map_file, context.grid(), context.footprint(), options);
+  // Unknown cells that do not block change which edges are valid, though not the grid's cells.
+  if (!context.checker().options().unknown_is_occupied) key += " unknown-free";
   if (std::optional<Roadmap> r = load(context, file, key)) {
     r->options_ = options;
     return std::move(*r);

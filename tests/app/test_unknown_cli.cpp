@@ -151,6 +151,22 @@ TEST_F(UnknownCli, BadValuesExit2NamingTheOption) {
   EXPECT_FALSE(fs::exists(file("b")));
 }
 
+// A roadmap grown where unknown is free has edges through unknown cells: plan --roadmap under another
+// setting grows its own instead of answering on it (the grid's cells, which the key hashes, are the same).
+TEST_F(UnknownCli, RoadmapGrownWithUnknownFreeIsNotReusedWhereUnknownBlocks) {
+  const std::string plan = "plan --json --roadmap --roadmap-build-time 0.5 --map " + map_ + " --vehicle " + vehicle() + kAcrossSpeckle;
+  const CliRun open = run_cli(plan + " --unknown free");
+  ASSERT_EQ(open.exit_code, 0) << open.err;
+  EXPECT_FALSE(nlohmann::json::parse(open.out)["roadmap"]["loaded"].get<bool>());
+  const CliRun closed = run_cli(plan + " --unknown occupied");
+  ASSERT_EQ(closed.exit_code, 0) << closed.err;
+  const nlohmann::json j = nlohmann::json::parse(closed.out);
+  EXPECT_FALSE(j["roadmap"]["loaded"].get<bool>());
+  EXPECT_EQ(j["unknown_length_m"].get<double>(), 0.0);
+  const CliRun again = run_cli(plan + " --unknown occupied");
+  EXPECT_TRUE(nlohmann::json::parse(again.out)["roadmap"]["loaded"].get<bool>());  // its own, now stored
+}
+
 // The height band is a map option too, on the commands without their own (map info/check have them):
 // an inverted or out-of-range band names the option, a band above the scan names the band.
 TEST_F(UnknownCli, HeightBandOnTheCommandsThatSliceAScan) {
