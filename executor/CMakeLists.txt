@@ -1,6 +1,7 @@
 # The executor: wire protocol, UDP link, vehicle simulator and the trajectory control loop.
 holoplan_add_module(executor SOURCES
   src/protocol.cpp
+  src/link_key.cpp
   src/udp_link.cpp
   src/vehicle_plant.cpp
   src/simulator.cpp
@@ -8,4 +9,7 @@ holoplan_add_module(executor SOURCES
   src/execution.cpp
   src/maneuvers.cpp)
 find_package(Threads REQUIRED)
-target_link_libraries(holoplan_executor PUBLIC holoplan::kinematics Threads::Threads)
+# libsodium (Debian's libsodium-dev): the link's HMAC-SHA-512-256 tags and random nonces.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+target_link_libraries(holoplan_executor PUBLIC holoplan::kinematics Threads::Threads PRIVATE PkgConfig::SODIUM)

@@ -112,9 +112,8 @@ class Session {
  public:
   Session(const kin::TimedTrajectory& trajectory, const kin::Vehicle& vehicle, const ExecutorParams& params,
           const Endpoint& link, const std::atomic<bool>* stop_requested)
-      : trajectory_(trajectory), vehicle_(vehicle), params_(params), link_(link), stop_requested_(stop_requested),
-        socket_(Endpoint{0, 0}), stamper_(static_cast<std::uint32_t>(monotonic_ns() ^ (monotonic_ns() >> 29))),
-        controller_(vehicle, params.control) {
+      : trajectory_(trajectory), vehicle_(vehicle), params_(params), link_endpoint_(link), stop_requested_(stop_requested),
+        socket_(Endpoint{0, 0}), link_(params.key), stamper_(0), controller_(vehicle, params.control) {
     period_ns_ = to_ns(1.0 / params.control.rate_hz);
     t0_ = trajectory.samples.front().t;
   }
@@ -151,10 +150,10 @@ class Session {
   const kin::TimedTrajectory& trajectory_;
   const kin::Vehicle& vehicle_;
   const ExecutorParams& params_;
-  Endpoint link_;
+  Endpoint link_endpoint_;
   const std::atomic<bool>* stop_requested_;
   UdpSocket socket_;
-  StreamFilter filter_;
+  ExecutorLink link_;
   PacketStamper stamper_;
   TrackingController controller_;
   PacketBuffer rx_{};
@@ -179,13 +178,16 @@ void Session::pump() {
     const std::size_t n = socket_.receive(rx_, from);
     if (n == 0) return;
     Message m;
+    const LinkVerdict verdict = link_.authenticate(rx_.data(), n, m);
+    if (verdict == LinkVerdict::Handshake) stamper_.set_session(link_.session());
+    if (verdict != LinkVerdict::Accepted) continue;
     // The lock-step reply is the simulation's clock, not link traffic: it bypasses the filter, which
     // would otherwise drop every jitter-delayed telemetry that it overtakes.
-    if (params_.lockstep && decode(rx_.data(), n, m) == DecodeStatus::Ok && m.header.type == MessageType::Heartbeat) {
+    if (params_.lockstep && m.header.type == MessageType::Heartbeat) {
       step_done_ = true;
       continue;
     }
-    if (filter_.accept(rx_.data(), n, m) != FilterVerdict::Accepted) continue;
+    if (link_.check(m) != FilterVerdict::Accepted) continue;
     if (!finite_report(m)) {
       ++result_.invalid_reports;  // a NaN must not reach the estimate, and through it the Commands
       continue;
@@ -224,7 +226,7 @@ void Session::pump() {
 
 void Session::send(MessageType type) {
   stamper_.stamp(out_, type, timestamp_ns());
-  socket_.send_message(link_, out_);
+  socket_.send_message(link_endpoint_, out_, link_.auth());
 }
 
 void Session::send_command(const kin::MotorRates& m) {
@@ -262,6 +264,14 @@ void Session::send_reset() {
 }
 
 void Session::preflight_round() {
+  if (!link_.established()) {
+    // The handshake first: a Hello (repeated, since the link may lose the Welcome) for a session.
+    link_.hello(out_);
+    send(MessageType::Hello);
+    socket_.wait_readable(20'000'000);
+    pump();
+    return;
+  }
   if (params_.reset_to_start) send_reset();
   if (params_.lockstep) {
     step(period_ns_);  // a delayed (jittered) telemetry is released only as simulated time passes
@@ -286,17 +296,17 @@ bool Session::refuse(StopReason reason, const std::string& message) {
   result_.status = ExecutionStatus::Refused;
   result_.stop_reason = reason;
   result_.message = message;
-  result_.drops = filter_.counters();
+  result_.drops = link_.counters();
   return false;
 }
 
 bool Session::preflight() {
   const bool vehicle_lockstep = (vehicle_status_ & flag(StatusFlag::LockStep)) != 0;
   if (vehicle_lockstep && !params_.lockstep)
-    return refuse(StopReason::ModeMismatch, "the simulator at " + link_.to_string() +
+    return refuse(StopReason::ModeMismatch, "the simulator at " + link_endpoint_.to_string() +
                                                 " runs in lock-step mode (sim --lockstep): run execute with --lockstep");
   if (!vehicle_lockstep && params_.lockstep)
-    return refuse(StopReason::ModeMismatch, "the vehicle at " + link_.to_string() +
+    return refuse(StopReason::ModeMismatch, "the vehicle at " + link_endpoint_.to_string() +
                                                 " runs in real time: run execute without --lockstep");
   const kin::Pose& start = trajectory_.samples.front().pose;
   const double tol_xy = params_.start_position_tolerance_m, tol_theta = params_.start_heading_tolerance_rad;
@@ -377,16 +387,25 @@ ExecutionResult Session::run() {
   if (!wait_first_telemetry()) {
     result_.status = ExecutionStatus::Failed;
     result_.stop_reason = StopReason::NoTelemetry;
-    result_.drops = filter_.counters();
+    result_.drops = link_.counters();
     if (stop_requested_ && stop_requested_->load()) {
       result_.stop_reason = StopReason::Interrupted;
-      result_.message = "interrupted while waiting for the first telemetry from udp://" + link_.to_string();
+      result_.message = "interrupted while waiting for the first telemetry from udp://" + link_endpoint_.to_string();
       return result_;
     }
     char buf[300];
+    const char* hint = "?";
+    if (result_.drops.unauthenticated > 0) {
+      hint = "? (its packets fail authentication: does it use the same --key-file, or --insecure as this end?)";
+    } else if (result_.drops.bad_version > 0) {
+      hint = "? (its packets are another protocol version; this executor speaks version 3)";
+    } else if (result_.drops.corrupt > 0) {
+      hint = "? (its packets are corrupt)";
+    } else if (!link_.established()) {
+      hint = "? (no answer to the session handshake: nothing listening, another key, or another protocol version)";
+    }
     std::snprintf(buf, sizeof buf, "no telemetry from udp://%s within %.1f s: is `holoplan sim` or the vehicle listening there%s",
-                  link_.to_string().c_str(), params_.start_timeout_s,
-                  result_.drops.corrupt > 0 ? "? (its packets are corrupt or another protocol version)" : "?");
+                  link_endpoint_.to_string().c_str(), params_.start_timeout_s, hint);
     result_.message = buf;
     return result_;
   }
@@ -493,7 +512,7 @@ ExecutionResult Session::run() {
   result_.final_position_error_m = std::hypot(goal.x - end.x, goal.y - end.y);
   result_.final_heading_error_rad = std::abs(wrap_angle(goal.theta - end.theta));
   result_.rms_tracking_error_m = error_samples ? std::sqrt(sum_sq / static_cast<double>(error_samples)) : 0.0;
-  result_.drops = filter_.counters();
+  result_.drops = link_.counters();
 
   if (wakes.size() > 2) {
     std::vector<double> jitter;

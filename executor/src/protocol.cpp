@@ -1,6 +1,9 @@
 #include "holoplan/executor/protocol.hpp"
 
+#include <sodium.h>
+
 #include <cstring>
+#include <stdexcept>
 
 namespace holoplan::executor {
 namespace {
@@ -66,9 +69,77 @@ struct Reader {
   }
 };
 
-bool known_type(std::uint16_t t) { return t >= 1 && t <= 10; }
+bool known_type(std::uint16_t t) { return t >= 1 && t <= 12; }
+
+static_assert(sizeof(crypto_auth_hmacsha512256_state) <= 416, "LinkKey::state_ holds the HMAC state");
+static_assert(crypto_auth_hmacsha512256_BYTES == kTagSize && crypto_auth_hmacsha512256_KEYBYTES == kKeySize);
+
+void init_sodium() {
+  if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");
+}
+
+// The tag of header + payload (CRC field filled in) under the key, covering the link nonce too for
+// every non-handshake packet, so that a packet of another vehicle start does not verify.
+void compute_tag(const LinkAuth& auth, const std::uint8_t* packet, std::size_t size, MessageType type,
+                 std::uint8_t* tag) {
+  crypto_auth_hmacsha512256_state st;
+  std::memcpy(&st, auth.key.keyed_state(), sizeof st);
+  std::uint8_t nonce[8];
+  Writer w{nonce};
+  w.u64(is_handshake(type) ? 0 : auth.link_nonce);
+  crypto_auth_hmacsha512256_update(&st, nonce, sizeof nonce);
+  crypto_auth_hmacsha512256_update(&st, packet, size);
+  crypto_auth_hmacsha512256_final(&st, tag);
+  sodium_memzero(&st, sizeof st);
+}
 
 }  // namespace
+
+LinkKey::LinkKey(const std::array<std::uint8_t, kKeySize>& bytes) : secure_(true), bytes_(bytes) {
+  init_sodium();
+  crypto_auth_hmacsha512256_state st;
+  crypto_auth_hmacsha512256_init(&st, bytes_.data(), bytes_.size());
+  std::memcpy(state_, &st, sizeof st);
+  sodium_memzero(&st, sizeof st);
+}
+
+LinkKey LinkKey::generate() {
+  init_sodium();
+  std::array<std::uint8_t, kKeySize> bytes;
+  crypto_auth_hmacsha512256_keygen(bytes.data());
+  LinkKey key(bytes);
+  sodium_memzero(bytes.data(), bytes.size());
+  return key;
+}
+
+std::uint64_t random_u64() {
+  init_sodium();
+  std::uint64_t v;
+  randombytes_buf(&v, sizeof v);
+  return v;
+}
+
+void DropCounters::count(DecodeStatus s) {
+  if (s == DecodeStatus::BadVersion) {
+    ++bad_version;
+  } else if (s == DecodeStatus::BadTag) {
+    ++unauthenticated;
+  } else if (s != DecodeStatus::Ok) {
+    ++corrupt;
+  }
+}
+
+DropCounters& DropCounters::operator+=(const DropCounters& o) {
+  accepted += o.accepted;
+  corrupt += o.corrupt;
+  bad_version += o.bad_version;
+  unauthenticated += o.unauthenticated;
+  old_session += o.old_session;
+  duplicate += o.duplicate;
+  out_of_order += o.out_of_order;
+  stale += o.stale;
+  return *this;
+}
 
 const char* to_string(MessageType t) {
   switch (t) {
@@ -82,6 +153,8 @@ const char* to_string(MessageType t) {
     case MessageType::PoseMeasurement: return "pose_measurement";
     case MessageType::GroundTruth: return "ground_truth";
     case MessageType::Reset: return "reset";
+    case MessageType::Hello: return "hello";
+    case MessageType::Welcome: return "welcome";
   }
   return "unknown";
 }
@@ -95,6 +168,7 @@ const char* to_string(DecodeStatus s) {
     case DecodeStatus::BadType: return "bad_type";
     case DecodeStatus::BadLength: return "bad_length";
     case DecodeStatus::BadCrc: return "bad_crc";
+    case DecodeStatus::BadTag: return "bad_tag";
   }
   return "unknown";
 }
@@ -106,6 +180,8 @@ const char* to_string(FilterVerdict v) {
     case FilterVerdict::Duplicate: return "duplicate";
     case FilterVerdict::OutOfOrder: return "out_of_order";
     case FilterVerdict::Stale: return "stale";
+    case FilterVerdict::Unauthenticated: return "unauthenticated";
+    case FilterVerdict::OldSession: return "old_session";
   }
   return "unknown";
 }
@@ -118,6 +194,8 @@ std::size_t payload_size(MessageType t) {
     case MessageType::PoseMeasurement:
     case MessageType::GroundTruth: return 48;
     case MessageType::Reset: return 24;
+    case MessageType::Hello: return 8;
+    case MessageType::Welcome: return 16;
     default: return 0;
   }
 }
@@ -128,7 +206,7 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
   return c ^ 0xFFFFFFFFu;
 }
 
-std::size_t encode(const Message& m, PacketBuffer& buf) {
+std::size_t encode(const Message& m, PacketBuffer& buf, const LinkAuth& auth) {
   const std::size_t payload = payload_size(m.header.type);
   Writer w{buf.data()};
   w.u32(kProtocolMagic);
@@ -168,16 +246,29 @@ std::size_t encode(const Message& m, PacketBuffer& buf) {
       w.f64(m.reset.y);
       w.f64(m.reset.theta);
       break;
+    case MessageType::Hello:
+      w.u64(m.hello.nonce);
+      break;
+    case MessageType::Welcome:
+      w.u64(m.welcome.nonce);
+      w.u64(m.welcome.link_nonce);
+      break;
     default:
       break;
   }
   const std::size_t size = kHeaderSize + payload;
   Writer crc{buf.data() + kOffCrc};
   crc.u32(crc32(buf.data(), size));
-  return size;
+  std::uint8_t* tag = buf.data() + size;
+  if (auth.key.secure()) {
+    compute_tag(auth, buf.data(), size, m.header.type, tag);
+  } else {
+    std::memset(tag, 0, kTagSize);
+  }
+  return size + kTagSize;
 }
 
-DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out) {
+DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out, const LinkAuth& auth) {
   if (size < kHeaderSize) return DecodeStatus::TooShort;
   Reader r{data};
   if (r.u32() != kProtocolMagic) return DecodeStatus::BadMagic;
@@ -192,14 +283,21 @@ DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out) {
   const std::uint16_t length = r.u16();
   const std::uint16_t reserved = r.u16();
   const std::uint32_t crc = r.u32();
-  if (length != payload_size(h.type) || size != kHeaderSize + length || reserved != 0) return DecodeStatus::BadLength;
-  // CRC over the packet with the CRC field taken as zero.
+  if (length != payload_size(h.type) || size != kHeaderSize + length + kTagSize || reserved != 0)
+    return DecodeStatus::BadLength;
+  const std::size_t body = kHeaderSize + length;
+  // CRC over header and payload with the CRC field taken as zero.
   std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < size; ++i) {
+  for (std::size_t i = 0; i < body; ++i) {
     const std::uint8_t byte = (i >= kOffCrc && i < kOffCrc + 4) ? 0 : data[i];
     c = kCrcTable[(c ^ byte) & 0xFFu] ^ (c >> 8);
   }
   if ((c ^ 0xFFFFFFFFu) != crc) return DecodeStatus::BadCrc;
+  if (auth.key.secure()) {
+    std::uint8_t tag[kTagSize];
+    compute_tag(auth, data, body, h.type, tag);
+    if (crypto_verify_32(tag, data + body) != 0) return DecodeStatus::BadTag;
+  }
 
   out.header = h;
   switch (h.type) {
@@ -230,6 +328,13 @@ DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out) {
       out.reset.y = r.f64();
       out.reset.theta = r.f64();
       break;
+    case MessageType::Hello:
+      out.hello.nonce = r.u64();
+      break;
+    case MessageType::Welcome:
+      out.welcome.nonce = r.u64();
+      out.welcome.link_nonce = r.u64();
+      break;
     default:
       break;
   }
@@ -238,10 +343,17 @@ DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out) {
 
 FilterVerdict PacketFilter::accept(const std::uint8_t* data, std::size_t size, Message& out) {
   Message m;
-  if (decode(data, size, m) != DecodeStatus::Ok) {
-    ++counters_.corrupt;
+  const DecodeStatus status = decode(data, size, m);
+  if (status != DecodeStatus::Ok) {
+    counters_.count(status);
     return FilterVerdict::Corrupt;
   }
+  const FilterVerdict v = check(m);
+  if (v == FilterVerdict::Accepted) out = m;
+  return v;
+}
+
+FilterVerdict PacketFilter::check(const Message& m) {
   const Header& h = m.header;
   const bool new_session = !have_last_ || h.session != session_;
   if (!new_session) {
@@ -263,7 +375,6 @@ FilterVerdict PacketFilter::accept(const std::uint8_t* data, std::size_t size, M
   session_ = h.session;
   last_sequence_ = h.sequence;
   ++counters_.accepted;
-  out = m;
   return FilterVerdict::Accepted;
 }
 
@@ -278,24 +389,29 @@ StreamFilter::StreamFilter(std::uint64_t max_age_ns) {
 
 FilterVerdict StreamFilter::accept(const std::uint8_t* data, std::size_t size, Message& out) {
   Message peek;
-  if (decode(data, size, peek) != DecodeStatus::Ok) {
-    ++corrupt_;
+  const DecodeStatus status = decode(data, size, peek);
+  if (status != DecodeStatus::Ok) {
+    if (status == DecodeStatus::BadVersion) {
+      ++bad_version_;
+    } else {
+      ++corrupt_;
+    }
     return FilterVerdict::Corrupt;
   }
-  return filters_[static_cast<int>(peek.header.type) % kTypes].accept(data, size, out);
+  const FilterVerdict v = check(peek);
+  if (v == FilterVerdict::Accepted) out = peek;
+  return v;
+}
+
+FilterVerdict StreamFilter::check(const Message& m) {
+  return filters_[static_cast<int>(m.header.type) % kTypes].check(m);
 }
 
 DropCounters StreamFilter::counters() const {
   DropCounters sum;
   sum.corrupt = corrupt_;
-  for (const PacketFilter& f : filters_) {
-    const DropCounters& c = f.counters();
-    sum.accepted += c.accepted;
-    sum.corrupt += c.corrupt;
-    sum.duplicate += c.duplicate;
-    sum.out_of_order += c.out_of_order;
-    sum.stale += c.stale;
-  }
+  sum.bad_version = bad_version_;
+  for (const PacketFilter& f : filters_) sum += f.counters();
   return sum;
 }
 
@@ -308,6 +424,105 @@ void PacketStamper::stamp(Message& m, MessageType type, std::uint64_t timestamp_
   m.header.session = session_;
   m.header.sequence = ++sequence_;
   m.header.timestamp_ns = timestamp_ns;
+}
+
+VehicleLink::VehicleLink(const LinkKey& key, std::uint64_t max_age_ns) : filter_(max_age_ns) {
+  auth_.key = key;
+  auth_.link_nonce = random_u64();
+}
+
+LinkVerdict VehicleLink::accept(const std::uint8_t* data, std::size_t size, Message& out) {
+  Message m;
+  last_status_ = decode(data, size, m, auth_);
+  if (last_status_ != DecodeStatus::Ok) {
+    gate_drops_.count(last_status_);
+    return LinkVerdict::Dropped;
+  }
+  const MessageType type = m.header.type;
+  if (type == MessageType::Hello) {
+    // Authentic but perhaps replayed: it changes no state but the nonce the next Welcome echoes.
+    hello_nonce_ = m.hello.nonce;
+    ++hellos_;
+    return LinkVerdict::Handshake;
+  }
+  if (type == MessageType::Welcome || type == MessageType::Telemetry || type == MessageType::PoseMeasurement ||
+      type == MessageType::GroundTruth) {
+    ++gate_drops_.corrupt;  // the vehicle's own kinds of packet: not for it
+    return LinkVerdict::Dropped;
+  }
+  // Sessions are granted in increasing order: an older one is a replay, an ungranted one is not ours.
+  const std::uint32_t s = m.header.session;
+  if (s == 0 || s < session_ || s > granted_) {
+    ++gate_drops_.old_session;
+    return LinkVerdict::Dropped;
+  }
+  if (s > session_) {
+    session_ = s;
+    filter_.reset();
+  }
+  if (filter_.check(m) != FilterVerdict::Accepted) return LinkVerdict::Dropped;
+  out = m;
+  return LinkVerdict::Accepted;
+}
+
+std::size_t VehicleLink::welcome(PacketBuffer& buf, PacketStamper& stamper, std::uint64_t timestamp_ns) {
+  Message m;
+  stamper.stamp(m, MessageType::Welcome, timestamp_ns);
+  m.header.session = ++granted_;
+  m.welcome.nonce = hello_nonce_;
+  m.welcome.link_nonce = auth_.link_nonce;
+  return encode(m, buf, auth_);
+}
+
+DropCounters VehicleLink::counters() const {
+  DropCounters c = filter_.counters();
+  c += gate_drops_;
+  return c;
+}
+
+ExecutorLink::ExecutorLink(const LinkKey& key, std::uint64_t max_age_ns) : filter_(max_age_ns), nonce_(random_u64()) {
+  auth_.key = key;
+}
+
+LinkVerdict ExecutorLink::accept(const std::uint8_t* data, std::size_t size, Message& out) {
+  Message m;
+  const LinkVerdict v = authenticate(data, size, m);
+  if (v != LinkVerdict::Accepted) return v;
+  if (filter_.check(m) != FilterVerdict::Accepted) return LinkVerdict::Dropped;
+  out = m;
+  return LinkVerdict::Accepted;
+}
+
+LinkVerdict ExecutorLink::authenticate(const std::uint8_t* data, std::size_t size, Message& out) {
+  Message m;
+  last_status_ = decode(data, size, m, auth_);
+  if (last_status_ != DecodeStatus::Ok) {
+    gate_drops_.count(last_status_);
+    return LinkVerdict::Dropped;
+  }
+  if (m.header.type == MessageType::Welcome) {
+    // Only the answer to this executor's own Hello (its nonce is fresh): an old Welcome is a replay.
+    if (established_ || m.welcome.nonce != nonce_ || m.header.session == 0) {
+      ++gate_drops_.old_session;
+      return LinkVerdict::Dropped;
+    }
+    established_ = true;
+    session_ = m.header.session;
+    auth_.link_nonce = m.welcome.link_nonce;
+    return LinkVerdict::Handshake;
+  }
+  if (m.header.type == MessageType::Hello || !established_ || m.header.session != session_) {
+    ++gate_drops_.old_session;
+    return LinkVerdict::Dropped;
+  }
+  out = m;
+  return LinkVerdict::Accepted;
+}
+
+DropCounters ExecutorLink::counters() const {
+  DropCounters c = filter_.counters();
+  c += gate_drops_;
+  return c;
 }
 
 }  // namespace holoplan::executor

@@ -37,8 +37,9 @@ struct Simulator::Impl {
   SimulatorParams params;
   VehiclePlant plant;
   UdpSocket socket;
-  PacketFilter filter{500'000'000};
+  VehicleLink link;
   PacketStamper stamper;
+  bool told_bad_version = false, told_unauthenticated = false;
   Random link_rng;
   Random sensor_rng;
   std::function<void(const SimulatorEvent&)> sink;
@@ -62,8 +63,8 @@ struct Simulator::Impl {
   kin::Pose shared_pose;
 
   Impl(const kin::Vehicle& v, const SimulatorParams& p, const Endpoint& listen)
-      : vehicle(v), params(p), plant(v, p.plant), socket(listen),
-        stamper(static_cast<std::uint32_t>(Random(p.plant.seed ^ monotonic_ns()).bits())), link_rng(p.link_seed),
+      : vehicle(v), params(p), plant(v, p.plant), socket(listen), link(p.key, 500'000'000), stamper(0),
+        link_rng(p.link_seed),
         sensor_rng(p.plant.seed * 7919u + 13u) {
     shared_pose = plant.pose();
   }
@@ -91,7 +92,7 @@ struct Simulator::Impl {
       ++stats.injected_drops;
       return;
     }
-    const std::size_t n = encode(m, tx);
+    const std::size_t n = encode(m, tx, link.auth());
     if (params.jitter_s <= 0) {
       socket.send_to(peer, tx.data(), n);
       return;
@@ -150,7 +151,7 @@ struct Simulator::Impl {
       return;
     }
     stamper.stamp(m, type, link_ns());
-    const std::size_t n = encode(m, tx);
+    const std::size_t n = encode(m, tx, link.auth());
     socket.send_to(peer, tx.data(), n);
   }
 
@@ -181,7 +182,10 @@ struct Simulator::Impl {
     }
   }
 
+  // Called only for an authenticated packet of the current session: its sender is the peer that
+  // telemetry goes to, and the session is the one this end's packets carry.
   void handle(const Message& m, const Endpoint& from) {
+    stamper.set_session(link.session());
     if (!have_peer || from.address != peer.address || from.port != peer.port) {
       have_peer = true;
       peer = from;
@@ -236,7 +240,7 @@ struct Simulator::Impl {
           // The step is done: a Heartbeat the link faults never touch (it is the simulation's clock).
           Message done;
           stamper.stamp(done, MessageType::Heartbeat, sim_ns());
-          const std::size_t n = encode(done, tx);
+          const std::size_t n = encode(done, tx, link.auth());
           socket.send_to(peer, tx.data(), n);
         }
         break;
@@ -255,21 +259,48 @@ struct Simulator::Impl {
       Endpoint from;
       const std::size_t n = socket.receive(rx, from);
       if (n == 0) return;
-      // Loss on the executor -> vehicle direction; lock-step Steps are the simulation's clock, not link traffic.
-      Message m;
-      const bool is_step = decode(rx.data(), n, m) == DecodeStatus::Ok && m.header.type == MessageType::Step;
-      if (!is_step && params.packet_loss > 0 && link_rng.uniform() < params.packet_loss) {
+      // Loss on the executor -> vehicle direction; lock-step Steps are the simulation's clock and
+      // Hellos its start, not link traffic (the type is peeked at; the link authenticates below).
+      const std::uint16_t type = n >= 8 ? static_cast<std::uint16_t>(rx[6] | (rx[7] << 8)) : 0;
+      const bool exempt = type == static_cast<std::uint16_t>(MessageType::Step) ||
+                          type == static_cast<std::uint16_t>(MessageType::Hello);
+      if (!exempt && params.packet_loss > 0 && link_rng.uniform() < params.packet_loss) {
         ++stats.injected_drops;
         continue;
       }
-      if (filter.accept(rx.data(), n, m) != FilterVerdict::Accepted) continue;
+      Message m;
+      const LinkVerdict verdict = link.accept(rx.data(), n, m);
+      if (verdict == LinkVerdict::Handshake) {
+        // Answered to its sender only, and never through the fault injector (like a Step's reply).
+        const std::size_t size = link.welcome(tx, stamper, link_ns());
+        socket.send_to(from, tx.data(), size);
+        continue;
+      }
+      if (verdict == LinkVerdict::Dropped) {
+        tell_drop();
+        continue;
+      }
       handle(m, from);
+    }
+  }
+
+  // One log line for the first packet of another protocol version and the first that fails
+  // authentication: the operator's hint that the other end is outdated or has another key.
+  void tell_drop() {
+    if (link.last_status() == DecodeStatus::BadVersion && !told_bad_version) {
+      told_bad_version = true;
+      emit(PlantEvent::None, "dropped a packet of another protocol version (this simulator speaks version 3)");
+    }
+    if (link.last_status() == DecodeStatus::BadTag && !told_unauthenticated) {
+      told_unauthenticated = true;
+      emit(PlantEvent::None, "dropped a packet that fails authentication (another key, or forged)");
     }
   }
 
   void publish() {
     std::lock_guard<std::mutex> lock(mutex);
-    stats.received = filter.counters();
+    stats.received = link.counters();
+    stats.hellos = link.hellos();
     stats.sim_time_s = plant.time();
     shared_stats = stats;
     shared_pose = plant.pose();

@@ -107,8 +107,8 @@ bool UdpSocket::wait_readable(std::int64_t timeout_ns) {
   return ::ppoll(&p, 1, &ts, nullptr) > 0 && (p.revents & POLLIN);
 }
 
-bool UdpSocket::send_message(const Endpoint& to, const Message& m) {
-  const std::size_t n = encode(m, send_buf_);
+bool UdpSocket::send_message(const Endpoint& to, const Message& m, const LinkAuth& auth) {
+  const std::size_t n = encode(m, send_buf_, auth);
   return send_to(to, send_buf_.data(), n);
 }
 

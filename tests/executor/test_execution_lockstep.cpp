@@ -204,22 +204,32 @@ struct FakeVehicle {
   std::thread thread;
   FakeVehicle(bool nan_velocities, bool old_version) {
     thread = std::thread([this, nan_velocities, old_version] {
-      ex::PacketStamper stamper(7);
+      ex::VehicleLink link{ex::LinkKey{}};
+      ex::PacketStamper stamper(0);
       ex::PacketBuffer buf;
       std::uint64_t now = 0;
+      auto send_bytes = [&](ex::PacketBuffer& out, std::size_t n, const ex::Endpoint& to) {
+        if (old_version) out[4] = 1;
+        socket.send_to(to, out.data(), n);
+      };
       auto send = [&](ex::Message& m, ex::MessageType type, const ex::Endpoint& to) {
         stamper.stamp(m, type, now);
         ex::PacketBuffer out;
-        const std::size_t n = ex::encode(m, out);
-        if (old_version) out[4] = 1;
-        socket.send_to(to, out.data(), n);
+        send_bytes(out, ex::encode(m, out, link.auth()), to);
       };
       while (!done) {
         if (!socket.wait_readable(10'000'000)) continue;
         ex::Endpoint from;
         while (const std::size_t n = socket.receive(buf, from)) {
           ex::Message in;
-          if (ex::decode(buf.data(), n, in) != ex::DecodeStatus::Ok) continue;
+          const ex::LinkVerdict verdict = link.accept(buf.data(), n, in);
+          if (verdict == ex::LinkVerdict::Handshake) {
+            ex::PacketBuffer out;
+            send_bytes(out, link.welcome(out, stamper, now), from);
+            continue;
+          }
+          if (verdict != ex::LinkVerdict::Accepted) continue;
+          stamper.set_session(link.session());
           if (in.header.type == ex::MessageType::Command) ++commands;
           if (in.header.type != ex::MessageType::Step) continue;
           now += in.step.dt_ns;
@@ -266,6 +276,6 @@ TEST(ExecutionLockstep, NoTelemetryFromAnotherProtocolVersionSaysSo) {
   FakeVehicle vehicle(false, true);
   const ex::ExecutionResult r = run_on(vehicle);
   EXPECT_EQ(r.stop_reason, ex::StopReason::NoTelemetry) << r.message;
-  EXPECT_GT(r.drops.corrupt, 0u);
+  EXPECT_GT(r.drops.bad_version, 0u);
   EXPECT_NE(r.message.find("another protocol version"), std::string::npos) << r.message;
 }

@@ -34,11 +34,14 @@ kin::Vehicle prototype() {
 }
 
 long allocations_of_a_run(const kin::Vehicle& v, const kin::TimedTrajectory& traj) {
+  const ex::LinkKey key = ex::LinkKey::generate();  // the authenticated link, as the CLI runs it
   ex::SimulatorParams sp;
   sp.lockstep = true;
+  sp.key = key;
   ex::SimulatorThread sim(v, sp);
   ex::ExecutorParams ep;
   ep.lockstep = true;
+  ep.key = key;
   g_allocations = 0;
   g_counting = true;
   ex::ExecutionResult r = ex::execute(traj, v, ep, sim.endpoint());
@@ -55,6 +58,7 @@ TEST(NoAllocation, ControlCycleNeverAllocates) {
   c.reset({0, 0, 0});
   ex::TelemetryPayload t;
   ex::PacketBuffer buf;
+  const ex::LinkAuth auth{ex::LinkKey::generate(), 12345};  // tags made and checked every cycle
   g_allocations = 0;
   g_counting = true;
   for (int k = 0; k < 5000; ++k) {
@@ -64,14 +68,14 @@ TEST(NoAllocation, ControlCycleNeverAllocates) {
     msg.header.type = ex::MessageType::Telemetry;
     msg.telemetry = t;
     ex::Message in;
-    ex::decode(buf.data(), ex::encode(msg, buf), in);
+    ASSERT_EQ(ex::decode(buf.data(), ex::encode(msg, buf, auth), in, auth), ex::DecodeStatus::Ok);
     c.on_telemetry(in.telemetry);
     if (k % 10 == 0) c.on_pose_measurement(ex::PosePayload{t.sim_time_ns, 0, 0, 0, 0.002, 0.01});
     const double time = 0.01 * k;
     const ex::ControlOutput out = c.compute(m.trajectory.at(time), m.trajectory.at(time + 0.015), 0.001);
     msg.header.type = ex::MessageType::Command;
     for (int i = 0; i < 4; ++i) msg.command.motor_velocity[i] = out.motor.rate[i];
-    ex::encode(msg, buf);
+    ex::encode(msg, buf, auth);
   }
   g_counting = false;
   EXPECT_EQ(g_allocations, 0);

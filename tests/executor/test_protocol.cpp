@@ -35,9 +35,9 @@ TEST(Protocol, HeaderIsLittleEndianWithTheDocumentedLayout) {
   m.step.dt_ns = 10'000'000;
   ex::PacketBuffer buf;
   const std::size_t n = encode(m, buf);
-  ASSERT_EQ(n, ex::kHeaderSize + 8);
+  ASSERT_EQ(n, ex::kHeaderSize + 8 + ex::kTagSize);
   EXPECT_EQ(std::memcmp(buf.data(), "HPLN", 4), 0);
-  EXPECT_EQ(buf[4], 2);  // version
+  EXPECT_EQ(buf[4], 3);  // version
   EXPECT_EQ(buf[5], 0);
   EXPECT_EQ(buf[6], 7);  // type Step
   EXPECT_EQ(buf[8], 0x04);
@@ -48,16 +48,18 @@ TEST(Protocol, HeaderIsLittleEndianWithTheDocumentedLayout) {
 }
 
 TEST(Protocol, EveryMessageTypeRoundTrips) {
-  for (int type = 1; type <= 10; ++type) {
+  for (int type = 1; type <= 12; ++type) {
     ex::Message m = telemetry(5, 123456789);
     m.header.type = static_cast<ex::MessageType>(type);
     for (int i = 0; i < 4; ++i) m.command.motor_velocity[i] = 1.5 * i - 2;
     m.step.dt_ns = 1'000'000;
     m.pose = {99, 1.25, -2.5, 3.0, 0.002, 0.01};
     m.reset = {4.5, -6.25, 0.75};
+    m.hello.nonce = 0x1234567890ABCDEFull;
+    m.welcome = {0xFEDCBA0987654321ull, 77};
     ex::PacketBuffer buf;
     const std::size_t n = encode(m, buf);
-    EXPECT_EQ(n, ex::kHeaderSize + ex::payload_size(m.header.type));
+    EXPECT_EQ(n, ex::kHeaderSize + ex::payload_size(m.header.type) + ex::kTagSize);
     ex::Message out;
     ASSERT_EQ(ex::decode(buf.data(), n, out), ex::DecodeStatus::Ok) << type;
     EXPECT_EQ(out.header.type, m.header.type);
@@ -93,6 +95,13 @@ TEST(Protocol, EveryMessageTypeRoundTrips) {
         EXPECT_EQ(out.reset.y, -6.25);
         EXPECT_EQ(out.reset.theta, 0.75);
         break;
+      case ex::MessageType::Hello:
+        EXPECT_EQ(out.hello.nonce, 0x1234567890ABCDEFull);
+        break;
+      case ex::MessageType::Welcome:
+        EXPECT_EQ(out.welcome.nonce, 0xFEDCBA0987654321ull);
+        EXPECT_EQ(out.welcome.link_nonce, 77u);
+        break;
       default:
         break;
     }
@@ -112,8 +121,9 @@ TEST(Protocol, CorruptPacketsAreRejectedWithTheirReason) {
   };
   EXPECT_EQ(with(0, 'X'), ex::DecodeStatus::BadMagic);
   EXPECT_EQ(with(4, 1), ex::DecodeStatus::BadVersion);  // version 1 (before Reset) is not understood
+  EXPECT_EQ(with(4, 2), ex::DecodeStatus::BadVersion);  // nor version 2 (no authentication)
   EXPECT_EQ(with(6, 0), ex::DecodeStatus::BadType);
-  EXPECT_EQ(with(6, 11), ex::DecodeStatus::BadType);
+  EXPECT_EQ(with(6, 13), ex::DecodeStatus::BadType);
   EXPECT_EQ(with(6, 200), ex::DecodeStatus::BadType);
   EXPECT_EQ(with(24, 79), ex::DecodeStatus::BadLength);
   // A flipped payload bit, a flipped header bit, a flipped CRC bit.
@@ -141,7 +151,7 @@ TEST(PacketFilter, DropsDuplicateOutOfOrderStaleAndCorruptPacketsAndCountsEach) 
   EXPECT_EQ(feed(telemetry(13, 950'000'000)), ex::FilterVerdict::Accepted);
   encode(telemetry(14, 1'003'000'000), buf);
   buf[40] ^= 0xFF;
-  EXPECT_EQ(filter.accept(buf.data(), ex::kHeaderSize + 80, out), ex::FilterVerdict::Corrupt);
+  EXPECT_EQ(filter.accept(buf.data(), ex::kHeaderSize + 80 + ex::kTagSize, out), ex::FilterVerdict::Corrupt);
   const ex::DropCounters& c = filter.counters();
   EXPECT_EQ(c.accepted, 3u);
   EXPECT_EQ(c.duplicate, 1u);

@@ -20,17 +20,37 @@ kin::Vehicle prototype() {
 struct Driver {
   ex::UdpSocket socket{ex::Endpoint{0x7F000001, 0}};
   ex::Endpoint sim;
-  ex::PacketStamper stamper{99};
+  ex::ExecutorLink link{ex::LinkKey{}};
+  ex::PacketStamper stamper{0};
   std::uint64_t now_ns = 0;
   std::vector<ex::Message> received;
 
+  // The session handshake, once, before the first message.
+  void connect() {
+    for (int tries = 0; tries < 50 && !link.established(); ++tries) {
+      ex::Message hello;
+      link.hello(hello);
+      stamper.stamp(hello, ex::MessageType::Hello, now_ns);
+      socket.send_message(sim, hello, link.auth());
+      if (!socket.wait_readable(20'000'000)) continue;
+      ex::PacketBuffer buf;
+      ex::Endpoint from;
+      while (const std::size_t n = socket.receive(buf, from)) {
+        ex::Message m;
+        link.authenticate(buf.data(), n, m);
+      }
+    }
+    ASSERT_TRUE(link.established());
+    stamper.set_session(link.session());
+  }
   void send(ex::MessageType type, const double* refs = nullptr, std::uint64_t dt_ns = 0) {
+    if (!link.established()) connect();
     ex::Message m;
     if (refs)
       for (int i = 0; i < 4; ++i) m.command.motor_velocity[i] = refs[i];
     m.step.dt_ns = dt_ns;
     stamper.stamp(m, type, now_ns);
-    socket.send_message(sim, m);
+    socket.send_message(sim, m, link.auth());
   }
   // One lock-step period: returns once the simulator's step-done Heartbeat arrives.
   bool step(std::uint64_t dt_ns) {
@@ -42,7 +62,7 @@ struct Driver {
       ex::Endpoint from;
       while (const std::size_t n = socket.receive(buf, from)) {
         ex::Message m;
-        if (ex::decode(buf.data(), n, m) != ex::DecodeStatus::Ok) continue;
+        if (link.authenticate(buf.data(), n, m) != ex::LinkVerdict::Accepted) continue;
         if (m.header.type == ex::MessageType::Heartbeat) return true;
         received.push_back(m);
       }

@@ -33,7 +33,7 @@ TEST(UdpLink, SendsAndReceivesMessagesOverLoopback) {
   ASSERT_TRUE(a.send_message(b.local(), m));
   ASSERT_TRUE(b.wait_readable(1'000'000'000));
   const std::size_t n = b.receive(buf, from);
-  ASSERT_EQ(n, ex::kHeaderSize + 32);
+  ASSERT_EQ(n, ex::kHeaderSize + 32 + ex::kTagSize);
   EXPECT_EQ(from.port, a.local().port);
   ex::Message out;
   ASSERT_EQ(ex::decode(buf.data(), n, out), ex::DecodeStatus::Ok);

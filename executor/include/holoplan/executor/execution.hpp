@@ -37,6 +37,7 @@ struct ExecutorParams {
   /// Send Reset to the trajectory's start before the check: only a simulator honours it.
   bool reset_to_start = false;
   int realtime_priority = 0;           ///< > 0: run the loop in SCHED_FIFO at this priority, if permitted
+  LinkKey key;                         ///< the link's pre-shared key; default: none (insecure)
   std::string validate() const;        ///< empty when valid
 };
 

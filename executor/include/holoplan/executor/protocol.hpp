@@ -1,9 +1,12 @@
 #pragma once
 /// \file protocol.hpp
-/// The executor <-> vehicle wire format (docs/protocol.md): a fixed 32-byte little-endian header
-/// followed by a fixed-size payload per message type, protected by a CRC-32 of the whole packet.
-/// Encoding and decoding never allocate; a PacketFilter drops stale, duplicate, out-of-order and
-/// corrupt packets and counts each reason.
+/// The executor <-> vehicle wire format (docs/protocol.md): a fixed 32-byte little-endian header,
+/// a fixed-size payload per message type and a 32-byte authentication tag (HMAC-SHA-512-256 with a
+/// pre-shared key, libsodium), with a CRC-32 of header and payload against corruption. A session
+/// handshake (Hello, Welcome) binds every packet to one vehicle start and one session, so that a
+/// recorded packet replayed later or in another session is rejected. Encoding and decoding never
+/// allocate; the filters drop unauthenticated, stale, duplicate, out-of-order and corrupt packets
+/// and count each reason.
 
 #include <array>
 #include <cstddef>
@@ -12,9 +15,11 @@
 namespace holoplan::executor {
 
 constexpr std::uint32_t kProtocolMagic = 0x4E4C5048;  ///< "HPLN" read as little-endian bytes
-constexpr std::uint16_t kProtocolVersion = 2;
+constexpr std::uint16_t kProtocolVersion = 3;
 constexpr std::size_t kHeaderSize = 32;
-constexpr std::size_t kMaxPacketSize = 128;  ///< every packet fits; receive buffers use this size
+constexpr std::size_t kTagSize = 32;         ///< HMAC-SHA-512-256 tag after the payload
+constexpr std::size_t kKeySize = 32;         ///< pre-shared key
+constexpr std::size_t kMaxPacketSize = 160;  ///< every packet fits; receive buffers use this size
 
 /// Message types; the payload of each is fixed (see docs/protocol.md).
 enum class MessageType : std::uint16_t {
@@ -28,7 +33,11 @@ enum class MessageType : std::uint16_t {
   PoseMeasurement = 8,  ///< vehicle -> executor: absolute pose sensor reading, with its noise
   GroundTruth = 9,      ///< simulator -> executor: the true pose, for logs, scoring and the start check
   Reset = 10,           ///< executor -> simulator: put the simulated vehicle at rest at a pose (a vehicle drops it)
+  Hello = 11,           ///< executor -> vehicle: asks for a session, with the executor's fresh nonce
+  Welcome = 12,         ///< vehicle -> executor: the session granted, the nonce echoed, the vehicle's link nonce
 };
+/// Hello and Welcome are the handshake: their tags do not cover the link nonce (not known yet).
+constexpr bool is_handshake(MessageType t) { return t == MessageType::Hello || t == MessageType::Welcome; }
 const char* to_string(MessageType t);
 
 /// Status flags carried in Telemetry.
@@ -82,6 +91,18 @@ struct PosePayload {
   double sigma_theta = 0;          ///< rad
 };
 
+/// Hello: the executor's random nonce, echoed by the Welcome that answers it.
+struct HelloPayload {
+  std::uint64_t nonce = 0;
+};
+
+/// Welcome (header.session is the session granted): the Hello's nonce and the vehicle's link nonce
+/// (random per vehicle start; every later tag both ways covers it).
+struct WelcomePayload {
+  std::uint64_t nonce = 0;
+  std::uint64_t link_nonce = 0;
+};
+
 /// A decoded packet: header plus the payload that its type selects.
 struct Message {
   Header header;
@@ -90,15 +111,45 @@ struct Message {
   StepPayload step;            ///< Step
   PosePayload pose;            ///< PoseMeasurement and GroundTruth
   ResetPayload reset;          ///< Reset
+  HelloPayload hello;          ///< Hello
+  WelcomePayload welcome;      ///< Welcome
 };
+
+/// A pre-shared 32-byte key, or none: then the link is insecure (tags are sent as zeros and never
+/// checked). The HMAC's keyed state is computed once here, so that a packet costs no key setup.
+class LinkKey {
+ public:
+  LinkKey() = default;  ///< insecure
+  explicit LinkKey(const std::array<std::uint8_t, kKeySize>& bytes);
+  static LinkKey generate();  ///< a new random key (libsodium's generator)
+  bool secure() const { return secure_; }
+  const std::array<std::uint8_t, kKeySize>& bytes() const { return bytes_; }
+  const unsigned char* keyed_state() const { return state_; }
+
+ private:
+  bool secure_ = false;
+  std::array<std::uint8_t, kKeySize> bytes_{};
+  alignas(16) unsigned char state_[416] = {};  // crypto_auth_hmacsha512256_state after init
+};
+
+/// What one end authenticates with: the key, and the link nonce that every non-handshake tag
+/// covers (the vehicle's, from its Welcome; 0 before it).
+struct LinkAuth {
+  LinkKey key;
+  std::uint64_t link_nonce = 0;
+};
+inline const LinkAuth kInsecureAuth{};
+
+/// A random 64-bit value from libsodium's generator (nonces, session ids).
+std::uint64_t random_u64();
 
 /// Payload length of a type, bytes.
 std::size_t payload_size(MessageType t);
 
 using PacketBuffer = std::array<std::uint8_t, kMaxPacketSize>;
 
-/// Writes header + payload of m.header.type into buf; returns the packet length in bytes.
-std::size_t encode(const Message& m, PacketBuffer& buf);
+/// Writes header, payload of m.header.type and tag into buf; returns the packet length in bytes.
+std::size_t encode(const Message& m, PacketBuffer& buf, const LinkAuth& auth = kInsecureAuth);
 
 /// Why a packet was not accepted.
 enum class DecodeStatus {
@@ -109,11 +160,13 @@ enum class DecodeStatus {
   BadType,
   BadLength,      ///< payload length field disagrees with the type or the datagram size
   BadCrc,
+  BadTag,         ///< the authentication tag does not verify (forged, wrong key, another link nonce)
 };
 const char* to_string(DecodeStatus s);
 
-/// Parses and checks one datagram (magic, version, type, lengths, CRC). Never allocates or throws.
-DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out);
+/// Parses and checks one datagram (magic, version, type, lengths, CRC, then the tag when auth's key
+/// is secure). `out` is written only on Ok. Never allocates or throws.
+DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out, const LinkAuth& auth = kInsecureAuth);
 
 /// CRC-32 (IEEE 802.3, reflected, as zlib's crc32).
 std::uint32_t crc32(const std::uint8_t* data, std::size_t size);
@@ -121,14 +174,22 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t size);
 /// Counts of dropped packets per reason.
 struct DropCounters {
   std::uint64_t accepted = 0;
-  std::uint64_t corrupt = 0;       ///< any DecodeStatus other than Ok
+  std::uint64_t corrupt = 0;       ///< a DecodeStatus other than Ok, BadVersion and BadTag
+  std::uint64_t bad_version = 0;   ///< another protocol version
+  std::uint64_t unauthenticated = 0;  ///< BadTag: forged, another key, or another vehicle start
+  std::uint64_t old_session = 0;   ///< authentic but of a session other than the current one (a replay)
   std::uint64_t duplicate = 0;     ///< same sequence as the last accepted
   std::uint64_t out_of_order = 0;  ///< sequence below the last accepted
   std::uint64_t stale = 0;         ///< timestamp more than max_age behind the newest accepted
-  std::uint64_t dropped() const { return corrupt + duplicate + out_of_order + stale; }
+  std::uint64_t dropped() const {
+    return corrupt + bad_version + unauthenticated + old_session + duplicate + out_of_order + stale;
+  }
+  /// Counts one failed decode under its reason.
+  void count(DecodeStatus s);
+  DropCounters& operator+=(const DropCounters& o);
 };
 
-enum class FilterVerdict { Accepted, Corrupt, Duplicate, OutOfOrder, Stale };
+enum class FilterVerdict { Accepted, Corrupt, Duplicate, OutOfOrder, Stale, Unauthenticated, OldSession };
 const char* to_string(FilterVerdict v);
 
 /// Receiver-side validation of one sender's stream: decodes, then accepts only packets whose sequence
@@ -137,8 +198,10 @@ class PacketFilter {
  public:
   explicit PacketFilter(std::uint64_t max_age_ns = 200'000'000) : max_age_ns_(max_age_ns) {}
 
-  /// Decodes `data`; on Accepted fills `out`. Counts every verdict.
+  /// Decodes `data` (insecure); on Accepted fills `out`. Counts every verdict.
   FilterVerdict accept(const std::uint8_t* data, std::size_t size, Message& out);
+  /// The sequence and age checks of a decoded, authenticated message. Counts every verdict.
+  FilterVerdict check(const Message& m);
   const DropCounters& counters() const { return counters_; }
   /// Forget the sender (e.g. a new executor connects).
   void reset();
@@ -158,14 +221,16 @@ class StreamFilter {
  public:
   explicit StreamFilter(std::uint64_t max_age_ns = 200'000'000);
   FilterVerdict accept(const std::uint8_t* data, std::size_t size, Message& out);
+  /// The sequence and age checks of a decoded, authenticated message, by its type's filter.
+  FilterVerdict check(const Message& m);
   /// Sum over the message types.
   DropCounters counters() const;
   void reset();
 
  private:
-  static constexpr int kTypes = 11;
+  static constexpr int kTypes = 13;
   PacketFilter filters_[kTypes];
-  std::uint64_t corrupt_ = 0;
+  std::uint64_t corrupt_ = 0, bad_version_ = 0;
 };
 
 /// Stamps headers for one sender: fixed session id, increasing sequence numbers.
@@ -175,10 +240,77 @@ class PacketStamper {
   /// Fills m.header's session and next sequence, with the given timestamp and type.
   void stamp(Message& m, MessageType type, std::uint64_t timestamp_ns);
   std::uint32_t session() const { return session_; }
+  void set_session(std::uint32_t session) { session_ = session; }
 
  private:
   std::uint32_t session_;
   std::uint32_t sequence_ = 0;
+};
+
+/// Verdict of an endpoint's gate on one datagram.
+enum class LinkVerdict {
+  Accepted,   ///< authentic, of the current session, fresh: act on it
+  Handshake,  ///< a handshake packet, consumed by the gate (see each gate)
+  Dropped,    ///< counted and to be ignored: never acted on, never answered
+};
+
+/// The vehicle's end of the link: authenticates every datagram, answers Hellos with a Welcome that
+/// grants the next session number, and accepts only packets of the newest session granted that a
+/// packet has used: a packet of an older session (a replay) is dropped, and a session starts only
+/// with a packet the key authenticates, so a forged or replayed Hello resets nothing.
+class VehicleLink {
+ public:
+  explicit VehicleLink(const LinkKey& key, std::uint64_t max_age_ns = 500'000'000);
+  /// Accepted: `out` is the message. Handshake: a Hello was authenticated; welcome() encodes the
+  /// answer, to be sent to this datagram's sender only. Dropped: counted.
+  LinkVerdict accept(const std::uint8_t* data, std::size_t size, Message& out);
+  /// The Welcome for the last Hello (a fresh session number), stamped with `stamper`.
+  std::size_t welcome(PacketBuffer& buf, PacketStamper& stamper, std::uint64_t timestamp_ns);
+  /// For this end's own packets: the key and the link nonce.
+  const LinkAuth& auth() const { return auth_; }
+  std::uint32_t session() const { return session_; }  ///< 0 before the first accepted packet
+  DecodeStatus last_status() const { return last_status_; }
+  DropCounters counters() const;
+  std::uint64_t hellos() const { return hellos_; }
+
+ private:
+  LinkAuth auth_;
+  PacketFilter filter_;
+  DropCounters gate_drops_;
+  DecodeStatus last_status_ = DecodeStatus::Ok;
+  std::uint32_t session_ = 0, granted_ = 0;
+  std::uint64_t hello_nonce_ = 0, hellos_ = 0;
+};
+
+/// The executor's end: sends Hellos with a fresh nonce until a Welcome that echoes it arrives, then
+/// accepts only authentic packets of the session granted, each type through its own filter.
+class ExecutorLink {
+ public:
+  explicit ExecutorLink(const LinkKey& key, std::uint64_t max_age_ns = 200'000'000);
+  /// Fills m's Hello payload (the type is stamped by the caller).
+  void hello(Message& m) const { m.hello.nonce = nonce_; }
+  /// Accepted: `out` is the message. Handshake: the Welcome was taken (established() is now true).
+  /// Dropped: counted.
+  LinkVerdict accept(const std::uint8_t* data, std::size_t size, Message& out);
+  /// accept() without the sequence and age checks: for the lock-step step-done Heartbeat, the
+  /// simulation's clock, which must not be dropped behind a jitter-delayed telemetry it overtakes.
+  LinkVerdict authenticate(const std::uint8_t* data, std::size_t size, Message& out);
+  /// The sequence and age checks of an authenticated message (accept() = authenticate() + check()).
+  FilterVerdict check(const Message& m) { return filter_.check(m); }
+  bool established() const { return established_; }
+  std::uint32_t session() const { return session_; }
+  const LinkAuth& auth() const { return auth_; }
+  DecodeStatus last_status() const { return last_status_; }
+  DropCounters counters() const;
+
+ private:
+  LinkAuth auth_;
+  StreamFilter filter_;
+  DropCounters gate_drops_;
+  DecodeStatus last_status_ = DecodeStatus::Ok;
+  std::uint64_t nonce_;
+  bool established_ = false;
+  std::uint32_t session_ = 0;
 };
 
 }  // namespace holoplan::executor

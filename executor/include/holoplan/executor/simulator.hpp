@@ -1,8 +1,8 @@
 #pragma once
 /// \file simulator.hpp
 /// The vehicle simulator process: a VehiclePlant behind the UDP link (docs/protocol.md). In real
-/// time it steps the physics at a fixed rate and streams telemetry to the last executor that sent a
-/// valid packet; in lock-step mode simulated time advances only on Step messages, each answered by
+/// time it steps the physics at a fixed rate and streams telemetry to the sender of the last
+/// authenticated packet of the current session; in lock-step mode simulated time advances only on Step messages, each answered by
 /// telemetry and then a Heartbeat that marks the step done, and a Heartbeat is answered by one
 /// telemetry (so that an executor in real time learns the mode). It honours Reset (docs/protocol.md). It can act as the absolute pose sensor,
 /// and can inject packet loss and delay jitter (seeded) to test the executor against a poor link.
@@ -34,6 +34,7 @@ struct SimulatorParams {
   double duration_s = 0;            ///< stop after this much simulated time; 0 = until asked
   std::uint64_t link_seed = 7;      ///< the link faults' own generator
   int realtime_priority = 0;        ///< > 0: run in SCHED_FIFO at this priority, if permitted
+  LinkKey key;                      ///< the link's pre-shared key; default: none (insecure)
   std::string validate() const;     ///< empty when valid
 };
 
@@ -53,6 +54,7 @@ struct SimulatorStats {
   std::uint64_t rejected_commands = 0;  ///< Commands with a non-finite or over-limit reference (dropped)
   std::uint64_t resets = 0;             ///< Reset messages honoured
   std::uint64_t rejected_steps = 0;     ///< lock-step Steps of 0 or more than 1 s (dropped, unanswered)
+  std::uint64_t hellos = 0;             ///< authenticated Hellos answered with a Welcome
   double sim_time_s = 0;
 };
 

@@ -44,8 +44,8 @@ class UdpSocket {
   /// Waits up to timeout_ns for a datagram to be readable; true if one is.
   bool wait_readable(std::int64_t timeout_ns);
 
-  /// Encodes and sends one message.
-  bool send_message(const Endpoint& to, const Message& m);
+  /// Encodes (authenticated by `auth`) and sends one message.
+  bool send_message(const Endpoint& to, const Message& m, const LinkAuth& auth = kInsecureAuth);
 
  private:
   int fd_ = -1;
