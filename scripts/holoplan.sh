@@ -15,7 +15,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libompl-dev coinor-libipopt-dev libfcl-dev liboctomap-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
-  libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang libclang-rt-14-dev
+  libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang libclang-rt-14-dev libsodium-dev
 )
 
 install_packages() {

@@ -2,6 +2,7 @@
 // path under the vehicle's motor and slip limits, start the vehicle simulator, execute over the UDP
 // link, and write the path, the trajectory, the executed log, a summary and pictures to one folder.
 #include "cli_common.hpp"
+#include "link_options.hpp"
 #include "map_cli.hpp"
 #include "output_folder.hpp"
 
@@ -19,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -40,7 +42,29 @@ struct DemoOptions {
   BandSwitch band;
   bool real_time = false;
   bool json = false;
+  LinkKeyOptions key;
 };
+
+// The demo's link key: --key-file or --insecure as given, else a new key of its own, written (mode
+// 0600) to a fresh temporary folder, read back as any key file is, and removed.
+executor::LinkKey demo_link_key(const DemoOptions& o) {
+  if (!o.key.key_file.empty() || o.key.insecure) return link_key_from(o.key, "demo");
+  std::string pattern = (fs::temp_directory_path() / "holoplan-demo-key-XXXXXX").string();
+  if (!::mkdtemp(pattern.data())) throw CliError(kExitFailure, "demo: cannot make a temporary folder for its link key");
+  const std::string path = pattern + "/link.key";
+  try {
+    executor::write_new_key_file(path);
+    executor::LinkKey key = executor::load_key_file(path);
+    fs::remove(path);
+    fs::remove(pattern);
+    return key;
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    fs::remove(path, ignored);
+    fs::remove(pattern, ignored);
+    throw CliError(kExitFailure, std::string("demo: its link key: ") + e.what());
+  }
+}
 
 // Bundled files are found relative to the working directory first, then to the source tree.
 std::string bundled(const std::string& path) {
@@ -78,6 +102,7 @@ void run_demo(const DemoOptions& o) {
   const maps::Station* to = maps::find_station(stations, o.to);
   if (!from) throw CliError(kExitBadInput, o.stations + ": no station named '" + o.from + "'");
   if (!to) throw CliError(kExitBadInput, o.stations + ": no station named '" + o.to + "'");
+  const executor::LinkKey link_key = demo_link_key(o);
 
   // Everything is written into a staging folder and moved into place at the end: an aborted demo
   // leaves no half-written output behind, and the target is checked before any work is done.
@@ -127,9 +152,11 @@ void run_demo(const DemoOptions& o) {
   sim.lockstep = !o.real_time;
   sim.plant.seed = o.seed;
   sim.plant.initial_pose = timing.trajectory.samples.front().pose;
+  sim.key = link_key;
   executor::SimulatorThread simulator(vehicle, sim);
   executor::ExecutorParams exec;
   exec.lockstep = !o.real_time;
+  exec.key = link_key;
   const executor::ExecutionResult run =
       executor::execute(timing.trajectory, vehicle, exec, executor::parse_link_url(simulator.link_url()));
   simulator.stop();
@@ -220,6 +247,8 @@ void add_demo_command(CLI::App& app) {
   add_band_options(*cmd, o->band);
   cmd->add_flag("--real-time", o->real_time, "Run the simulator in real time instead of lock-step");
   cmd->add_flag("--json", o->json, "Print the summary as one JSON object");
+  cmd->add_option("--key-file", o->key.key_file, "Link key for the simulator and the executor (default: a new one of its own)");
+  cmd->add_flag("--insecure", o->key.insecure, "Run the demo's link without authentication");
   cmd->callback([o] { with_json_errors(o->json, [&] { run_demo(*o); }); });
 }
 

@@ -1,6 +1,7 @@
 // `holoplan execute` (run a timed trajectory or the paper's fig10 manoeuvres over the UDP link) and
 // `holoplan sim` (the vehicle simulator process at the other end of that link).
 #include "cli_common.hpp"
+#include "link_options.hpp"
 
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
@@ -50,11 +51,13 @@ struct SimOptions {
   double friction_variation = 0, pose_rate = 0, pose_noise = 0.002, watchdog_ms = 100, duration = 0;
   double packet_loss = 0, jitter_ms = 0;
   int rt_priority = 0;
+  LinkKeyOptions key;
 };
 
 void run_sim(const SimOptions& o) {
   const kin::Vehicle v = load_vehicle_or_fail(o.vehicle);
   ex::SimulatorParams p;
+  p.key = link_key_from(o.key, "sim");
   p.lockstep = o.lockstep;
   p.plant.seed = o.seed;
   p.link_seed = o.seed * 31 + 7;
@@ -101,9 +104,11 @@ void run_sim(const SimOptions& o) {
   std::fflush(stderr);
   sim->run(g_stop);
   const ex::SimulatorStats st = sim->stats();
-  std::fprintf(stderr, "sim: done at t=%.3f: %llu commands, %llu steps, %llu telemetry, %llu dropped (corrupt %llu, duplicate %llu, out-of-order %llu, stale %llu), %llu injected drops\n",
+  std::fprintf(stderr, "sim: done at t=%.3f: %llu commands, %llu steps, %llu telemetry, %llu dropped (unauthenticated %llu, old session %llu, other version %llu, corrupt %llu, duplicate %llu, out-of-order %llu, stale %llu), %llu injected drops\n",
                st.sim_time_s, static_cast<unsigned long long>(st.commands), static_cast<unsigned long long>(st.steps),
                static_cast<unsigned long long>(st.telemetry_sent), static_cast<unsigned long long>(st.received.dropped()),
+               static_cast<unsigned long long>(st.received.unauthenticated), static_cast<unsigned long long>(st.received.old_session),
+               static_cast<unsigned long long>(st.received.bad_version),
                static_cast<unsigned long long>(st.received.corrupt), static_cast<unsigned long long>(st.received.duplicate),
                static_cast<unsigned long long>(st.received.out_of_order), static_cast<unsigned long long>(st.received.stale),
                static_cast<unsigned long long>(st.injected_drops));
@@ -114,6 +119,7 @@ struct ExecuteOptions {
   double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
   bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false;
   int rt_priority = 0;
+  LinkKeyOptions key;
 };
 
 // A trajectory's limit ratio above this is refused; below it, the rounding of a written file and the
@@ -136,6 +142,9 @@ nlohmann::json result_json(const ex::ExecutionResult& r, const planner::timing::
           {"telemetry_received", r.telemetry_received},
           {"pose_measurements_used", r.pose_measurements_used},
           {"dropped", {{"corrupt", r.drops.corrupt},
+                       {"bad_version", r.drops.bad_version},
+                       {"unauthenticated", r.drops.unauthenticated},
+                       {"old_session", r.drops.old_session},
                        {"duplicate", r.drops.duplicate},
                        {"out_of_order", r.drops.out_of_order},
                        {"stale", r.drops.stale},
@@ -254,6 +263,7 @@ void run_execute(const ExecuteOptions& o) {
   p.realtime_priority = o.rt_priority;
   p.reset_to_start = o.reset;
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "execute: " + why);
+  p.key = link_key_from(o.key, "execute");
 
   // Pre-flight, part 1: everything knowable without the vehicle. Part 2 (mode, start pose) is in
   // ex::execute, before its first Command.
@@ -318,6 +328,7 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--rt-priority", o->rt_priority, "Run the control loop in SCHED_FIFO at this priority (1..99), if permitted");
     cmd->add_flag("--reset", o->reset, "Put the simulated vehicle at the trajectory's start first (only `holoplan sim` honours it)");
     cmd->add_flag("--no-jerk-limits", o->no_jerk_limits, "Do not hold the trajectory to the vehicle's jerk limits (as timing --no-jerk-limits)");
+    add_link_key_options(cmd, o->key);
     cmd->callback([o] { run_execute(*o); });
   }
   {
@@ -337,7 +348,21 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--start", o->start, "Initial pose x,y,theta (m, m, rad)")->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "No event lines on stderr");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the physics loop in SCHED_FIFO at this priority (1..99), if permitted");
+    add_link_key_options(cmd, o->key);
     cmd->callback([o] { run_sim(*o); });
+  }
+  {
+    auto out = std::make_shared<std::string>();
+    CLI::App* cmd = app.add_subcommand("keygen", "Write a new random link key (mode 0600) for sim, execute and demo --key-file");
+    cmd->add_option("--out", *out, "Key file to create (an existing file is never overwritten)")->required();
+    cmd->callback([out] {
+      try {
+        ex::write_new_key_file(*out);
+      } catch (const std::exception& e) {
+        throw CliError(kExitBadInput, std::string("keygen: ") + e.what());
+      }
+      std::fprintf(stderr, "keygen: wrote a new key to %s (mode 0600): give it to both ends with --key-file\n", out->c_str());
+    });
   }
 }
 

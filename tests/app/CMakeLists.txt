@@ -12,6 +12,8 @@ holoplan_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBS holoplan_bench)
 add_dependencies(test_bench_cli holoplan)
 # end holoplan bench
 holoplan_add_test(test_execute_cli SOURCES test_execute_cli.cpp LIBS holoplan::executor nlohmann_json::nlohmann_json)
+holoplan_add_test(test_link_key_cli SOURCES test_link_key_cli.cpp LIBS holoplan::executor)
+add_dependencies(test_link_key_cli holoplan)
 # holoplan timing (issue 5).
 holoplan_add_test(test_timing_cli SOURCES test_timing_cli.cpp LIBS holoplan::kinematics nlohmann_json::nlohmann_json)
 add_dependencies(test_timing_cli holoplan)

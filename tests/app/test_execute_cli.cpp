@@ -6,6 +6,7 @@
 #include "../sanitizer_margin.hpp"
 #include "cli_runner.hpp"
 #include "holoplan/executor/maneuvers.hpp"
+#include "holoplan/executor/link_key.hpp"
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/executor/udp_link.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -32,11 +33,30 @@
 extern char** environ;
 
 namespace {
-using holoplan::testing::run_cli;
 using holoplan::testing::source_path;
 using Clock = std::chrono::steady_clock;
 
 std::string temp(const std::string& name) { return ::testing::TempDir() + "execute_cli_" + name; }
+
+// The link key every sim and execute here uses: made once per test process by `holoplan keygen`
+// in a fresh temporary folder.
+const std::string& link_key() {
+  static const std::string path = [] {
+    std::string dir = ::testing::TempDir() + "execute_cli_key_XXXXXX";
+    if (!::mkdtemp(dir.data())) return std::string();
+    const std::string key = dir + "/link.key";
+    holoplan::testing::run_cli("keygen --out " + key);
+    return key;
+  }();
+  return path;
+}
+
+bool is_link_command(const std::string& args) { return args.rfind("sim", 0) == 0 || args.rfind("execute", 0) == 0; }
+
+// `holoplan ARGS`, with the link key added to sim and execute.
+holoplan::testing::CliRun run_cli(const std::string& args) {
+  return holoplan::testing::run_cli(is_link_command(args) ? args + " --key-file " + link_key() : args);
+}
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -52,6 +72,7 @@ struct Process {
   Process(const std::vector<std::string>& args, const std::string& name) : out(temp(name + ".out")), err(temp(name + ".err")) {
     std::vector<std::string> all{HOLOPLAN_CLI};
     all.insert(all.end(), args.begin(), args.end());
+    if (!args.empty() && is_link_command(args[0])) all.insert(all.end(), {"--key-file", link_key()});
     std::vector<char*> argv;
     for (std::string& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -246,6 +267,7 @@ ex::SimulatorParams lockstep_at(const kin::Pose& start) {
   ex::SimulatorParams p;
   p.lockstep = true;
   p.plant.initial_pose = start;
+  p.key = ex::load_key_file(link_key());
   return p;
 }
 }  // namespace
