@@ -1,5 +1,6 @@
 // The executor's per-cycle compute: dead reckoning from one telemetry, the reference lookups and the
-// control law (goal <= 100 us), plus encoding and decoding one packet.
+// control law (goal <= 100 us), plus encoding and decoding one packet, without and with the link's
+// authentication tag (the difference is the authentication's cost per packet).
 #include "holoplan/executor/controller.hpp"
 #include "holoplan/executor/maneuvers.hpp"
 #include "holoplan/executor/protocol.hpp"
@@ -16,7 +17,9 @@ kin::Vehicle prototype() {
 }
 }  // namespace
 
+// Arg 0: the insecure link; arg 1: authenticated (tags made and checked).
 static void BM_ControlCycle(benchmark::State& state) {
+  const ex::LinkAuth auth = state.range(0) ? ex::LinkAuth{ex::LinkKey::generate(), 7} : ex::LinkAuth{};
   const kin::Vehicle v = prototype();
   const ex::Maneuver m = ex::fig10_maneuver(v, ex::ManeuverParams{});
   ex::TrackingController c(v, ex::ControllerParams{});
@@ -34,35 +37,53 @@ static void BM_ControlCycle(benchmark::State& state) {
     for (int i = 0; i < 4; ++i) t.encoder_counts[i] = tick * (i + 1);
     msg.telemetry = t;
     msg.header.type = ex::MessageType::Telemetry;
-    const std::size_t n = ex::encode(msg, buf);
+    const std::size_t n = ex::encode(msg, buf, auth);
     ex::Message in;
-    ex::decode(buf.data(), n, in);
+    ex::decode(buf.data(), n, in, auth);
     c.on_telemetry(in.telemetry);
     const kin::TrajectorySample ref = m.trajectory.at(time);
     const kin::TrajectorySample ahead = m.trajectory.at(time + 0.015);
     const ex::ControlOutput out = c.compute(ref, ahead, 0.001);
     for (int i = 0; i < 4; ++i) msg.command.motor_velocity[i] = out.motor.rate[i];
     msg.header.type = ex::MessageType::Command;
-    benchmark::DoNotOptimize(ex::encode(msg, buf));
+    benchmark::DoNotOptimize(ex::encode(msg, buf, auth));
     time += 0.01;
     if (time > duration) time = 0;
   }
 }
-BENCHMARK(BM_ControlCycle);
+BENCHMARK(BM_ControlCycle)->Arg(0)->Arg(1);
 
+// One telemetry packet (the largest) encoded and decoded; arg 0 insecure, arg 1 authenticated.
 static void BM_EncodeDecodeTelemetry(benchmark::State& state) {
+  const ex::LinkAuth auth = state.range(0) ? ex::LinkAuth{ex::LinkKey::generate(), 7} : ex::LinkAuth{};
   ex::Message msg;
   msg.header.type = ex::MessageType::Telemetry;
+  msg.header.session = 1;
   ex::PacketBuffer buf;
   ex::StreamFilter filter;
   std::uint32_t seq = 0;
   for (auto _ : state) {
     msg.header.sequence = ++seq;
-    const std::size_t n = ex::encode(msg, buf);
+    const std::size_t n = ex::encode(msg, buf, auth);
     ex::Message out;
-    benchmark::DoNotOptimize(filter.accept(buf.data(), n, out));
+    benchmark::DoNotOptimize(ex::decode(buf.data(), n, out, auth));
+    benchmark::DoNotOptimize(filter.check(out));
   }
 }
-BENCHMARK(BM_EncodeDecodeTelemetry);
+BENCHMARK(BM_EncodeDecodeTelemetry)->Arg(0)->Arg(1);
+
+// A forged packet's cost to the receiver: a Command with a valid CRC and a wrong tag, rejected.
+static void BM_RejectForgedCommand(benchmark::State& state) {
+  const ex::LinkAuth auth{ex::LinkKey::generate(), 7};
+  ex::Message msg;
+  msg.header = {ex::MessageType::Command, 1, 1, 0};
+  ex::PacketBuffer buf;
+  const std::size_t n = ex::encode(msg, buf, ex::LinkAuth{ex::LinkKey::generate(), 7});
+  for (auto _ : state) {
+    ex::Message out;
+    benchmark::DoNotOptimize(ex::decode(buf.data(), n, out, auth));
+  }
+}
+BENCHMARK(BM_RejectForgedCommand);
 
 BENCHMARK_MAIN();
