@@ -37,7 +37,7 @@ static void BM_ControlCycle(benchmark::State& state) {
     for (int i = 0; i < 4; ++i) t.encoder_counts[i] = tick * (i + 1);
     msg.telemetry = t;
     msg.header.type = ex::MessageType::Telemetry;
-    const std::size_t n = ex::encode(msg, buf, auth);
+    const std::size_t n = ex::encode(msg, buf, auth.peer());  // as the vehicle sent it
     ex::Message in;
     ex::decode(buf.data(), n, in, auth);
     c.on_telemetry(in.telemetry);
@@ -64,7 +64,7 @@ static void BM_EncodeDecodeTelemetry(benchmark::State& state) {
   std::uint32_t seq = 0;
   for (auto _ : state) {
     msg.header.sequence = ++seq;
-    const std::size_t n = ex::encode(msg, buf, auth);
+    const std::size_t n = ex::encode(msg, buf, auth.peer());
     ex::Message out;
     benchmark::DoNotOptimize(ex::decode(buf.data(), n, out, auth));
     benchmark::DoNotOptimize(filter.check(out));

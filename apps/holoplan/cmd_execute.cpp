@@ -104,10 +104,11 @@ void run_sim(const SimOptions& o) {
   std::fflush(stderr);
   sim->run(g_stop);
   const ex::SimulatorStats st = sim->stats();
-  std::fprintf(stderr, "sim: done at t=%.3f: %llu commands, %llu steps, %llu telemetry, %llu dropped (unauthenticated %llu, old session %llu, other version %llu, corrupt %llu, duplicate %llu, out-of-order %llu, stale %llu), %llu injected drops\n",
+  std::fprintf(stderr, "sim: done at t=%.3f: %llu commands, %llu steps, %llu telemetry, %llu dropped (unauthenticated %llu, old session %llu, wrong source %llu, other version %llu, corrupt %llu, duplicate %llu, out-of-order %llu, stale %llu), %llu injected drops\n",
                st.sim_time_s, static_cast<unsigned long long>(st.commands), static_cast<unsigned long long>(st.steps),
                static_cast<unsigned long long>(st.telemetry_sent), static_cast<unsigned long long>(st.received.dropped()),
                static_cast<unsigned long long>(st.received.unauthenticated), static_cast<unsigned long long>(st.received.old_session),
+               static_cast<unsigned long long>(st.received.wrong_source),
                static_cast<unsigned long long>(st.received.bad_version),
                static_cast<unsigned long long>(st.received.corrupt), static_cast<unsigned long long>(st.received.duplicate),
                static_cast<unsigned long long>(st.received.out_of_order), static_cast<unsigned long long>(st.received.stale),

@@ -78,16 +78,18 @@ void init_sodium() {
   if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");
 }
 
-// The tag of header + payload (CRC field filled in) under the key, covering the link nonce too for
-// every non-handshake packet, so that a packet of another vehicle start does not verify.
-void compute_tag(const LinkAuth& auth, const std::uint8_t* packet, std::size_t size, MessageType type,
+// The tag of header + payload (CRC field filled in) under the key, covering the sender's role and,
+// for every non-handshake packet, the link nonce: a packet of another vehicle start, or one
+// reflected back to its sender, does not verify.
+void compute_tag(const LinkAuth& auth, LinkRole sender, const std::uint8_t* packet, std::size_t size, MessageType type,
                  std::uint8_t* tag) {
   crypto_auth_hmacsha512256_state st;
   std::memcpy(&st, auth.key.keyed_state(), sizeof st);
-  std::uint8_t nonce[8];
-  Writer w{nonce};
+  std::uint8_t context[9];
+  Writer w{context};
   w.u64(is_handshake(type) ? 0 : auth.link_nonce);
-  crypto_auth_hmacsha512256_update(&st, nonce, sizeof nonce);
+  context[8] = static_cast<std::uint8_t>(sender);
+  crypto_auth_hmacsha512256_update(&st, context, sizeof context);
   crypto_auth_hmacsha512256_update(&st, packet, size);
   crypto_auth_hmacsha512256_final(&st, tag);
   sodium_memzero(&st, sizeof st);
@@ -135,6 +137,7 @@ DropCounters& DropCounters::operator+=(const DropCounters& o) {
   bad_version += o.bad_version;
   unauthenticated += o.unauthenticated;
   old_session += o.old_session;
+  wrong_source += o.wrong_source;
   duplicate += o.duplicate;
   out_of_order += o.out_of_order;
   stale += o.stale;
@@ -261,7 +264,7 @@ std::size_t encode(const Message& m, PacketBuffer& buf, const LinkAuth& auth) {
   crc.u32(crc32(buf.data(), size));
   std::uint8_t* tag = buf.data() + size;
   if (auth.key.secure()) {
-    compute_tag(auth, buf.data(), size, m.header.type, tag);
+    compute_tag(auth, auth.role, buf.data(), size, m.header.type, tag);
   } else {
     std::memset(tag, 0, kTagSize);
   }
@@ -295,7 +298,7 @@ DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out, co
   if ((c ^ 0xFFFFFFFFu) != crc) return DecodeStatus::BadCrc;
   if (auth.key.secure()) {
     std::uint8_t tag[kTagSize];
-    compute_tag(auth, data, body, h.type, tag);
+    compute_tag(auth, auth.peer().role, data, body, h.type, tag);
     if (crypto_verify_32(tag, data + body) != 0) return DecodeStatus::BadTag;
   }
 
@@ -429,9 +432,10 @@ void PacketStamper::stamp(Message& m, MessageType type, std::uint64_t timestamp_
 VehicleLink::VehicleLink(const LinkKey& key, std::uint64_t max_age_ns) : filter_(max_age_ns) {
   auth_.key = key;
   auth_.link_nonce = random_u64();
+  auth_.role = LinkRole::Vehicle;
 }
 
-LinkVerdict VehicleLink::accept(const std::uint8_t* data, std::size_t size, Message& out) {
+LinkVerdict VehicleLink::accept(const std::uint8_t* data, std::size_t size, Message& out, std::uint64_t source) {
   Message m;
   last_status_ = decode(data, size, m, auth_);
   if (last_status_ != DecodeStatus::Ok) {
@@ -442,6 +446,7 @@ LinkVerdict VehicleLink::accept(const std::uint8_t* data, std::size_t size, Mess
   if (type == MessageType::Hello) {
     // Authentic but perhaps replayed: it changes no state but the nonce the next Welcome echoes.
     hello_nonce_ = m.hello.nonce;
+    hello_source_ = source;
     ++hellos_;
     return LinkVerdict::Handshake;
   }
@@ -456,8 +461,20 @@ LinkVerdict VehicleLink::accept(const std::uint8_t* data, std::size_t size, Mess
     ++gate_drops_.old_session;
     return LinkVerdict::Dropped;
   }
+  if (s == session_ && source != source_) {
+    ++gate_drops_.wrong_source;
+    return LinkVerdict::Dropped;
+  }
   if (s > session_) {
+    const Grant* grant = nullptr;
+    for (const Grant& g : grants_)
+      if (g.session == s) grant = &g;
+    if (!grant || grant->source != source) {  // not granted to this sender (or granted too long ago)
+      ++gate_drops_.wrong_source;
+      return LinkVerdict::Dropped;
+    }
     session_ = s;
+    source_ = source;
     filter_.reset();
   }
   if (filter_.check(m) != FilterVerdict::Accepted) return LinkVerdict::Dropped;
@@ -469,6 +486,7 @@ std::size_t VehicleLink::welcome(PacketBuffer& buf, PacketStamper& stamper, std:
   Message m;
   stamper.stamp(m, MessageType::Welcome, timestamp_ns);
   m.header.session = ++granted_;
+  grants_[granted_ % kGrants] = {granted_, hello_source_};
   m.welcome.nonce = hello_nonce_;
   m.welcome.link_nonce = auth_.link_nonce;
   return encode(m, buf, auth_);

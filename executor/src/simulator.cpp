@@ -269,7 +269,8 @@ struct Simulator::Impl {
         continue;
       }
       Message m;
-      const LinkVerdict verdict = link.accept(rx.data(), n, m);
+      const std::uint64_t source = (static_cast<std::uint64_t>(from.address) << 16) | from.port;
+      const LinkVerdict verdict = link.accept(rx.data(), n, m, source);
       if (verdict == LinkVerdict::Handshake) {
         // Answered to its sender only, and never through the fault injector (like a Step's reply).
         const std::size_t size = link.welcome(tx, stamper, link_ns());

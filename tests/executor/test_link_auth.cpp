@@ -75,22 +75,58 @@ TEST(LinkAuth, TagsVerifyOnlyWithTheKeyAndTheLinkNonce) {
   const ex::Message m = command(1, 1, 1000);
   const Bytes b = encoded(m, a);
   ASSERT_EQ(b.size, ex::kHeaderSize + 32 + ex::kTagSize);
+  const ex::LinkAuth vehicle = a.peer();  // the receiving end
   ex::Message out;
-  EXPECT_EQ(ex::decode(b.buf.data(), b.size, out, a), ex::DecodeStatus::Ok);
-  // Another key; the right key but another vehicle start (link nonce); no tag at all (zeros).
-  EXPECT_EQ(ex::decode(b.buf.data(), b.size, out, ex::LinkAuth{ex::LinkKey::generate(), 99}), ex::DecodeStatus::BadTag);
-  EXPECT_EQ(ex::decode(b.buf.data(), b.size, out, ex::LinkAuth{a.key, 100}), ex::DecodeStatus::BadTag);
+  EXPECT_EQ(ex::decode(b.buf.data(), b.size, out, vehicle), ex::DecodeStatus::Ok);
+  // Another key; the right key but another vehicle start (link nonce); no tag at all (zeros); the
+  // packet reflected back to its sender.
+  EXPECT_EQ(ex::decode(b.buf.data(), b.size, out, ex::LinkAuth{ex::LinkKey::generate(), 99}.peer()), ex::DecodeStatus::BadTag);
+  EXPECT_EQ(ex::decode(b.buf.data(), b.size, out, ex::LinkAuth{a.key, 100}.peer()), ex::DecodeStatus::BadTag);
   const Bytes plain = encoded(m, ex::kInsecureAuth);
-  EXPECT_EQ(ex::decode(plain.buf.data(), plain.size, out, a), ex::DecodeStatus::BadTag);
+  EXPECT_EQ(ex::decode(plain.buf.data(), plain.size, out, vehicle), ex::DecodeStatus::BadTag);
+  EXPECT_EQ(ex::decode(b.buf.data(), b.size, out, a), ex::DecodeStatus::BadTag);
   // One flipped tag bit; a payload change with the CRC recomputed (a valid CRC but a wrong MAC).
   Bytes flipped = b;
   flipped.buf[b.size - 1] ^= 1;
-  EXPECT_EQ(ex::decode(flipped.buf.data(), flipped.size, out, a), ex::DecodeStatus::BadTag);
+  EXPECT_EQ(ex::decode(flipped.buf.data(), flipped.size, out, vehicle), ex::DecodeStatus::BadTag);
   ex::Message faster = m;
   faster.command.motor_velocity[0] = 30;
   Bytes forged = encoded(faster, ex::kInsecureAuth);
   std::copy(b.buf.begin() + ex::kHeaderSize + 32, b.buf.begin() + b.size, forged.buf.begin() + ex::kHeaderSize + 32);
-  EXPECT_EQ(ex::decode(forged.buf.data(), forged.size, out, a), ex::DecodeStatus::BadTag);
+  EXPECT_EQ(ex::decode(forged.buf.data(), forged.size, out, vehicle), ex::DecodeStatus::BadTag);
+}
+
+// A genuine packet of the current session replayed from another address, and a session that a
+// replayed Hello from another address was granted, are not taken: the peer cannot be stolen.
+TEST(LinkAuth, ASessionBelongsToTheAddressItWasGrantedTo) {
+  const ex::LinkKey key = ex::LinkKey::generate();
+  ex::VehicleLink vehicle(key);
+  ex::ExecutorLink executor(key);
+  constexpr std::uint64_t kExecutor = 1, kAttacker = 2;
+  ex::Message hello;
+  executor.hello(hello);
+  hello.header = {ex::MessageType::Hello, 0, 1, 0};
+  const Bytes h = encoded(hello, executor.auth());
+  ex::Message out;
+  ASSERT_EQ(vehicle.accept(h.buf.data(), h.size, out, kExecutor), ex::LinkVerdict::Handshake);
+  ex::PacketStamper stamper(0);
+  Bytes w;
+  w.size = vehicle.welcome(w.buf, stamper, 0);
+  // The attacker replays the Hello at once: a second grant, bound to the attacker.
+  ASSERT_EQ(vehicle.accept(h.buf.data(), h.size, out, kAttacker), ex::LinkVerdict::Handshake);
+  Bytes w2;
+  w2.size = vehicle.welcome(w2.buf, stamper, 0);
+  ASSERT_EQ(executor.accept(w.buf.data(), w.size, out), ex::LinkVerdict::Handshake);
+  const std::uint32_t s = executor.session();
+  const Bytes c1 = encoded(command(s, 1, 1'000'000), executor.auth());
+  const Bytes c2 = encoded(command(s, 2, 2'000'000), executor.auth());
+  // The first packet of the session, replayed by the attacker before the executor's arrives.
+  EXPECT_EQ(vehicle.accept(c1.buf.data(), c1.size, out, kAttacker), ex::LinkVerdict::Dropped);
+  EXPECT_EQ(vehicle.accept(c1.buf.data(), c1.size, out, kExecutor), ex::LinkVerdict::Accepted);
+  // A later one the vehicle has not seen yet (the link lost it), replayed from elsewhere.
+  EXPECT_EQ(vehicle.accept(c2.buf.data(), c2.size, out, kAttacker), ex::LinkVerdict::Dropped);
+  EXPECT_EQ(vehicle.accept(c2.buf.data(), c2.size, out, kExecutor), ex::LinkVerdict::Accepted);
+  EXPECT_EQ(vehicle.counters().wrong_source, 2u);
 }
 
 TEST(LinkAuth, ReplaysInTheSameAndInANewSessionAreRejected) {
@@ -259,9 +295,8 @@ TEST(LinkAuth, ForgedAndReplayedCommandsLeaveTheMotorsStillAndGetNoAnswer) {
   EXPECT_LT(std::hypot(end.x - start.x, end.y - start.y), 1e-3);
   EXPECT_LT(std::abs(end.theta - start.theta), 5e-3);
   EXPECT_EQ(after.received.unauthenticated - before.received.unauthenticated, forged);
-  EXPECT_EQ(after.received.duplicate + after.received.out_of_order + after.received.stale -
-                (before.received.duplicate + before.received.out_of_order + before.received.stale),
-            replayed);
+  // Replayed from the attacker's address: not the session's (it would be a duplicate from the executor's).
+  EXPECT_EQ(after.received.wrong_source - before.received.wrong_source, replayed);
   EXPECT_FALSE(attacker.wait_readable(0));  // nothing was sent back
 }
 

@@ -68,7 +68,7 @@ TEST(NoAllocation, ControlCycleNeverAllocates) {
     msg.header.type = ex::MessageType::Telemetry;
     msg.telemetry = t;
     ex::Message in;
-    ASSERT_EQ(ex::decode(buf.data(), ex::encode(msg, buf, auth), in, auth), ex::DecodeStatus::Ok);
+    ASSERT_EQ(ex::decode(buf.data(), ex::encode(msg, buf, auth.peer()), in, auth), ex::DecodeStatus::Ok);
     c.on_telemetry(in.telemetry);
     if (k % 10 == 0) c.on_pose_measurement(ex::PosePayload{t.sim_time_ns, 0, 0, 0, 0.002, 0.01});
     const double time = 0.01 * k;

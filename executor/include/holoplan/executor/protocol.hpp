@@ -132,11 +132,21 @@ class LinkKey {
   alignas(16) unsigned char state_[416] = {};  // crypto_auth_hmacsha512256_state after init
 };
 
-/// What one end authenticates with: the key, and the link nonce that every non-handshake tag
-/// covers (the vehicle's, from its Welcome; 0 before it).
+/// Which end a packet comes from; every tag covers it, so that a packet reflected back to its
+/// sender (say, the executor's own Heartbeat) does not verify there.
+enum class LinkRole : std::uint8_t { Executor = 1, Vehicle = 2 };
+
+/// What one end authenticates with: the key, the link nonce that every non-handshake tag covers
+/// (the vehicle's, from its Welcome; 0 before it), and this end's role: encode() tags as this role,
+/// decode() verifies as sent by the other.
 struct LinkAuth {
   LinkKey key;
   std::uint64_t link_nonce = 0;
+  LinkRole role = LinkRole::Executor;
+  /// The other end's view of the same link.
+  LinkAuth peer() const {
+    return {key, link_nonce, role == LinkRole::Executor ? LinkRole::Vehicle : LinkRole::Executor};
+  }
 };
 inline const LinkAuth kInsecureAuth{};
 
@@ -178,11 +188,12 @@ struct DropCounters {
   std::uint64_t bad_version = 0;   ///< another protocol version
   std::uint64_t unauthenticated = 0;  ///< BadTag: forged, another key, or another vehicle start
   std::uint64_t old_session = 0;   ///< authentic but of a session other than the current one (a replay)
+  std::uint64_t wrong_source = 0;  ///< authentic, of the current session, from another address (a replay)
   std::uint64_t duplicate = 0;     ///< same sequence as the last accepted
   std::uint64_t out_of_order = 0;  ///< sequence below the last accepted
   std::uint64_t stale = 0;         ///< timestamp more than max_age behind the newest accepted
   std::uint64_t dropped() const {
-    return corrupt + bad_version + unauthenticated + old_session + duplicate + out_of_order + stale;
+    return corrupt + bad_version + unauthenticated + old_session + wrong_source + duplicate + out_of_order + stale;
   }
   /// Counts one failed decode under its reason.
   void count(DecodeStatus s);
@@ -262,9 +273,11 @@ class VehicleLink {
  public:
   explicit VehicleLink(const LinkKey& key, std::uint64_t max_age_ns = 500'000'000);
   /// Accepted: `out` is the message. Handshake: a Hello was authenticated; welcome() encodes the
-  /// answer, to be sent to this datagram's sender only. Dropped: counted.
-  LinkVerdict accept(const std::uint8_t* data, std::size_t size, Message& out);
-  /// The Welcome for the last Hello (a fresh session number), stamped with `stamper`.
+  /// answer, to be sent to this datagram's sender only. Dropped: counted. `source` names the
+  /// sender's address (any fixed encoding): a session belongs to the address whose Hello it was
+  /// granted to, so that a genuine packet replayed from elsewhere is dropped (`wrong_source`).
+  LinkVerdict accept(const std::uint8_t* data, std::size_t size, Message& out, std::uint64_t source = 0);
+  /// The Welcome for the last Hello (a fresh session number, bound to that Hello's source).
   std::size_t welcome(PacketBuffer& buf, PacketStamper& stamper, std::uint64_t timestamp_ns);
   /// For this end's own packets: the key and the link nonce.
   const LinkAuth& auth() const { return auth_; }
@@ -274,12 +287,21 @@ class VehicleLink {
   std::uint64_t hellos() const { return hellos_; }
 
  private:
+  // The last few sessions granted and the source each was granted to (a Hello replayed by another
+  // source must not take the session of the genuine one that came just before it).
+  struct Grant {
+    std::uint32_t session = 0;
+    std::uint64_t source = 0;
+  };
+  static constexpr int kGrants = 8;
   LinkAuth auth_;
   PacketFilter filter_;
   DropCounters gate_drops_;
   DecodeStatus last_status_ = DecodeStatus::Ok;
   std::uint32_t session_ = 0, granted_ = 0;
-  std::uint64_t hello_nonce_ = 0, hellos_ = 0;
+  std::uint64_t source_ = 0;  // the current session's
+  std::uint64_t hello_nonce_ = 0, hello_source_ = 0, hellos_ = 0;
+  Grant grants_[kGrants];
 };
 
 /// The executor's end: sends Hellos with a fresh nonce until a Welcome that echoes it arrives, then
