@@ -5,3 +5,7 @@ target_compile_definitions(bench_control_cycle PRIVATE HOLOPLAN_SOURCE_DIR="${PR
 add_executable(bench_control_loopback ${CMAKE_CURRENT_LIST_DIR}/bench_control_loopback.cpp)
 target_link_libraries(bench_control_loopback PRIVATE holoplan::executor benchmark::benchmark)
 target_compile_definitions(bench_control_loopback PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The link's soak (issue 21): bounded by --minutes, exits 1 when a check fails; run by hand.
+add_executable(soak_link ${CMAKE_CURRENT_LIST_DIR}/soak_link.cpp)
+target_link_libraries(soak_link PRIVATE holoplan::executor Threads::Threads)
+target_compile_definitions(soak_link PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
