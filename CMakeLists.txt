@@ -13,6 +13,10 @@ option(HOLOPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HOLOPLAN_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(HOLOPLAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(HOLOPLAN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+if(HOLOPLAN_BUILD_FUZZERS)
+  # Every module's fuzz targets (maps/, kinematics/, executor/) build with these.
+  set(holoplan_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+endif()
 
 include(GNUInstallDirs)
 # Relative to the installed file, so that `cmake --install --prefix ANY` works: the libraries find each

@@ -13,3 +13,13 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 target_link_libraries(holoplan_executor PUBLIC holoplan::kinematics Threads::Threads PRIVATE PkgConfig::SODIUM)
+
+# libFuzzer target for the link's decoder and gates (clang only; see maps/CMakeLists.txt). The
+# protocol source is compiled into it so that it carries the fuzzer's coverage instrumentation.
+if(HOLOPLAN_BUILD_FUZZERS)
+  add_executable(fuzz_protocol fuzz/fuzz_protocol.cpp src/protocol.cpp)
+  target_include_directories(fuzz_protocol PRIVATE include)
+  target_link_libraries(fuzz_protocol PRIVATE PkgConfig::SODIUM)
+  target_compile_options(fuzz_protocol PRIVATE ${holoplan_fuzz_flags})
+  target_link_options(fuzz_protocol PRIVATE ${holoplan_fuzz_flags})
+endif()
