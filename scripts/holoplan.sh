@@ -3,7 +3,7 @@
 #   scripts/holoplan.sh demo   install what is missing, build (Release), run the main job on the bundled map
 #   scripts/holoplan.sh test   install what is missing, build, run the whole test suite (also under ASan+UBSan)
 # Environment: HOLOPLAN_JOBS (default: nproc), HOLOPLAN_SKIP_ASAN=1 skips the sanitizer build,
-# HOLOPLAN_SKIP_FUZZ=1 skips the short libFuzzer runs, HOLOPLAN_FUZZ_SECONDS (default 20) sets their length,
+# HOLOPLAN_SKIP_FUZZ=1 skips the short libFuzzer runs, HOLOPLAN_FUZZ_SECONDS (default 15) sets their length,
 # HOLOPLAN_SKIP_INSTALL=1 skips apt-get.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -40,15 +40,18 @@ build() {  # build DIR [cmake args...]
   cmake --build "$dir" -j "$jobs"
 }
 
-run_fuzzers() {  # short libFuzzer runs of the file readers (clang)
-  echo "== libFuzzer: the image, map_server YAML, Moving AI .map/.scen and OctoMap readers, ${HOLOPLAN_FUZZ_SECONDS:-20} s each"
+run_fuzzers() {  # short libFuzzer runs of every parser (clang): file readers and the link's decoder
+  local targets=(maps/image maps/map_server_yaml maps/movingai maps/movingai_scen maps/octomap maps/stations_yaml
+                 kinematics/path_csv kinematics/trajectory_csv kinematics/vehicle_yaml executor/protocol)
+  echo "== libFuzzer: ${#targets[@]} parsers (map, scenario, stations, path, trajectory, vehicle files; the link protocol), ${HOLOPLAN_FUZZ_SECONDS:-15} s each"
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHOLOPLAN_BUILD_FUZZERS=ON -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF -DHOLOPLAN_SANITIZE=OFF
-  cmake --build build-fuzz -j "$jobs" --target fuzz_image fuzz_map_server_yaml fuzz_movingai fuzz_movingai_scen fuzz_octomap
-  for t in image map_server_yaml movingai movingai_scen octomap; do
+  cmake --build build-fuzz -j "$jobs" --target "${targets[@]/#*\//fuzz_}"
+  for mt in "${targets[@]}"; do
+    local m=${mt%%/*} t=${mt##*/}
     mkdir -p "build-fuzz/corpus-$t"
-    "build-fuzz/maps/fuzz_$t" "build-fuzz/corpus-$t" "maps/fuzz/corpus/$t" \
-      -max_total_time="${HOLOPLAN_FUZZ_SECONDS:-20}" -max_len=8192 -rss_limit_mb=2048 \
+    "build-fuzz/$m/fuzz_$t" "build-fuzz/corpus-$t" "$m/fuzz/corpus/$t" \
+      -max_total_time="${HOLOPLAN_FUZZ_SECONDS:-15}" -max_len=8192 -rss_limit_mb=2048 \
       -artifact_prefix=build-fuzz/ 2>&1 | grep -E "^Done|ERROR|SUMMARY|deadly"
     [ "${PIPESTATUS[0]}" = 0 ] || { echo "fuzz_$t found a crash (see build-fuzz/)"; exit 1; }
   done
