@@ -99,8 +99,8 @@ void run_sim(const SimOptions& o) {
   });
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::fprintf(stderr, "sim: listening on udp://%s (%s, vehicle %s)\n", sim->endpoint().to_string().c_str(),
-               o.lockstep ? "lock-step" : "real time", v.name.c_str());
+  std::fprintf(stderr, "sim: listening on udp://%s (%s, vehicle %s, %s)\n", sim->endpoint().to_string().c_str(),
+               o.lockstep ? "lock-step" : "real time", v.name.c_str(), p.key.secure() ? "authenticated" : "insecure");
   std::fflush(stderr);
   sim->run(g_stop);
   const ex::SimulatorStats st = sim->stats();
