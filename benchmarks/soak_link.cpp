@@ -360,8 +360,23 @@ int main(int argc, char** argv) {
   std::printf("flood: %llu forged and replayed packets at both ends and a restarted vehicle: %llu accepted; genuine missed %llu\n",
               static_cast<unsigned long long>(flood_count), static_cast<unsigned long long>(flood_accepted),
               static_cast<unsigned long long>(genuine_missed));
-  const bool ok = completed == runs && runs > 0 && forged_accepted_live == 0 && flood_accepted == 0 && genuine_missed == 0 &&
-                  watchdog_trips == 0 && worst(max_error) < 0.05 && rss_last - rss_first < 4096;
+  struct Check {
+    const char* what;
+    bool holds;
+  };
+  const Check checks[] = {
+      {"no forged or replayed packet accepted (live)", forged_accepted_live == 0},
+      {"no forged or replayed packet accepted (flood), every genuine one accepted", flood_accepted == 0 && genuine_missed == 0},
+      {"every run completed", runs > 0 && completed == runs},
+      {"tracking error below 50 mm in every run", worst(max_error) < 0.05},
+      {"no missed watchdog", watchdog_trips == 0},
+      {"RSS growth below 4 MiB", rss_last - rss_first < 4096},
+  };
+  bool ok = true;
+  for (const Check& c : checks) {
+    std::printf("  [%s] %s\n", c.holds ? "ok" : "FAILED", c.what);
+    ok = ok && c.holds;
+  }
   std::printf("soak_link: %s\n", ok ? "all checks hold" : "A CHECK FAILED");
   return ok ? 0 : 1;
 }
