@@ -268,7 +268,11 @@ int main(int argc, char** argv) {
   std::vector<std::uint64_t> trips_ns;  // wall times of watchdog trips
   ex::SimulatorThread sim(v, sp, ex::Endpoint{0x7F000001, 0}, [&](const ex::SimulatorEvent& e) {
     std::lock_guard<std::mutex> lock(events_mutex);
-    if (e.plant == ex::PlantEvent::WatchdogTripped) trips_ns.push_back(ex::monotonic_ns());
+    if (e.plant == ex::PlantEvent::WatchdogTripped) {
+      trips_ns.push_back(ex::monotonic_ns());
+      std::printf("  watchdog tripped at simulated t = %.3f s, %.0f ms after the last valid Command\n", e.t,
+                  (e.t - e.last_command_t) * 1e3);
+    }
     if (std::strcmp(e.what, "peer_connected") == 0) ++peers;
   });
   Tap tap(sim.endpoint(), seed, forge, rt_priority);
@@ -290,6 +294,11 @@ int main(int argc, char** argv) {
     const ex::ExecutionResult r = ex::execute(traj, v, ep, tap.front());
     const std::uint64_t t1 = ex::monotonic_ns();
     driven.emplace_back(t1 - std::min<std::uint64_t>(t1 - t0, static_cast<std::uint64_t>(r.duration_s * 1e9)), t1);
+    std::uint64_t run_trips = 0;
+    {
+      std::lock_guard<std::mutex> lock(events_mutex);
+      for (std::uint64_t t : trips_ns) run_trips += t >= t0 && t <= t1;
+    }
     ++runs;
     completed += r.status == ex::ExecutionStatus::Completed;
     rt_runs += r.realtime_priority;
@@ -302,11 +311,12 @@ int main(int argc, char** argv) {
     if (runs == 1) rss_first = rss_kib();
     rss_last = rss_kib();
     std::printf("  run %llu: %s (%s) after %.1f s, final %.2f mm, rms %.2f mm, max %.2f mm, jitter p99.9 %.2f ms max %.1f ms; "
-                "telemetry %llu; executor dropped %llu unauthenticated, %llu old-session, %llu out-of-order, %llu stale%s\n",
+                "telemetry %llu; watchdog trips %llu; executor dropped %llu unauthenticated, %llu old-session, %llu out-of-order, %llu stale%s\n",
                 static_cast<unsigned long long>(runs), ex::to_string(r.status), ex::to_string(r.stop_reason), r.duration_s,
                 r.final_position_error_m * 1e3, r.rms_tracking_error_m * 1e3, r.max_tracking_error_m * 1e3,
                 r.period_jitter_p999_s * 1e3, r.period_jitter_max_s * 1e3,
-                static_cast<unsigned long long>(r.telemetry_received), static_cast<unsigned long long>(r.drops.unauthenticated),
+                static_cast<unsigned long long>(r.telemetry_received), static_cast<unsigned long long>(run_trips),
+                static_cast<unsigned long long>(r.drops.unauthenticated),
                 static_cast<unsigned long long>(r.drops.old_session), static_cast<unsigned long long>(r.drops.out_of_order),
                 static_cast<unsigned long long>(r.drops.stale),
                 r.stop_reason == ex::StopReason::TelemetryStale
@@ -341,8 +351,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(runs), static_cast<unsigned long long>(completed),
               static_cast<unsigned long long>(tap.forged_sent()), static_cast<unsigned long long>(tap.replayed_sent()),
               static_cast<unsigned long long>(tap.welcomes_back()), static_cast<unsigned long long>(tap.other_back()));
-  std::printf("live: simulator dropped %llu unauthenticated, %llu old-session, %llu corrupt, %llu duplicate, %llu out-of-order, %llu stale; %llu peer(s) for %llu runs\n",
+  std::printf("live: simulator dropped %llu unauthenticated, %llu old-session, %llu wrong-source, %llu other-version, %llu corrupt, %llu duplicate, %llu out-of-order, %llu stale; %llu peer(s) for %llu runs\n",
               static_cast<unsigned long long>(st.received.unauthenticated), static_cast<unsigned long long>(st.received.old_session),
+              static_cast<unsigned long long>(st.received.wrong_source), static_cast<unsigned long long>(st.received.bad_version),
               static_cast<unsigned long long>(st.received.corrupt), static_cast<unsigned long long>(st.received.duplicate),
               static_cast<unsigned long long>(st.received.out_of_order), static_cast<unsigned long long>(st.received.stale),
               static_cast<unsigned long long>(peers), static_cast<unsigned long long>(runs));
