@@ -43,6 +43,7 @@ include(cmake/holoplan_module.cmake)
 add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(maps)
+add_subdirectory(timing)
 add_subdirectory(planner)
 add_subdirectory(executor)
 # The runner behind `holoplan bench` is part of the tool, so it builds even without the microbenchmarks.

@@ -5,9 +5,10 @@
 // issue-5 goal on real station-to-station paths (BM_StationPath: Ipopt <= 40 ms end to end, within
 // 0.5% of reachability; with jerk limits, how much longer the jerk-limited trajectory is).
 #include "holoplan/kinematics/trajectory_io.hpp"
-#include "holoplan/planner/timing.hpp"
-#include "holoplan/planner/timing/grid.hpp"
-#include "holoplan/planner/timing/reachability.hpp"
+#include "holoplan/timing/timing.hpp"
+
+#include "grid.hpp"
+#include "reachability.hpp"
 
 #include "timing_paths_for_tests.hpp"
 
@@ -15,9 +16,8 @@
 
 namespace {
 namespace kin = holoplan::kinematics;
-namespace pl = holoplan::planner;
-namespace tm = holoplan::planner::timing;
-using namespace holoplan::planner::testing;
+namespace tm = holoplan::timing;
+using namespace holoplan::timing::testing;
 
 kin::Path station_path() {
   std::mt19937_64 rng(5);
@@ -56,23 +56,23 @@ void BM_ReachabilityGridAndSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_ReachabilityGridAndSolve)->Arg(1000)->Unit(benchmark::kMillisecond);
 
-void time_path_benchmark(benchmark::State& state, const kin::Path& path, pl::Solver solver, bool motor) {
-  pl::TimingRequest req;
+void time_path_benchmark(benchmark::State& state, const kin::Path& path, tm::Solver solver, bool motor) {
+  tm::TimingRequest req;
   req.path = path;
   req.vehicle = factory_agv();
   req.solver = solver;
   req.use_motor_model = motor;
   req.enforce_jerk = false;  // the jerk-free solvers (BM_StationPath measures the jerk-limited ones)
-  pl::TimingResult r;
+  tm::TimingResult r;
   for (auto _ : state) {
-    r = pl::time_path(req);
+    r = tm::time_path(req);
     // A pointer, not the double: benchmark 1.7's DoNotOptimize("+m,r") can corrupt a double in GCC.
     benchmark::DoNotOptimize(r.trajectory.samples.data());
   }
-  req.solver = pl::Solver::Baseline;
-  const pl::TimingResult baseline = pl::time_path(req);
-  req.solver = pl::Solver::PathTrapezoid;
-  const pl::TimingResult trapezoid = pl::time_path(req);
+  req.solver = tm::Solver::Baseline;
+  const tm::TimingResult baseline = tm::time_path(req);
+  req.solver = tm::Solver::PathTrapezoid;
+  const tm::TimingResult trapezoid = tm::time_path(req);
   state.counters["duration_s"] = r.duration;
   state.counters["paper_baseline_s"] = baseline.duration;     // straight line first -> last pose
   state.counters["path_trapezoid_s"] = trapezoid.duration;    // trapezoid along the same path
@@ -82,18 +82,18 @@ void time_path_benchmark(benchmark::State& state, const kin::Path& path, pl::Sol
   state.counters["ipopt_ms"] = r.ipopt_time_s * 1e3;
   state.counters["reachability_ms"] = r.reachability_time_s * 1e3;
   state.counters["reachability_duration_s"] = r.reachability_duration;
-  if (!r.ok() || r.solver != (solver == pl::Solver::Ipopt ? "ipopt" : "reachability")) state.SkipWithError(r.solver.c_str());
+  if (!r.ok() || r.solver != (solver == tm::Solver::Ipopt ? "ipopt" : "reachability")) state.SkipWithError(r.solver.c_str());
 }
 
 void BM_TimePathStation(benchmark::State& state) {
-  time_path_benchmark(state, station_path(), state.range(0) ? pl::Solver::Ipopt : pl::Solver::Reachability,
+  time_path_benchmark(state, station_path(), state.range(0) ? tm::Solver::Ipopt : tm::Solver::Reachability,
                       state.range(1) != 0);
 }
 BENCHMARK(BM_TimePathStation)->ArgNames({"ipopt", "motor"})->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_TimePathArc(benchmark::State& state) {
-  time_path_benchmark(state, arc(1.5, 1.5, 80), state.range(0) ? pl::Solver::Ipopt : pl::Solver::Reachability,
+  time_path_benchmark(state, arc(1.5, 1.5, 80), state.range(0) ? tm::Solver::Ipopt : tm::Solver::Reachability,
                       state.range(1) != 0);
 }
 BENCHMARK(BM_TimePathArc)->ArgNames({"ipopt", "motor"})->Args({0, 0})->Args({1, 0})->Args({1, 1})
@@ -101,25 +101,25 @@ BENCHMARK(BM_TimePathArc)->ArgNames({"ipopt", "motor"})->Args({0, 0})->Args({1, 
 
 // Station-to-station paths planned by `holoplan plan --map data/factory/factory.yaml --vehicle
 // vehicles/factory-agv.yaml --stations data/factory/stations.yaml --from A --to B --path-out ...`
-// (tests/planner/data/README.md says when).
+// (tests/timing/data/README.md says when).
 const char* const kStationPaths[] = {"planner_dock_1_dock_3.csv", "planner_rack_1_cnc_1.csv",
                                      "planner_dock_1_mill_1.csv", "planner_press_1_weld_2.csv",
                                      "planner_dock_1_dock_2.csv"};
 
 void BM_StationPath(benchmark::State& state) {
   const std::string name = kStationPaths[state.range(0)];
-  pl::TimingRequest req;
-  req.path = kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/" + name);
+  tm::TimingRequest req;
+  req.path = kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/timing/data/" + name);
   req.vehicle = factory_agv();
   req.enforce_jerk = state.range(1) != 0;
-  pl::TimingResult r;
+  tm::TimingResult r;
   for (auto _ : state) {
-    r = pl::time_path(req);
+    r = tm::time_path(req);
     benchmark::DoNotOptimize(r.trajectory.samples.data());
   }
-  req.solver = pl::Solver::Reachability;
+  req.solver = tm::Solver::Reachability;
   req.enforce_jerk = false;
-  const pl::TimingResult reference = pl::time_path(req);
+  const tm::TimingResult reference = tm::time_path(req);
   state.SetLabel(name + (r.ok() ? "" : " FAILED: " + r.message));
   state.counters["duration_s"] = r.duration;
   state.counters["optimum_s"] = r.optimum_duration;

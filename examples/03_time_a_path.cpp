@@ -1,7 +1,7 @@
 // 03: time a path (a CSV of x,y,theta poses) for a vehicle: the time-optimal trajectory within its limits.
 #include <holoplan/kinematics/trajectory_io.hpp>
 #include <holoplan/kinematics/vehicle.hpp>
-#include <holoplan/planner/timing.hpp>
+#include <holoplan/timing/timing.hpp>
 
 #include <cstdio>
 #include <exception>
@@ -13,14 +13,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    planner::TimingRequest request;
+    timing::TimingRequest request;
     request.vehicle = kinematics::load_vehicle_file(argv[1]);
     request.path = kinematics::read_path_csv(argv[2]);
-    request.solver = planner::Solver::Ipopt;  // falls back to reachability, and says so in `solver`
-    const planner::TimingResult result = planner::time_path(request);
+    request.solver = timing::Solver::Ipopt;  // falls back to reachability, and says so in `solver`
+    const timing::TimingResult result = timing::time_path(request);
     if (!result.ok()) {
-      std::fprintf(stderr, "timing failed (%s): %s\n", planner::to_string(result.status), result.message.c_str());
-      return result.status == planner::TimingStatus::InvalidRequest ? 2 : 4;
+      std::fprintf(stderr, "timing failed (%s): %s\n", timing::to_string(result.status), result.message.c_str());
+      return result.status == timing::TimingStatus::InvalidRequest ? 2 : 4;
     }
     std::printf("solver %s\n", result.solver.c_str());
     std::printf("duration %.4f s\n", result.duration);

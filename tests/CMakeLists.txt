@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(maps)
+add_subdirectory(timing)
 add_subdirectory(planner)
 add_subdirectory(executor)
 add_subdirectory(app)

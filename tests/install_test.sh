@@ -7,6 +7,11 @@ build_dir=$1 source_dir=$2
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build_dir" --prefix "$prefix" > /dev/null
+# The timing's public headers are installed, its internals (src/) are not.
+test -f "$prefix/include/holoplan/timing/timing.hpp" || { echo "holoplan/timing/timing.hpp not installed"; exit 1; }
+if find "$prefix/include" -name grid.hpp -o -name reachability.hpp | grep -q .; then
+  echo "timing internals installed: $(find "$prefix/include" -name grid.hpp -o -name reachability.hpp)"; exit 1
+fi
 cmake -S "$source_dir/examples" -B "$prefix/examples-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" > /dev/null
 cmake --build "$prefix/examples-build" > /dev/null
 bin=$prefix/examples-build
@@ -60,7 +65,7 @@ near "collides at pose" "$(field 'collides at pose')" -1 0
 # At least the straight distance between the stations (28 m), at most twice it.
 near "length" "$(field length)" 42 14
 
-# 03 (planner's timing): 4 m along body x, rest to rest, is the jerk-limited S-curve with the speed
+# 03 (the timing): 4 m along body x, rest to rest, is the jerk-limited S-curve with the speed
 # reached (1.2 m/s, 0.5 m/s^2, 2.5 m/s^3): T = d / v + v / a + a / j = 4 / 1.2 + 2.4 + 0.2 s.
 printf 'x,y,theta\n0,0,0\n4,0,0\n' > "$prefix/straight.csv"
 run 03_time_a_path "$vehicle" "$prefix/straight.csv"

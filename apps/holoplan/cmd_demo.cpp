@@ -13,7 +13,7 @@
 #include "holoplan/maps/map_loader.hpp"
 #include "holoplan/maps/stations.hpp"
 #include "holoplan/planner/plan.hpp"
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 #include "render/profiles.hpp"
 #include "render/scene.hpp"
 
@@ -131,15 +131,15 @@ void run_demo(const DemoOptions& o) {
                   std::to_string(plan.cost.rotation) + " rad in " + std::to_string(plan.planning_time_s) + " s");
 
   // 2. Time the path under the motor-speed, motor-acceleration and slip limits.
-  planner::TimingRequest timing_request;
+  timing::TimingRequest timing_request;
   timing_request.path = plan.path;
   timing_request.vehicle = vehicle;
   // The spline through the path may deviate from it slightly: every sample of the trajectory is
   // re-checked, with rest points where it collides.
-  const planner::TimingResult timing = planner::time_path_collision_free(
+  const timing::TimingResult timing = timing::time_path_collision_free(
       timing_request, [&context](const kinematics::Path& poses) { return planner::first_collision(context, poses); });
   if (!timing.ok()) {
-    throw CliError(kExitTimingFailed, std::string("timing failed (") + planner::to_string(timing.status) + "): " +
+    throw CliError(kExitTimingFailed, std::string("timing failed (") + timing::to_string(timing.status) + "): " +
                                           timing.message);
   }
   kinematics::write_trajectory_csv(file("trajectory.csv"), timing.trajectory);

@@ -8,7 +8,7 @@
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
-#include "holoplan/planner/timing/profile.hpp"
+#include "holoplan/timing/limit_check.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -127,7 +127,7 @@ struct ExecuteOptions {
 // finite differences of its velocities are within it.
 constexpr double kLimitTolerance = 1.01;
 
-nlohmann::json result_json(const ex::ExecutionResult& r, const planner::timing::LimitReport& limits) {
+nlohmann::json result_json(const ex::ExecutionResult& r, const timing::LimitReport& limits) {
   return {{"status", ex::to_string(r.status)},
           {"stop_reason", ex::to_string(r.stop_reason)},
           {"final_position_error_m", r.final_position_error_m},
@@ -187,7 +187,7 @@ std::vector<Eigen::Vector3d> world_accelerations(const kin::TimedTrajectory& tra
 // The trajectory against the vehicle's limits with the checker the timing uses on its own output. The
 // vehicle stands still before the run and after it: a rest sample one step before the first and one
 // after the last make a trajectory that starts or ends in motion break the acceleration limits.
-planner::timing::LimitReport check_trajectory_limits(const ExecuteOptions& o, const kin::TimedTrajectory& traj,
+timing::LimitReport check_trajectory_limits(const ExecuteOptions& o, const kin::TimedTrajectory& traj,
                                                     const kin::Vehicle& v, const std::string& source) {
   kin::TimedTrajectory padded;
   padded.samples.reserve(traj.samples.size() + 2);
@@ -201,8 +201,8 @@ planner::timing::LimitReport check_trajectory_limits(const ExecuteOptions& o, co
   padded.samples.push_back(before);
   padded.samples.insert(padded.samples.end(), traj.samples.begin(), traj.samples.end());
   padded.samples.push_back(after);
-  const planner::timing::LimitReport r =
-      planner::timing::check_limits(padded, world_accelerations(padded), v, true, !o.no_jerk_limits);
+  const timing::LimitReport r =
+      timing::check_limits(padded, world_accelerations(padded), v, true, !o.no_jerk_limits);
   if (r.max_ratio <= kLimitTolerance) return r;
   char buf[300];
   std::snprintf(buf, sizeof buf, "%s: %s at %.3g times its limit at t = %.3f s (vehicle %s)", source.c_str(),
@@ -271,7 +271,7 @@ void run_execute(const ExecuteOptions& o) {
   if (o.json) check_stdout_writable();
   const std::string source = o.trajectory.empty() ? "--maneuver " + o.maneuver : o.trajectory;
   if (const std::string why = ex::trajectory_problem(traj); !why.empty()) refuse(o, "bad_trajectory", source + ": " + why);
-  const planner::timing::LimitReport limits = check_trajectory_limits(o, traj, v, source);
+  const timing::LimitReport limits = check_trajectory_limits(o, traj, v, source);
   if (!o.log.empty()) check_output_writable(o, o.log, "--log");
 
   std::signal(SIGINT, on_signal);

@@ -9,7 +9,7 @@
 #include "holoplan/maps/map_loader.hpp"
 #include "holoplan/planner/path_postprocess.hpp"
 #include "holoplan/planner/plan.hpp"
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 
 #include <cstdlib>
 #include <iostream>
@@ -45,7 +45,7 @@ void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
 
 nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& vehicle, const TimingCliOptions& o,
                                     const CollisionCheck& collides, const std::string& write_to) {
-  planner::TimingRequest req;
+  timing::TimingRequest req;
   req.path = path;
   req.vehicle = vehicle;
   if (!(o.dt >= kMinDt && o.dt <= kMaxDt)) throw CliError(kExitBadInput, "--dt must be in [1e-4, 10] s");
@@ -55,7 +55,7 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   req.use_motor_model = !o.no_motor_model;
   req.enforce_jerk = !o.no_jerk_limits;
   try {
-    req.solver = planner::solver_from_string(o.solver);
+    req.solver = timing::solver_from_string(o.solver);
   } catch (const std::exception& e) {
     throw CliError(kExitBadInput, std::string("--solver: ") + e.what());
   }
@@ -67,12 +67,12 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   if (format != "csv" && format != "json") throw CliError(kExitBadInput, "--format: '" + format + "' (csv or json)");
 
   // With a map: where the spline through the path leaves the free space, rest points make it straight.
-  const planner::TimingResult r = planner::time_path_collision_free(req, collides);
+  const timing::TimingResult r = timing::time_path_collision_free(req, collides);
   switch (r.status) {
-    case planner::TimingStatus::Ok: break;
-    case planner::TimingStatus::InvalidRequest: throw CliError(kExitBadInput, "timing: " + r.message);
-    case planner::TimingStatus::Infeasible:
-    case planner::TimingStatus::LimitCheckFailed:
+    case timing::TimingStatus::Ok: break;
+    case timing::TimingStatus::InvalidRequest: throw CliError(kExitBadInput, "timing: " + r.message);
+    case timing::TimingStatus::Infeasible:
+    case timing::TimingStatus::LimitCheckFailed:
       throw CliError(kExitTimingFailed, "timing failed: " + r.message);
   }
   const std::string& file = write_to.empty() ? o.out : write_to;

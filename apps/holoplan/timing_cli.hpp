@@ -6,7 +6,7 @@
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +15,7 @@
 namespace holoplan::cli {
 
 /// The accepted --dt, s. The timing also refuses a dt that would give more than
-/// planner::kMaxTrajectorySamples samples for the motion's duration.
+/// timing::kMaxTrajectorySamples samples for the motion's duration.
 constexpr double kMinDt = 1e-4, kMaxDt = 10.0;
 
 struct TimingCliOptions {
@@ -35,7 +35,7 @@ struct TimingCliOptions {
 void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required);
 
 /// Index of the first pose (or motion between poses) in collision, -1 when all are free.
-using CollisionCheck = planner::FirstCollision;
+using CollisionCheck = timing::FirstCollision;
 
 /// Times `path` for `vehicle`, writes `write_to` (o.out when empty) atomically, and returns the summary (duration,
 /// timing_time_s, solver, grid_points, max_limit_ratio, limiting, reachability_time_s, ipopt_time_s,

@@ -16,5 +16,5 @@ add_library(holoplan_bench STATIC
 target_include_directories(holoplan_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(holoplan_bench
   PUBLIC holoplan::kinematics holoplan::maps holoplan::planner
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::HOLOPLAN_BENCH_CAIRO)
+  PRIVATE holoplan::timing nlohmann_json::nlohmann_json PkgConfig::HOLOPLAN_BENCH_CAIRO)
 set_target_properties(holoplan_bench PROPERTIES POSITION_INDEPENDENT_CODE ON)

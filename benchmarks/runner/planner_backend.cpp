@@ -7,7 +7,7 @@
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/planner/lower_bound.hpp"
 #include "holoplan/planner/plan.hpp"
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 
 namespace holoplan::bench {
 
@@ -78,14 +78,14 @@ bool PlannerBackend::run(const RunRequest& request, RunRecord& record) {
     record.min_clearance_m = clearance;
   }
   if (record.solved && timing_ != TimingMode::None && result.path.size() >= 2) {
-    planner::TimingRequest timing_request;
+    timing::TimingRequest timing_request;
     timing_request.path = result.path;
     timing_request.vehicle = vehicle_;
-    timing_request.solver = timing_ == TimingMode::Ipopt          ? planner::Solver::Ipopt
-                            : timing_ == TimingMode::Reachability ? planner::Solver::Reachability
-                                                                  : planner::Solver::PathTrapezoid;
-    const planner::TimingResult timed = planner::time_path(timing_request);
-    record.timing_status = planner::to_string(timed.status);
+    timing_request.solver = timing_ == TimingMode::Ipopt          ? timing::Solver::Ipopt
+                            : timing_ == TimingMode::Reachability ? timing::Solver::Reachability
+                                                                  : timing::Solver::PathTrapezoid;
+    const timing::TimingResult timed = timing::time_path(timing_request);
+    record.timing_status = timing::to_string(timed.status);
     if (!timed.ok() && !timed.message.empty()) record.timing_status += ": " + timed.message;
     record.timing_solve_time_s = timed.total_time_s;
     if (timed.ok()) {

@@ -160,7 +160,7 @@ TEST_F(TimingCli, BadInputExitsWithTwoAndWritesNothing) {
 // passes; the same path moved 0.9 m sideways runs into the factory's machines.
 TEST_F(TimingCli, MapCheckWritesOnlyCollisionFreeTrajectories) {
   const std::string map = std::string(HOLOPLAN_SOURCE_DIR) + "/data/factory/factory.yaml";
-  const std::string planned = std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/planner_rack_1_cnc_1.csv";
+  const std::string planned = std::string(HOLOPLAN_SOURCE_DIR) + "/tests/timing/data/planner_rack_1_cnc_1.csv";
   const std::string good = file("good.csv");
   CliRun r = holoplan("timing --path " + planned + " --vehicle " + vehicle() + " --map " + map + " --out " + good + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

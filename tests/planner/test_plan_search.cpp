@@ -11,7 +11,7 @@
 #include "holoplan/maps/stations.hpp"
 #include "holoplan/planner/plan.hpp"
 #include "planner_test_maps.hpp"
-#include "timing_paths_for_tests.hpp"
+#include "../timing/timing_paths_for_tests.hpp"
 
 namespace holoplan::planner {
 namespace {
@@ -142,7 +142,7 @@ TEST(PlanSearch, DiscTrackTriesEndAtATrackAsShortAsTheDiscs) {
   const std::string dir = std::string(HOLOPLAN_SOURCE_DIR) + "/data/factory/";
   const maps::LoadedMap m = maps::load_map(dir + "factory.yaml");
   const std::vector<maps::Station> stations = maps::load_stations(dir + "stations.yaml");
-  const kinematics::Vehicle v = testing::factory_agv();
+  const kinematics::Vehicle v = timing::testing::factory_agv();
   PlannerContext ctx(m.grid, vehicle_footprint(v));
   PlanRequest r;
   r.start = maps::find_station(stations, "press_2")->pose;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 namespace {
 
@@ -86,4 +86,4 @@ bool trapezoid_profile(const TimingGrid& grid, PieceProfile& out, std::string* w
   return true;
 }
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

@@ -1,11 +1,11 @@
-#include "holoplan/planner/timing/reachability.hpp"
+#include "reachability.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -255,4 +255,4 @@ ReachabilityOutcome ReachabilitySolver::solve(const TimingGrid& grid, std::vecto
   return out;
 }
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

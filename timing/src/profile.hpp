@@ -13,13 +13,14 @@
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
-#include "holoplan/planner/timing/path_spline.hpp"
+#include "holoplan/timing/limit_check.hpp"
+#include "path_spline.hpp"
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 /// One path piece with its profile: b[i] = sdot^2 at s[i]; sddot constant between grid points.
 struct PieceProfile {
@@ -52,31 +53,6 @@ kinematics::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, co
 /// Duration of the profile resampled with `jerk_window` W at time scale 1: profile_duration + W per piece.
 double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window);
 
-/// Largest ratio |value| / limit on a resampled trajectory, per family and overall.
-struct LimitReport {
-  double speed = 0.0;         ///< actuator speeds (rod, sprockets)
-  double acceleration = 0.0;  ///< actuator accelerations, analytic at the samples and finite differences
-  double slip = 0.0;          ///< slip speed
-  double current = 0.0;       ///< motor current (0 without a motor model)
-  double voltage = 0.0;       ///< motor terminal voltage (0 without a motor model)
-  double jerk = 0.0;          ///< finite differences of actuator accelerations (0 without jerk limits)
-  bool jerk_enforced = false; ///< jerk counts in max_ratio (the vehicle has jerk limits and they were asked for)
-  double max_ratio = 0.0;     ///< max of the enforced families
-  std::string worst_limit;    ///< vehicle-file key of the largest ratio
-  double worst_time = 0.0;    ///< s
-};
-
-/// Checks every limit on the samples. `world_acceleration` as from resample(). The motor families are
-/// checked when the vehicle has motor and inertia data and `use_motor_model`; the jerk limits count
-/// when the vehicle has them and `enforce_jerk` (jerk = finite difference of the actuator accelerations
-/// between neighbouring samples). `slow_down` (optional) receives per sample the factor by which the
-/// speed there would have to drop for the sample to pass under a uniform slow-down (speed-type ratio,
-/// sqrt of acceleration-type, cube root of jerk; 1 when within the limits; jerk goes to the earlier sample).
-LimitReport check_limits(const kinematics::TimedTrajectory& trajectory,
-                         const std::vector<Eigen::Vector3d>& world_acceleration, const kinematics::Vehicle& vehicle,
-                         bool use_motor_model = true, bool enforce_jerk = false,
-                         std::vector<double>* slow_down = nullptr);
-
 /// True when the vehicle file gives rod_jerk or sprocket_jerk.
 bool has_jerk_limits(const kinematics::Vehicle& vehicle);
 /// The jerk window W that turns a step of the path acceleration from 0 to an actuator's full
@@ -84,4 +60,4 @@ bool has_jerk_limits(const kinematics::Vehicle& vehicle);
 /// accel_limit / jerk_limit (s); 0 without jerk limits.
 double jerk_window(const kinematics::Vehicle& vehicle);
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

@@ -1,4 +1,4 @@
-#include "holoplan/planner/timing/constraint.hpp"
+#include "constraint.hpp"
 
 #include "holoplan/kinematics/jacobian.hpp"
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 namespace kin = holoplan::kinematics;
 
 namespace {
@@ -89,4 +89,4 @@ std::vector<std::unique_ptr<PathConstraint>> vehicle_constraints(const kin::Vehi
   return c;
 }
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

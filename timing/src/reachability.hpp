@@ -8,12 +8,12 @@
 /// Rows with a sqrt(b) term (motor voltage) are replaced by conservative linear bounds: the tangent
 /// of sqrt at a reference b (an upper bound of sqrt) and the chord on [0, max_b] (a lower bound).
 
-#include "holoplan/planner/timing/grid.hpp"
+#include "grid.hpp"
 
 #include <string>
 #include <vector>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 struct ReachabilityOutcome {
   bool ok = false;
@@ -64,4 +64,4 @@ class ReachabilitySolver {
   std::vector<double> k_lo_, k_hi_;
 };
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

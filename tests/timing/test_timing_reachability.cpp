@@ -1,10 +1,10 @@
 // The reachability solver: its controllable sets against pairwise elimination written out here, and
 // its handling of the sqrt(b) (back-EMF) rows (when a re-linearisation may be skipped: no linearised
 // sqrt row binds, and it then changes nothing).
-#include "holoplan/planner/timing/constraint.hpp"
-#include "holoplan/planner/timing/grid.hpp"
-#include "holoplan/planner/timing/path_spline.hpp"
-#include "holoplan/planner/timing/reachability.hpp"
+#include "constraint.hpp"
+#include "grid.hpp"
+#include "path_spline.hpp"
+#include "reachability.hpp"
 
 #include "timing_paths_for_tests.hpp"
 
@@ -14,10 +14,10 @@
 #include <cmath>
 #include <random>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 namespace {
 namespace kin = holoplan::kinematics;
-using namespace holoplan::planner::testing;
+using namespace holoplan::timing::testing;
 
 struct Solved {
   TimingGrid grid;
@@ -142,4 +142,4 @@ TEST(Reachability, SqrtRowsBindOnlyWhereTheVoltageShapesTheProfile) {
 }
 
 }  // namespace
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

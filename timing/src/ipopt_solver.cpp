@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 namespace {
 
@@ -371,4 +371,4 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
   return out;
 }
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

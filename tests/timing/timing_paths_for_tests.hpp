@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-namespace holoplan::planner::testing {
+namespace holoplan::timing::testing {
 namespace kin = holoplan::kinematics;
 
 inline kin::Vehicle prototype() {
@@ -113,4 +113,4 @@ inline double sample_jerk_ratio(const kin::TimedTrajectory& t, const kin::Vehicl
   return worst;
 }
 
-}  // namespace holoplan::planner::testing
+}  // namespace holoplan::timing::testing

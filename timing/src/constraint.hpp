@@ -14,7 +14,7 @@
 #include <memory>
 #include <vector>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 /// A point of the path: q, q' = dq/ds, q'' = d^2q/ds^2 (world frame: x, y, theta).
 struct PathPoint {
@@ -107,4 +107,4 @@ class MotorConstraint final : public PathConstraint {
 std::vector<std::unique_ptr<PathConstraint>> vehicle_constraints(const kinematics::Vehicle& v,
                                                                  bool use_motor_model = true);
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

@@ -4,13 +4,13 @@
 /// evaluated there. Between grid points sddot is constant (TOPP-RA's discretisation), so
 /// b_{i+1} = b_i + 2 (s_{i+1} - s_i) a_i; the rows of interval i hold at both of its ends.
 
-#include "holoplan/planner/timing/constraint.hpp"
-#include "holoplan/planner/timing/path_spline.hpp"
+#include "constraint.hpp"
+#include "path_spline.hpp"
 
 #include <memory>
 #include <vector>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 struct TimingGrid {
   std::vector<double> s;                ///< grid points, path metres
@@ -66,4 +66,4 @@ int refine_grid(const PathSpline& path, const TimingGrid& grid, const std::vecto
 /// interval has b = 0 at both ends.
 double profile_duration(const std::vector<double>& s, const std::vector<double>& b);
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 /// One C2 cubic-spline piece q(s), s in [0, length()]. Units: metres, radians; s in path metres.
 class PathSpline {
@@ -73,4 +73,4 @@ std::string validate_path(const kinematics::Path& path, double repeat_tolerance 
 /// validate_path's message on a bad path, or on bad options.
 PathGeometry build_path_geometry(const kinematics::Path& path, const PathGeometryOptions& options);
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

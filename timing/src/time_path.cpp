@@ -1,8 +1,9 @@
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 
-#include "holoplan/planner/timing/grid.hpp"
-#include "holoplan/planner/timing/path_spline.hpp"
-#include "holoplan/planner/timing/reachability.hpp"
+#include "grid.hpp"
+#include "path_spline.hpp"
+#include "profile.hpp"
+#include "reachability.hpp"
 #include "ipopt_solver.hpp"
 #include "trapezoid.hpp"
 
@@ -13,9 +14,9 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace holoplan::planner {
+namespace holoplan::timing {
 namespace kin = holoplan::kinematics;
-using namespace holoplan::planner::timing;
+using namespace holoplan::timing;
 
 const char* to_string(Solver s) {
   switch (s) {
@@ -702,4 +703,4 @@ TimingResult time_path_collision_free(const TimingRequest& request, const FirstC
   }
 }
 
-}  // namespace holoplan::planner
+}  // namespace holoplan::timing

@@ -2,7 +2,7 @@
 // body y (sprockets), a spin in place (slip or sprocket limited), a current-limited start, and the
 // jerk-limited S-curve along body x. The jerk-free cases run with enforce_jerk off.
 #include "holoplan/kinematics/feasible_twist.hpp"
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 
 #include "timing_paths_for_tests.hpp"
 
@@ -10,10 +10,10 @@
 
 #include <cmath>
 
-namespace holoplan::planner {
+namespace holoplan::timing {
 namespace {
 namespace kin = holoplan::kinematics;
-using namespace holoplan::planner::testing;
+using namespace holoplan::timing::testing;
 
 // Rest-to-rest time over distance d with speed limit v and acceleration limit a.
 double bang_coast_bang(double d, double v, double a) {
@@ -179,4 +179,4 @@ INSTANTIATE_TEST_SUITE_P(Solvers, ClosedForm, ::testing::Values(Solver::Reachabi
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 }  // namespace
-}  // namespace holoplan::planner
+}  // namespace holoplan::timing

@@ -1,5 +1,5 @@
 // Path geometry for the timing: interpolation, derivatives, C2 continuity, corners, validation.
-#include "holoplan/planner/timing/path_spline.hpp"
+#include "path_spline.hpp"
 
 #include "timing_paths_for_tests.hpp"
 
@@ -9,10 +9,10 @@
 #include <limits>
 #include <stdexcept>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 namespace {
 namespace kin = holoplan::kinematics;
-using namespace holoplan::planner::testing;
+using namespace holoplan::timing::testing;
 
 PathGeometryOptions options(double w = 0.35) {
   PathGeometryOptions o;
@@ -146,4 +146,4 @@ TEST(PathGeometry, BadPathsNameTheRow) {
 }
 
 }  // namespace
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

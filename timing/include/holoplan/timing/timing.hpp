@@ -9,13 +9,13 @@
 ///   if (res.ok()) write_trajectory_csv("traj.csv", res.trajectory);
 ///
 /// Path parameter: s is chord length in the metric ds^2 = dx^2 + dy^2 + (l_t/2 dtheta)^2 (path metres),
-/// see timing/path_spline.hpp. The path is split at sharp corners and the vehicle rests there.
+/// see timing/src/path_spline.hpp. The path is split at sharp corners and the vehicle rests there.
 /// Every returned trajectory has passed the final check of all enforced limits on its samples
 /// (ratio <= 1 + 1e-6); if the grid solution overshoots a limit between grid points, the whole
 /// trajectory is slowed uniformly by the factor `time_scale` (>= 1) until it passes.
 /// Jerk limits (rod_jerk, sprocket_jerk), when the vehicle file gives them and `enforce_jerk`: the
 /// solver's profile (piecewise-constant path acceleration) is smoothed by a moving average over
-/// W = accel / jerk seconds per rest-to-rest piece (timing/profile.hpp), which on a straight line is the
+/// W = accel / jerk seconds per rest-to-rest piece (timing/src/profile.hpp), which on a straight line is the
 /// time-optimal S-curve; if that breaks a limit, W doubles (a switch from full acceleration to full
 /// braking needs 2 accel / jerk) and local slow-downs by reachability on the fine grid follow where
 /// the smoothed trajectory still breaks one (e.g. jerk from curvature changes of the path at speed).
@@ -35,14 +35,14 @@
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
-#include "holoplan/planner/timing/profile.hpp"
+#include "holoplan/timing/limit_check.hpp"
 
 #include <functional>
 #include <cstddef>
 #include <string>
 #include <vector>
 
-namespace holoplan::planner {
+namespace holoplan::timing {
 
 enum class Solver {
   Ipopt,          ///< Ipopt on an adaptive grid, warm-started from reachability (falls back to it on failure)
@@ -105,7 +105,7 @@ struct TimingResult {
   double reachability_duration = 0.0;  ///< s, duration of the reachability profile on the same grid (Ipopt mode)
   double max_limit_ratio = 0.0;        ///< largest |value| / limit on the output samples (enforced limits)
   std::string limiting;                ///< vehicle-file key of that limit
-  timing::LimitReport limits;          ///< per family
+  LimitReport limits;                  ///< per family
   double time_scale = 1.0;             ///< uniform slow-down applied by the final check (1: none)
   double optimum_duration = 0.0;       ///< s, the solver's profile before any smoothing or slow-down
   double jerk_window = 0.0;            ///< s, the moving-average window (0: jerk not enforced)
@@ -136,4 +136,4 @@ using FirstCollision = std::function<long(const kinematics::Path&)>;
 TimingResult time_path_collision_free(const TimingRequest& request, const FirstCollision& first_collision,
                                       int max_rounds = 16);
 
-}  // namespace holoplan::planner
+}  // namespace holoplan::timing

@@ -1,10 +1,10 @@
-#include "holoplan/planner/timing/path_spline.hpp"
+#include "path_spline.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 namespace kin = holoplan::kinematics;
 
 namespace {
@@ -172,4 +172,4 @@ PathGeometry build_path_geometry(const kin::Path& path, const PathGeometryOption
   return g;
 }
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

@@ -1,12 +1,12 @@
 // Time-optimal parameterisation as an NLP for Ipopt (kept out of the public headers).
 #pragma once
 
-#include "holoplan/planner/timing/grid.hpp"
+#include "grid.hpp"
 
 #include <string>
 #include <vector>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 struct IpoptSettings {
   double max_cpu_time = 2.0;  ///< s
@@ -42,4 +42,4 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
                               const std::vector<std::vector<double>>& warm_b, const IpoptSettings& settings,
                               const std::vector<char>* active = nullptr);
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

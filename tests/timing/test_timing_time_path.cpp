@@ -1,16 +1,16 @@
 // time_path end to end: Ipopt against reachability on straight, curved, spinning and planner-like
 // paths, every limit on the resampled output (jerk too when enforced), boundary speeds, baselines,
 // bad requests. The jerk-free tests run with enforce_jerk off (factory-agv has jerk limits).
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 
 #include "holoplan/kinematics/jacobian.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
-#include "holoplan/planner/timing/constraint.hpp"
-#include "holoplan/planner/timing/grid.hpp"
-#include "holoplan/planner/timing/path_spline.hpp"
-#include "holoplan/planner/timing/reachability.hpp"
 
-#include "../../planner/src/timing/ipopt_solver.hpp"  // Ipopt alone, without time_path's fallbacks
+#include "constraint.hpp"
+#include "grid.hpp"
+#include "ipopt_solver.hpp"  // Ipopt alone, without time_path's fallbacks
+#include "path_spline.hpp"
+#include "reachability.hpp"
 
 #include "timing_paths_for_tests.hpp"
 
@@ -23,10 +23,10 @@
 #include <utility>
 #include <vector>
 
-namespace holoplan::planner {
+namespace holoplan::timing {
 namespace {
 namespace kin = holoplan::kinematics;
-using namespace holoplan::planner::testing;
+using namespace holoplan::timing::testing;
 
 TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver solver, bool motor = true, bool jerk = false) {
   TimingRequest req;
@@ -39,7 +39,7 @@ TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver solver, bo
 }
 
 kin::Path planner_path(const std::string& name) {
-  return kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/" + name);
+  return kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/timing/data/" + name);
 }
 
 struct Case {
@@ -225,7 +225,7 @@ TEST(TimePath, NoisyPolylineStillMeetsEveryLimit) {
 // spline's round-off gave thetadot = 4.9e-324, which the trajectory CSV reader rejects.
 TEST(TimePath, RegressionNoSubnormalValuesInTheTrajectory) {
   const kin::Path path =
-      kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/planner/data/planner_dock_1_dock_2.csv");
+      kin::read_path_csv(std::string(HOLOPLAN_SOURCE_DIR) + "/tests/timing/data/planner_dock_1_dock_2.csv");
   const TimingResult r = run(path, factory_agv(), Solver::Reachability);
   ASSERT_TRUE(r.ok()) << r.message;
   for (const auto& s : r.trajectory.samples)
@@ -462,7 +462,7 @@ TEST(TimePath, JerkLimitedTrajectoriesKeepEveryLimitIncludingJerk) {
   }
 }
 
-// A turn of a planner path (tests/planner/data/README.md) where the speed through the turn is limited by
+// A turn of a planner path (tests/timing/data/README.md) where the speed through the turn is limited by
 // jerk from the path's own curvature, with a 0.2% dip in the cruise there. The local slow-downs took the
 // dip for a cause of the jerk and flattened the cruise to it, 0.2% per round, for all 40 rounds; the
 // uniform slow-down then made the whole motion 1.52 times slower (5.16 s, +82% on the optimum).
@@ -554,4 +554,4 @@ TEST(TimePath, Issue22TooManySamplesIsAnInvalidRequestBeforeAllocating) {
 }
 
 }  // namespace
-}  // namespace holoplan::planner
+}  // namespace holoplan::timing

@@ -1,4 +1,4 @@
-#include "holoplan/planner/timing/grid.hpp"
+#include "grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 
 std::vector<double> with_knots(const PathSpline& path, const std::vector<double>& s) {
   std::vector<double> out;
@@ -206,4 +206,4 @@ double profile_duration(const std::vector<double>& s, const std::vector<double>&
   return t;
 }
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing

@@ -1,15 +1,15 @@
-#include "holoplan/planner/timing/profile.hpp"
+#include "profile.hpp"
 
 #include "holoplan/kinematics/jacobian.hpp"
 #include "holoplan/kinematics/slip.hpp"
-#include "holoplan/planner/timing.hpp"
+#include "holoplan/timing/timing.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace holoplan::planner::timing {
+namespace holoplan::timing {
 namespace kin = holoplan::kinematics;
 
 namespace {
@@ -331,4 +331,4 @@ LimitReport check_limits(const kin::TimedTrajectory& trajectory, const std::vect
   return r;
 }
 
-}  // namespace holoplan::planner::timing
+}  // namespace holoplan::timing
