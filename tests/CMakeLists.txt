@@ -6,6 +6,7 @@ add_subdirectory(timing)
 add_subdirectory(planner)
 add_subdirectory(executor)
 add_subdirectory(app)
+add_subdirectory(architecture)
 
 # find_package(holoplan) works after cmake --install, and every example built against it runs and prints the
 # right numbers (install_test.sh; its exit code decides). Skipped under sanitizers: the examples are built plain.
