@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,18 +78,15 @@ constexpr int kLinearisationPasses = 8;
 constexpr int kMaxGridGrowth = 3;
 constexpr double kRefineTolerance = 1e-4;
 // Points checked between grid points (besides the spline knots): the quarter points on the fine grid;
-// on Ipopt's grid, whose intervals span several knots of a planner path (3 cm poses whose turns
-// alternate), eighth points: with quarter points a limit broken between them cost up to 0.38% of
-// uniform slow-down in the final check (conveyor_8 -> conveyor_5, sprocket_accel 1.0076).
+// eighth points on Ipopt's grid, whose intervals span several knots of a planner path.
 constexpr int kFineGridChecks = 3;
 constexpr int kCoarseGridChecks = 7;
 constexpr int kMaxJerkRounds = 40;
 constexpr double kJerkSlowDownMargin = 1.02;  // local slow-downs aim a little below the limit
 constexpr double kFlatTolerance = 1e-3;       // a profile this close to constant counts as cruising
 // A jerk-stage round whose trajectory a uniform slow-down by at most this much would fix ends the local
-// slow-downs. The last rounds typically break an acceleration limit by 1e-4 (the window averages s(t), the
-// actuator accelerations are not linear in it): a round lowers the speed by ~1% over a window there,
-// 6-10 ms of duration each on the factory pairs; the uniform slow-down costs 1e-4 of it (1-3 ms).
+// slow-downs: the last rounds break a limit by little, and a round of local slow-down costs more
+// duration than the uniform slow-down that fixes it.
 constexpr double kJerkUniformFinish = 2e-4;
 
 // The uniform slow-down factor (t -> k t) that brings every enforced family of `l` within its limit:
@@ -214,374 +212,453 @@ bool solve_reachability(ReachabilitySolver& solver, Pieces& pieces, const std::v
   return true;
 }
 
-}  // namespace
-
-TimingResult time_path(const TimingRequest& request) {
-  const Clock::time_point t_start = Clock::now();
+// What the stages of one time_path() call share. `splines` point into `geometry` or `line`.
+struct Pipeline {
+  explicit Pipeline(const TimingRequest& r) : request(r) {}
+  const TimingRequest& request;
   TimingResult result;
-  if (std::string e = request.validate(); !e.empty()) {
-    result.status = TimingStatus::InvalidRequest;
-    result.message = e;
-    return result;
+  PathGeometry geometry;
+  std::vector<PathSpline> line;  ///< the paper's baseline: the straight line that replaces the path
+  std::vector<const PathSpline*> splines;
+  std::vector<std::unique_ptr<PathConstraint>> constraints;
+  std::vector<PieceProfile> profiles;
+  /// One solver for every reachability solve: its buffers (MBs on fine grids) are allocated once.
+  ReachabilitySolver reachability;
+  /// The fine reachability grids and profiles, which the jerk stage re-solves (not for the baselines).
+  Pieces fine;
+  bool resolvable = false;
+
+  void set_profiles(const Pieces& pieces) {
+    for (size_t k = 0; k < splines.size(); ++k) profiles[k] = PieceProfile{splines[k], pieces.grids[k].s, pieces.b[k]};
   }
+};
+
+// Why a stage ends the call.
+struct Failure {
+  TimingStatus status;
+  std::string message;
+};
+using StageOutcome = std::optional<Failure>;
+
+// Stage 1: the request checked, the path split at rest points into splines, the constraints built.
+StageOutcome build_geometry(Pipeline& p) {
+  const TimingRequest& request = p.request;
+  TimingResult& result = p.result;
+  if (std::string e = request.validate(); !e.empty()) return Failure{TimingStatus::InvalidRequest, e};
   const kin::Vehicle& vehicle = request.vehicle;
   PathGeometryOptions geometry_options;
   geometry_options.rotation_weight = vehicle.geometry.slip_ratio();
   geometry_options.corner_angle = request.corner_angle;
   geometry_options.rest_poses = request.rest_poses;
-  PathGeometry geometry;
   try {
-    geometry = build_path_geometry(request.path, geometry_options);
+    p.geometry = build_path_geometry(request.path, geometry_options);
   } catch (const std::exception& e) {
-    result.status = TimingStatus::InvalidRequest;
-    result.message = e.what();
-    return result;
+    return Failure{TimingStatus::InvalidRequest, e.what()};
   }
-  result.rest_stops = static_cast<int>(geometry.pieces.size()) - 1;
-  result.path_length = geometry.length();
-  result.max_deviation = geometry.max_deviation;
-  result.max_heading_deviation = geometry.max_heading_deviation;
-  const auto constraints = vehicle_constraints(vehicle, request.use_motor_model);
+  result.rest_stops = static_cast<int>(p.geometry.pieces.size()) - 1;
+  result.path_length = p.geometry.length();
+  result.max_deviation = p.geometry.max_deviation;
+  result.max_heading_deviation = p.geometry.max_heading_deviation;
+  p.constraints = vehicle_constraints(vehicle, request.use_motor_model);
 
-  // The straight line of the paper's baseline replaces the path.
-  std::vector<PathSpline> line;
-  std::vector<const PathSpline*> splines;
   if (request.solver == Solver::Baseline) {
-    line.emplace_back(std::vector<kin::Pose>{request.path.front(), request.path.back()}, geometry_options.rotation_weight);
-    splines.push_back(&line.front());
+    p.line.emplace_back(std::vector<kin::Pose>{request.path.front(), request.path.back()},
+                        geometry_options.rotation_weight);
+    p.splines.push_back(&p.line.front());
     result.rest_stops = 0;
   } else {
-    for (const PathSpline& p : geometry.pieces) splines.push_back(&p);
+    for (const PathSpline& s : p.geometry.pieces) p.splines.push_back(&s);
   }
+  p.profiles.resize(p.splines.size());
+  return std::nullopt;
+}
 
-  std::vector<PieceProfile> profiles(splines.size());
-  auto set_profiles = [&](const Pieces& pieces) {
-    for (size_t k = 0; k < splines.size(); ++k) profiles[k] = PieceProfile{splines[k], pieces.grids[k].s, pieces.b[k]};
-  };
-  auto fail = [&](TimingStatus status, const std::string& message) {
-    result.status = status;
-    result.message = message;
-    result.total_time_s = seconds_since(t_start);
-    return result;
-  };
+// Stage 2: reachability on the fine grid (the answer in reachability mode, Ipopt's reference otherwise).
+StageOutcome solve_fine_grid(Pipeline& p, Pieces& pieces) {
+  const TimingRequest& request = p.request;
+  TimingResult& result = p.result;
+  const bool ipopt = request.solver == Solver::Ipopt;
+  const int fine_points = ipopt || request.grid_points == 0 ? kDefaultReachabilityPoints : request.grid_points;
+  const Clock::time_point t0 = Clock::now();
+  pieces = make_grids(p.splines, fine_points, p.constraints, request.start_speed, request.end_speed);
+  std::string why;
+  if (!solve_reachability(p.reachability, pieces, p.splines, p.constraints, why))
+    return Failure{TimingStatus::Infeasible, "infeasible: " + why};
+  result.reachability_time_s = seconds_since(t0);
+  result.grid_points = 0;
+  for (const TimingGrid& g : pieces.grids) result.grid_points += g.size();
+  p.set_profiles(pieces);
+  result.reachability_duration = profile_duration(p.profiles);
+  result.solver = "reachability";
+  return std::nullopt;
+}
 
-  // One solver for every reachability solve: its buffers (MBs on fine grids) are allocated once.
-  ReachabilitySolver reachability;
-  // The fine reachability grids and profiles, which the jerk stage re-solves (not for the baselines).
-  Pieces fine;
-  bool resolvable = false;
-  switch (request.solver) {
+// Ipopt's grid, sized by reachability alone.
+struct IpoptGrid {
+  Pieces coarse;
+  bool warm = false;       ///< reachability solved the last grid (Ipopt's warm start)
+  double sized_gap = 0.0;  ///< the last grid's duration over the fine grid's, minus 1
+};
+
+// Stage 3a: Ipopt sees a smaller grid placed where the reachability profile bends. The grid is sized
+// with reachability alone: reachability on the coarse grid is the optimum of the same discretisation,
+// so its duration is the one Ipopt will reach. The grid grows until that duration is within
+// kIpoptGridGap of the fine grid's (the discretisation is first order in the spacing).
+IpoptGrid size_ipopt_grid(Pipeline& p, const Pieces& pieces, std::string& why) {
+  const TimingRequest& request = p.request;
+  const std::vector<const PathSpline*>& splines = p.splines;
+  double length = 0.0;
+  for (const PathSpline* s : splines) length += s->length();
+  IpoptGrid out;
+  Pieces& coarse = out.coarse;
+  int last_points = 0;
+  double last_gap = 0.0;
+  for (int points = request.grid_points > 0 ? request.grid_points : kMinIpoptPoints;;) {
+    coarse = Pieces{};
+    for (size_t k = 0; k < splines.size(); ++k) {
+      const int n = std::max(kMinPointsPerPiece,
+                             static_cast<int>(std::lround(points * splines[k]->length() / length)));
+      const TimingGrid& fine = pieces.grids[k];
+      coarse.grids.push_back(grid_from(*splines[k], profile_grid(fine, pieces.b[k], n), fine, p.constraints));
+    }
+    coarse.b.resize(splines.size());
+    out.warm = solve_reachability(p.reachability, coarse, splines, p.constraints, why, kCoarseGridChecks);
+    if (!out.warm) break;
+    const double gap = std::max(pieces_duration(coarse) / p.result.reachability_duration - 1.0, 1e-9);
+    out.sized_gap = gap;
+    if (request.grid_points > 0 || points >= kMaxIpoptPoints || gap <= kIpoptGridGap) break;
+    // The gap falls like points^-p (p = 1 for a first-order discretisation, more on curved paths): aim
+    // a little below the accepted gap, with p fitted to the last two grids once there are two.
+    double power = 1.5;
+    if (last_points > 0 && last_gap > gap)
+      power = std::clamp(std::log(last_gap / gap) / std::log(static_cast<double>(points) / last_points), 1.0, 2.0);
+    const double want = points * std::pow(gap / (kIpoptGridAim * kIpoptGridGap), 1.0 / power);
+    last_points = points;
+    last_gap = gap;
+    points = std::clamp(static_cast<int>(std::ceil(want)), points + points / 4, kMaxIpoptPoints);
+  }
+  return out;
+}
+
+// Stage 3b: Ipopt from the warm start. When its solution breaks rows that were left out of the NLP (it
+// moved far where the warm start used them to less than screen_ratio), reachability with that solution
+// as speed caps keeps every row and follows Ipopt's profile elsewhere; if that beats the warm start it
+// is the answer, otherwise Ipopt solves again with the broken rows. Returns Ipopt's iterations.
+int solve_ipopt_with_repair(Pipeline& p, Pieces& coarse, const IpoptSettings& settings, IpoptOutcome& o,
+                            std::string& why) {
+  std::vector<const TimingGrid*> grids;
+  for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
+  o = solve_with_ipopt(grids, coarse.b, settings);
+  int iterations = o.iterations;
+  if (o.ok && o.rows_broken) {
+    Pieces capped = coarse;
+    for (size_t k = 0; k < p.splines.size(); ++k) {
+      TimingGrid& g = capped.grids[k];
+      for (int i = 1; i + 1 < g.size(); ++i) g.max_b[i] = std::min(g.max_b[i], o.b[k][i]);
+    }
+    const bool repaired = solve_reachability(p.reachability, capped, p.splines, p.constraints, why, kCoarseGridChecks);
+    if (repaired && pieces_duration(capped) < pieces_duration(coarse)) {
+      coarse = std::move(capped);
+      o.b = coarse.b;
+    } else {
+      IpoptSettings again = settings;
+      again.resolve_broken_rows = true;
+      const std::vector<char> active = o.active;
+      o = solve_with_ipopt(grids, coarse.b, again, &active);
+      iterations += o.iterations;
+    }
+  }
+  return iterations;
+}
+
+// Stage 3c: Ipopt's solution differs from the warm start where the exact back-EMF term lets it go
+// faster or where a slower grid point buys faster neighbours (each point's rows hold for both of its
+// accelerations); where that breaks a limit between grid points, those points join the grid and
+// reachability solves the refined grid with Ipopt's solution as speed caps. Ipopt's profile keeps every
+// row at its grid points, so the greedy forward pass reproduces it there and slows it down only around
+// the new points (cheaper than a second Ipopt solve, and nearly as fast a trajectory).
+void refine_ipopt_solution(Pipeline& p, Pieces& coarse, const IpoptOutcome& o, std::string& why) {
+  const std::vector<const PathSpline*>& splines = p.splines;
+  bool added = false;
+  std::vector<std::vector<double>> refined(splines.size());
+  for (size_t k = 0; k < splines.size(); ++k)
+    added |= refine_grid(*splines[k], coarse.grids[k], o.b[k], p.constraints, kRefineTolerance, refined[k],
+                         kCoarseGridChecks) > 0;
+  Pieces capped;
+  if (added) {
+    capped = coarse;
+    for (size_t k = 0; k < splines.size(); ++k) {
+      TimingGrid& g = capped.grids[k];
+      for (int i = 1; i + 1 < g.size(); ++i) g.max_b[i] = std::min(g.max_b[i], o.b[k][i]);
+      g = grid_from(*splines[k], refined[k], g, p.constraints);
+    }
+    added = solve_reachability(p.reachability, capped, splines, p.constraints, why, kCoarseGridChecks);
+  }
+  if (added)
+    coarse = std::move(capped);
+  else
+    coarse.b = o.b;  // kept every limit the refinement checks, or (rarely) the capped grid failed
+}
+
+// Stage 3: Ipopt on its own grid, warm-started from reachability, with the fine grid's profile as the
+// fallback. `pieces` is the fine grid (stage 2).
+void solve_ipopt_stage(Pipeline& p, const Pieces& pieces) {
+  const TimingRequest& request = p.request;
+  TimingResult& result = p.result;
+  const Clock::time_point t1 = Clock::now();
+  IpoptSettings settings;
+  settings.max_cpu_time = request.ipopt_max_time;
+  settings.max_iterations = request.ipopt_max_iterations;
+  settings.resolve_broken_rows = false;  // repaired in solve_ipopt_with_repair
+  std::string why;
+  IpoptGrid sized = size_ipopt_grid(p, pieces, why);
+  Pieces& coarse = sized.coarse;
+  IpoptOutcome o;
+  // Ipopt ends close to its warm start's duration: if the largest grid is still further than
+  // kIpoptWorstGap from the fine grid's optimum, Ipopt cannot get there and the fine grid's profile is
+  // the answer.
+  const bool too_coarse = sized.warm && request.grid_points == 0 && sized.sized_gap > kIpoptWorstGap;
+  int iterations = 0;
+  if (sized.warm && !too_coarse) iterations = solve_ipopt_with_repair(p, coarse, settings, o, why);
+  if (sized.warm && o.ok) refine_ipopt_solution(p, coarse, o, why);
+  if (!sized.warm) o.status = "no warm start: " + why;
+  result.ipopt_time_s = seconds_since(t1);
+  result.ipopt_iterations = iterations;
+  // Of Ipopt's profile over the fine grid's when it ran, else of the largest grid's warm start.
+  const double excess = o.ok ? pieces_duration(coarse) / result.reachability_duration - 1.0 : sized.sized_gap;
+  if (too_coarse || (o.ok && request.grid_points == 0 && excess > kIpoptWorstGap)) {
+    std::ostringstream solver;
+    solver << "reachability (the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
+           << " % slower than the fine grid)";
+    result.solver = solver.str();
+  } else if (o.ok) {
+    int coarse_total = 0;
+    for (size_t k = 0; k < p.splines.size(); ++k) {
+      p.profiles[k] = PieceProfile{p.splines[k], coarse.grids[k].s, coarse.b[k]};
+      coarse_total += coarse.grids[k].size();
+    }
+    result.solver = "ipopt";
+    result.grid_points = coarse_total;
+  } else {
+    result.solver = "reachability (ipopt failed: " + o.status + ")";
+    result.message = "Ipopt failed (" + o.status + "); used the reachability solution";
+  }
+}
+
+// Stage 2-3 for the baselines: one trapezoid per piece on a check grid.
+StageOutcome solve_trapezoids(Pipeline& p) {
+  const TimingRequest& request = p.request;
+  TimingResult& result = p.result;
+  const Clock::time_point t0 = Clock::now();
+  Pieces pieces = make_grids(p.splines, kDefaultIpoptPoints, p.constraints, request.start_speed, request.end_speed);
+  for (size_t k = 0; k < p.splines.size(); ++k) {
+    std::string why;
+    p.profiles[k].path = p.splines[k];
+    if (!trapezoid_profile(pieces.grids[k], p.profiles[k], &why)) return Failure{TimingStatus::Infeasible, "infeasible: " + why};
+    result.grid_points += pieces.grids[k].size();
+  }
+  result.reachability_time_s = seconds_since(t0);
+  result.solver = to_string(request.solver);
+  return std::nullopt;
+}
+
+// The solve: profiles for every piece by the requested solver.
+StageOutcome solve(Pipeline& p) {
+  switch (p.request.solver) {
     case Solver::Reachability:
     case Solver::Ipopt: {
-      const bool ipopt = request.solver == Solver::Ipopt;
-      const int fine_points = ipopt || request.grid_points == 0 ? kDefaultReachabilityPoints : request.grid_points;
-      const Clock::time_point t0 = Clock::now();
-      Pieces pieces = make_grids(splines, fine_points, constraints, request.start_speed, request.end_speed);
-      std::string why;
-      if (!solve_reachability(reachability, pieces, splines, constraints, why))
-        return fail(TimingStatus::Infeasible, "infeasible: " + why);
-      result.reachability_time_s = seconds_since(t0);
-      result.grid_points = 0;
-      for (const TimingGrid& g : pieces.grids) result.grid_points += g.size();
-      set_profiles(pieces);
-      result.reachability_duration = profile_duration(profiles);
-      result.solver = "reachability";
-      if (!ipopt) {
-        fine = std::move(pieces);
-        resolvable = true;
-        break;
-      }
-
-      // Ipopt sees a smaller grid placed where the reachability profile bends. The grid is sized with
-      // reachability alone (a solve on a few hundred points costs well under a millisecond): reachability
-      // on the coarse grid is the optimum of the same discretisation, so its duration is the one Ipopt
-      // will reach. The grid grows until that duration is within kIpoptGridGap of the fine grid's (the
-      // discretisation is first order in the spacing), then Ipopt solves once, warm-started there.
-      const Clock::time_point t1 = Clock::now();
-      double length = 0.0;
-      for (const PathSpline* p : splines) length += p->length();
-      IpoptSettings settings;
-      settings.max_cpu_time = request.ipopt_max_time;
-      settings.max_iterations = request.ipopt_max_iterations;
-      settings.resolve_broken_rows = false;  // repaired below
-      IpoptOutcome o;
-      Pieces coarse;
-      bool warm = false;
-      int last_points = 0;
-      double last_gap = 0.0;
-      double sized_gap = 0.0;  // of the last grid
-      for (int points = request.grid_points > 0 ? request.grid_points : kMinIpoptPoints;;) {
-        coarse = Pieces{};
-        for (size_t k = 0; k < splines.size(); ++k) {
-          const int n = std::max(kMinPointsPerPiece,
-                                 static_cast<int>(std::lround(points * splines[k]->length() / length)));
-          const TimingGrid& fine = pieces.grids[k];
-          coarse.grids.push_back(grid_from(*splines[k], profile_grid(fine, pieces.b[k], n), fine, constraints));
-        }
-        coarse.b.resize(splines.size());
-        warm = solve_reachability(reachability, coarse, splines, constraints, why, kCoarseGridChecks);
-        if (!warm) break;
-        const double gap = std::max(pieces_duration(coarse) / result.reachability_duration - 1.0, 1e-9);
-        sized_gap = gap;
-        if (request.grid_points > 0 || points >= kMaxIpoptPoints || gap <= kIpoptGridGap) break;
-        // The gap falls like points^-p (p = 1 for a first-order discretisation, measured 1 to 2 on planner
-        // paths): aim a little below the accepted gap, with p fitted to the last two grids once there are two.
-        double power = 1.5;
-        if (last_points > 0 && last_gap > gap)
-          power = std::clamp(std::log(last_gap / gap) / std::log(static_cast<double>(points) / last_points), 1.0, 2.0);
-        const double want = points * std::pow(gap / (kIpoptGridAim * kIpoptGridGap), 1.0 / power);
-        last_points = points;
-        last_gap = gap;
-        points = std::clamp(static_cast<int>(std::ceil(want)), points + points / 4, kMaxIpoptPoints);
-      }
-      // Ipopt ends within ~0.05 % of its warm start's duration: if the largest grid is still further
-      // than kIpoptWorstGap from the fine grid's optimum, Ipopt cannot get there and the fine grid's
-      // profile is the answer (dock_3 -> mill_3 with smoothed headings: +1.04 % at 600 points, where
-      // 284 Ipopt iterations took 1.7 s and ended 1.045 % above).
-      const bool too_coarse = warm && request.grid_points == 0 && sized_gap > kIpoptWorstGap;
-      int iterations = 0;
-      if (warm && !too_coarse) {
-        std::vector<const TimingGrid*> grids;
-        for (const TimingGrid& g : coarse.grids) grids.push_back(&g);
-        o = solve_with_ipopt(grids, coarse.b, settings);
-        iterations = o.iterations;
-        if (o.ok && o.rows_broken) {
-          // Ipopt's solution breaks rows that were left out of the NLP (it moved far where the warm start
-          // used them to less than screen_ratio, typically at slow points). Reachability with that
-          // solution as speed caps keeps every row and follows Ipopt's profile elsewhere; if that beats
-          // the warm start it is the answer (on press_1->mill_7 0.005% slower than a second Ipopt solve
-          // with the broken rows, which took 15 iterations), otherwise Ipopt solves again with them.
-          Pieces capped = coarse;
-          for (size_t k = 0; k < splines.size(); ++k) {
-            TimingGrid& g = capped.grids[k];
-            for (int i = 1; i + 1 < g.size(); ++i) g.max_b[i] = std::min(g.max_b[i], o.b[k][i]);
-          }
-          const bool repaired = solve_reachability(reachability, capped, splines, constraints, why, kCoarseGridChecks);
-          if (repaired && pieces_duration(capped) < pieces_duration(coarse)) {
-            coarse = std::move(capped);
-            o.b = coarse.b;
-          } else {
-            IpoptSettings again = settings;
-            again.resolve_broken_rows = true;
-            const std::vector<char> active = o.active;
-            o = solve_with_ipopt(grids, coarse.b, again, &active);
-            iterations += o.iterations;
-          }
-        }
-      }
-      if (warm && o.ok) {
-        // Ipopt's solution differs from the warm start where the exact back-EMF term lets it go faster
-        // or where a slower grid point buys faster neighbours (each point's rows hold for both of its
-        // accelerations); where that breaks a limit between grid points, those points join the grid
-        // and reachability solves the refined grid with Ipopt's solution as speed caps. Ipopt's profile
-        // keeps every row at its grid points, so the greedy forward pass reproduces it there and slows
-        // it down only around the new points: on the factory station paths within 0.0003% of a second
-        // Ipopt solve on the refined grid, in 2-5 ms instead of 45-170 ms (without the refinement the
-        // final check's uniform slow-down would cost up to ~0.3% everywhere).
-        bool added = false;
-        std::vector<std::vector<double>> refined(splines.size());
-        for (size_t k = 0; k < splines.size(); ++k)
-          added |= refine_grid(*splines[k], coarse.grids[k], o.b[k], constraints, kRefineTolerance, refined[k],
-                               kCoarseGridChecks) > 0;
-        Pieces capped;
-        if (added) {
-          capped = coarse;
-          for (size_t k = 0; k < splines.size(); ++k) {
-            TimingGrid& g = capped.grids[k];
-            for (int i = 1; i + 1 < g.size(); ++i) g.max_b[i] = std::min(g.max_b[i], o.b[k][i]);
-            g = grid_from(*splines[k], refined[k], g, constraints);
-          }
-          added = solve_reachability(reachability, capped, splines, constraints, why, kCoarseGridChecks);
-        }
-        if (added)
-          coarse = std::move(capped);
-        else
-          coarse.b = o.b;  // kept every limit the refinement checks, or (rarely) the capped grid failed
-      }
-      if (!warm) o.status = "no warm start: " + why;
-      result.ipopt_time_s = seconds_since(t1);
-      result.ipopt_iterations = iterations;
-      // Of Ipopt's profile over the fine grid's when it ran, else of the largest grid's warm start.
-      const double excess = o.ok ? pieces_duration(coarse) / result.reachability_duration - 1.0 : sized_gap;
-      if (too_coarse || (o.ok && request.grid_points == 0 && excess > kIpoptWorstGap)) {
-        std::ostringstream solver;
-        solver << "reachability (the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
-               << " % slower than the fine grid)";
-        result.solver = solver.str();
-      } else if (o.ok) {
-        int coarse_total = 0;
-        for (size_t k = 0; k < splines.size(); ++k) {
-          profiles[k] = PieceProfile{splines[k], coarse.grids[k].s, coarse.b[k]};
-          coarse_total += coarse.grids[k].size();
-        }
-        result.solver = "ipopt";
-        result.grid_points = coarse_total;
-      } else {
-        result.solver = "reachability (ipopt failed: " + o.status + ")";
-        result.message = "Ipopt failed (" + o.status + "); used the reachability solution";
-      }
-      fine = std::move(pieces);
-      resolvable = true;
-      break;
+      Pieces pieces;
+      if (StageOutcome f = solve_fine_grid(p, pieces)) return f;
+      if (p.request.solver == Solver::Ipopt) solve_ipopt_stage(p, pieces);
+      p.fine = std::move(pieces);
+      p.resolvable = true;
+      return std::nullopt;
     }
     case Solver::Baseline:
-    case Solver::PathTrapezoid: {
-      const Clock::time_point t0 = Clock::now();
-      Pieces pieces = make_grids(splines, kDefaultIpoptPoints, constraints, request.start_speed, request.end_speed);
-      for (size_t k = 0; k < splines.size(); ++k) {
-        std::string why;
-        profiles[k].path = splines[k];
-        if (!trapezoid_profile(pieces.grids[k], profiles[k], &why)) return fail(TimingStatus::Infeasible, "infeasible: " + why);
-        result.grid_points += pieces.grids[k].size();
-      }
-      result.reachability_time_s = seconds_since(t0);
-      result.solver = to_string(request.solver);
-      break;
-    }
+    case Solver::PathTrapezoid: return solve_trapezoids(p);
   }
+  return std::nullopt;
+}
 
-  result.optimum_duration = profile_duration(profiles);
+// Stage 4: the optimum's duration is finite and dt gives at most kMaxTrajectorySamples samples over it
+// (checked before any sample is allocated).
+StageOutcome check_sample_count(const Pipeline& p) {
+  const TimingRequest& request = p.request;
+  const TimingResult& result = p.result;
   if (!std::isfinite(result.optimum_duration))
-    return fail(TimingStatus::InvalidRequest, "the motion's duration is not finite (are the poses in range?)");
+    return Failure{TimingStatus::InvalidRequest, "the motion's duration is not finite (are the poses in range?)"};
   if (!(result.optimum_duration / request.dt <= static_cast<double>(kMaxTrajectorySamples))) {
     std::ostringstream why;
     why << "dt = " << request.dt << " s would give more than " << kMaxTrajectorySamples << " samples over the "
         << result.optimum_duration << " s motion; use a larger dt";
-    return fail(TimingStatus::InvalidRequest, why.str());
+    return Failure{TimingStatus::InvalidRequest, why.str()};
   }
-  const bool jerk = request.enforce_jerk && has_jerk_limits(vehicle);
+  return std::nullopt;
+}
+
+// Stage 4a: whether the jerk limits can be met by smoothing at all, and the first smoothing window W.
+// W = accel / jerk turns a start or stop into the time-optimal S-curve, but a switch from full
+// acceleration to full braking (or back) needs twice that: the window doubles (in jerk_slow_downs)
+// unless the solver's own profile passes with the short one.
+StageOutcome jerk_window_stage(Pipeline& p, bool jerk, double& window) {
+  const TimingRequest& request = p.request;
+  const TimingResult& result = p.result;
   if (jerk && (request.start_speed > 0.0 || request.end_speed > 0.0))
-    return fail(TimingStatus::InvalidRequest,
-                "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only: start_speed and end_speed must be "
-                "0 (or do not enforce the jerk limits)");
-  // W = accel / jerk turns a start or stop into the time-optimal S-curve, but a switch from full
-  // acceleration to full braking (or back) needs twice that: the window doubles unless the solver's own
-  // profile passes with the short one.
-  double window = jerk ? jerk_window(vehicle) : 0.0;
-  if (jerk && smoothed_duration(profiles, window) > request.max_slow_down * result.optimum_duration) {
+    return Failure{TimingStatus::InvalidRequest,
+                   "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only: start_speed and end_speed must "
+                   "be 0 (or do not enforce the jerk limits)"};
+  window = jerk ? jerk_window(request.vehicle) : 0.0;
+  if (jerk && smoothed_duration(p.profiles, window) > request.max_slow_down * result.optimum_duration) {
     std::ostringstream m;
     m << "limit check failed: the jerk limits need a smoothing window of " << window
       << " s per rest-to-rest piece, more than " << request.max_slow_down << " times the optimum's duration of "
       << result.optimum_duration << " s (rod_jerk/sprocket_jerk too small for rod_accel/sprocket_accel)";
-    return fail(TimingStatus::LimitCheckFailed, m.str());
+    return Failure{TimingStatus::LimitCheckFailed, m.str()};
   }
+  return std::nullopt;
+}
 
-  // Jerk: the profile smoothed over `window` (profile.hpp); if that breaks a limit, the window doubles and
-  // local slow-downs follow where the smoothed trajectory still breaks one: new speed caps on the fine
-  // grid points that the failing samples average over, and reachability solves the piece again there.
-  std::vector<Eigen::Vector3d> acceleration;
-  // The jerk stage ended right after a check: result.trajectory and result.limits are the final check of
-  // the current profiles at time scale 1.
-  bool checked = false;
-  if (jerk && resolvable) {
-    ReachabilitySolver& solver = reachability;
-    Pieces& solved = fine;
-    // Fine-grid points that a peak or dip rule has flattened in an earlier round, per piece.
-    std::vector<std::vector<char>> flattened(solved.grids.size());
-    for (size_t k = 0; k < solved.grids.size(); ++k) flattened[k].assign(solved.grids[k].size(), 0);
-    for (int round = 0; round < kMaxJerkRounds; ++round) {
-      std::vector<SampleOrigin> origins;
-      std::vector<double> slow;
-      try {
-        result.trajectory = resample(profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
-      } catch (const std::length_error& e) {
-        return fail(TimingStatus::InvalidRequest, e.what());
-      }
-      result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, true, &slow);
-      checked = result.limits.max_ratio <= 1.0 + kCheckTolerance ||
-                uniform_slow_down(result.limits, true) <= 1.0 + kJerkUniformFinish;
-      if (checked) break;
-      if (round == 0) {
-        window *= 2.0;
-        // Ipopt's grid is too coarse to place slow-downs: they go on the fine grid, by reachability.
-        if (request.solver == Solver::Ipopt) {
-          for (size_t k = 0; k < splines.size(); ++k)
-            profiles[k] = PieceProfile{splines[k], solved.grids[k].s, solved.b[k]};
-          result.solver += " + reachability slow-downs for jerk";
-        }
-        continue;
-      }
-      // New speed caps (sdot^2) per grid point. Where the profile under a failing sample's window has a
-      // peak or a dip (which the window averages over, or a switch between accelerating and braking), the
-      // cap flattens it: the vehicle cruises for about W there. Elsewhere (e.g. jerk from the path's own
-      // curvature changes at speed) the cap lowers the speed by the sample's factor. So does a sample
-      // whose window covers points flattened in an earlier round (flattening did not cure it, so the
-      // jerk is not the profile's shape), and one whose peak or dip is shallower than its factor.
-      // (Without these rules a 0.2% dip in a cruise whose jerk came from the path's curvature was
-      // flattened to the dip, 0.2% slower per round, for all 40 rounds, and the uniform slow-down then
-      // cost a factor of 1.5 on conveyor_9 -> conveyor_4.)
-      std::vector<std::vector<double>> cap(solved.grids.size());
-      std::vector<std::vector<char>> flattening(solved.grids.size());
-      for (size_t k = 0; k < solved.grids.size(); ++k) {
-        cap[k].assign(solved.grids[k].size(), std::numeric_limits<double>::infinity());
-        flattening[k].assign(solved.grids[k].size(), 0);
-      }
-      for (size_t j = 0; j < slow.size(); ++j) {
-        if (slow[j] <= 1.0 + kCheckTolerance) continue;
-        const SampleOrigin& o = origins[j];
-        const std::vector<double>& s = solved.grids[o.piece].s;
-        const std::vector<double>& b = solved.b[o.piece];
-        // Grid points in [s_lo, s_hi] and one either side.
-        int lo = static_cast<int>(std::upper_bound(s.begin(), s.end(), o.s_lo) - s.begin()) - 2;
-        int hi = static_cast<int>(std::lower_bound(s.begin(), s.end(), o.s_hi) - s.begin()) + 1;
-        lo = std::max(lo, 0);
-        hi = std::min(hi, static_cast<int>(s.size()) - 1);
-        // A peak (interior maximum above both ends) or a dip (interior minimum below both ends) is flattened
-        // to the lower end or to the dip; anything else is slowed down by the sample's factor.
-        const double edge_lo = std::min(b[lo], b[hi]), edge_hi = std::max(b[lo], b[hi]);
-        double inner_max = 0.0, inner_min = std::numeric_limits<double>::infinity();
-        for (int i = lo + 1; i < hi; ++i) {
-          inner_max = std::max(inner_max, b[i]);
-          inner_min = std::min(inner_min, b[i]);
-        }
-        bool flattened_before = false;
-        for (int i = lo; i <= hi && !flattened_before; ++i) flattened_before = flattened[o.piece][i] != 0;
-        const double factor = 1.0 / (slow[j] * slow[j] * kJerkSlowDownMargin);
-        // A flattening that lowers no point by the sample's factor is too shallow to be the cause either.
-        const bool peak = !flattened_before && inner_max > edge_hi * (1.0 + kFlatTolerance) && edge_lo > 0.0 &&
-                          inner_max * factor >= edge_lo;
-        const bool dip = !peak && !flattened_before && inner_min < edge_lo * (1.0 - kFlatTolerance) &&
-                         inner_min > 0.0 && edge_hi * factor >= inner_min;
-        for (int i = lo; i <= hi; ++i) {
-          const double level = peak ? edge_lo : dip ? inner_min : b[i] * factor;
-          cap[o.piece][i] = std::min(cap[o.piece][i], level);
-          if (peak || dip) flattening[o.piece][i] = 1;
-        }
-      }
-      bool changed = false, failed = false;
-      for (size_t k = 0; k < solved.grids.size() && !failed; ++k) {
-        TimingGrid& g = solved.grids[k];
-        bool piece_changed = false;
-        for (int i = 0; i < g.size(); ++i) {
-          if (!(cap[k][i] < g.max_b[i])) continue;
-          g.max_b[i] = cap[k][i];
-          piece_changed = true;
-        }
-        if (!piece_changed) continue;
-        // The sqrt(b) rows linearised at the last solution: one solve, conservative like every solve.
-        const std::vector<double> reference = solved.b[k];
-        failed = !solver.solve(g, solved.b[k], has_sqrt_rows(g) ? &reference : nullptr).ok;
-        if (failed) break;  // the uniform slow-down below takes over
-        profiles[k] = PieceProfile{splines[k], solved.grids[k].s, solved.b[k]};
-        changed = true;
-      }
-      if (!changed || failed) break;
-      for (size_t k = 0; k < flattened.size(); ++k)
-        for (size_t i = 0; i < flattened[k].size(); ++i) flattened[k][i] |= flattening[k][i];
-      ++result.jerk_slowdowns;
+// New speed caps (sdot^2) per fine-grid point for one jerk round, and which points they flatten.
+struct JerkCaps {
+  std::vector<std::vector<double>> cap;
+  std::vector<std::vector<char>> flattening;
+};
+
+// Where the profile under a failing sample's window has a peak or a dip (which the window averages
+// over, or a switch between accelerating and braking), the cap flattens it: the vehicle cruises for
+// about W there. Elsewhere (e.g. jerk from the path's own curvature changes at speed) the cap lowers
+// the speed by the sample's factor. So does a sample whose window covers points flattened in an earlier
+// round (flattening did not cure it, so the jerk is not the profile's shape), and one whose peak or dip
+// is shallower than its factor (flattening it round after round would stall the slow-downs).
+JerkCaps jerk_caps(const Pieces& solved, const std::vector<SampleOrigin>& origins, const std::vector<double>& slow,
+                   const std::vector<std::vector<char>>& flattened) {
+  JerkCaps out;
+  std::vector<std::vector<double>>& cap = out.cap;
+  std::vector<std::vector<char>>& flattening = out.flattening;
+  cap.resize(solved.grids.size());
+  flattening.resize(solved.grids.size());
+  for (size_t k = 0; k < solved.grids.size(); ++k) {
+    cap[k].assign(solved.grids[k].size(), std::numeric_limits<double>::infinity());
+    flattening[k].assign(solved.grids[k].size(), 0);
+  }
+  for (size_t j = 0; j < slow.size(); ++j) {
+    if (slow[j] <= 1.0 + kCheckTolerance) continue;
+    const SampleOrigin& o = origins[j];
+    const std::vector<double>& s = solved.grids[o.piece].s;
+    const std::vector<double>& b = solved.b[o.piece];
+    // Grid points in [s_lo, s_hi] and one either side.
+    int lo = static_cast<int>(std::upper_bound(s.begin(), s.end(), o.s_lo) - s.begin()) - 2;
+    int hi = static_cast<int>(std::lower_bound(s.begin(), s.end(), o.s_hi) - s.begin()) + 1;
+    lo = std::max(lo, 0);
+    hi = std::min(hi, static_cast<int>(s.size()) - 1);
+    // A peak (interior maximum above both ends) or a dip (interior minimum below both ends) is flattened
+    // to the lower end or to the dip; anything else is slowed down by the sample's factor.
+    const double edge_lo = std::min(b[lo], b[hi]), edge_hi = std::max(b[lo], b[hi]);
+    double inner_max = 0.0, inner_min = std::numeric_limits<double>::infinity();
+    for (int i = lo + 1; i < hi; ++i) {
+      inner_max = std::max(inner_max, b[i]);
+      inner_min = std::min(inner_min, b[i]);
+    }
+    bool flattened_before = false;
+    for (int i = lo; i <= hi && !flattened_before; ++i) flattened_before = flattened[o.piece][i] != 0;
+    const double factor = 1.0 / (slow[j] * slow[j] * kJerkSlowDownMargin);
+    // A flattening that lowers no point by the sample's factor is too shallow to be the cause either.
+    const bool peak = !flattened_before && inner_max > edge_hi * (1.0 + kFlatTolerance) && edge_lo > 0.0 &&
+                      inner_max * factor >= edge_lo;
+    const bool dip = !peak && !flattened_before && inner_min < edge_lo * (1.0 - kFlatTolerance) &&
+                     inner_min > 0.0 && edge_hi * factor >= inner_min;
+    for (int i = lo; i <= hi; ++i) {
+      const double level = peak ? edge_lo : dip ? inner_min : b[i] * factor;
+      cap[o.piece][i] = std::min(cap[o.piece][i], level);
+      if (peak || dip) flattening[o.piece][i] = 1;
     }
   }
+  return out;
+}
 
-  // Resample and check; slow down uniformly while a limit is exceeded between grid points.
+// The caps as new speed bounds on the fine grid; reachability solves every changed piece again.
+// False when nothing changed or a solve failed (the uniform slow-down then takes over).
+bool apply_jerk_caps(Pipeline& p, const JerkCaps& caps) {
+  Pieces& solved = p.fine;
+  bool changed = false;
+  for (size_t k = 0; k < solved.grids.size(); ++k) {
+    TimingGrid& g = solved.grids[k];
+    bool piece_changed = false;
+    for (int i = 0; i < g.size(); ++i) {
+      if (!(caps.cap[k][i] < g.max_b[i])) continue;
+      g.max_b[i] = caps.cap[k][i];
+      piece_changed = true;
+    }
+    if (!piece_changed) continue;
+    // The sqrt(b) rows linearised at the last solution: one solve, conservative like every solve.
+    const std::vector<double> reference = solved.b[k];
+    if (!p.reachability.solve(g, solved.b[k], has_sqrt_rows(g) ? &reference : nullptr).ok) return false;
+    p.profiles[k] = PieceProfile{p.splines[k], solved.grids[k].s, solved.b[k]};
+    changed = true;
+  }
+  return changed;
+}
+
+// Stage 4b, jerk: the profile smoothed over `window` (profile.hpp); if that breaks a limit, the window
+// doubles and local slow-downs follow where the smoothed trajectory still breaks one: new speed caps on
+// the fine grid points that the failing samples average over, and reachability solves the piece again
+// there. `checked`: whether the stage ended right after a check: then result.trajectory and
+// result.limits are the final check of the current profiles at time scale 1.
+StageOutcome jerk_slow_downs(Pipeline& p, double& window, std::vector<Eigen::Vector3d>& acceleration, bool& checked) {
+  const TimingRequest& request = p.request;
+  TimingResult& result = p.result;
+  const kin::Vehicle& vehicle = request.vehicle;
+  Pieces& solved = p.fine;
+  // Fine-grid points that a peak or dip rule has flattened in an earlier round, per piece.
+  std::vector<std::vector<char>> flattened(solved.grids.size());
+  for (size_t k = 0; k < solved.grids.size(); ++k) flattened[k].assign(solved.grids[k].size(), 0);
+  for (int round = 0; round < kMaxJerkRounds; ++round) {
+    std::vector<SampleOrigin> origins;
+    std::vector<double> slow;
+    try {
+      result.trajectory = resample(p.profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
+    } catch (const std::length_error& e) {
+      return Failure{TimingStatus::InvalidRequest, e.what()};
+    }
+    result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, true, &slow);
+    checked = result.limits.max_ratio <= 1.0 + kCheckTolerance ||
+              uniform_slow_down(result.limits, true) <= 1.0 + kJerkUniformFinish;
+    if (checked) return std::nullopt;
+    if (round == 0) {
+      window *= 2.0;
+      // Ipopt's grid is too coarse to place slow-downs: they go on the fine grid, by reachability.
+      if (request.solver == Solver::Ipopt) {
+        for (size_t k = 0; k < p.splines.size(); ++k)
+          p.profiles[k] = PieceProfile{p.splines[k], solved.grids[k].s, solved.b[k]};
+        result.solver += " + reachability slow-downs for jerk";
+      }
+      continue;
+    }
+    const JerkCaps caps = jerk_caps(solved, origins, slow, flattened);
+    if (!apply_jerk_caps(p, caps)) return std::nullopt;
+    for (size_t k = 0; k < flattened.size(); ++k)
+      for (size_t i = 0; i < flattened[k].size(); ++i) flattened[k][i] |= caps.flattening[k][i];
+    ++result.jerk_slowdowns;
+  }
+  return std::nullopt;
+}
+
+// Stage 5: resample and check; slow down uniformly while a limit is exceeded between grid points.
+// `checked`: result.trajectory and result.limits already hold the check at scale 1.
+StageOutcome enforce_limits(Pipeline& p, bool checked, bool jerk, double window,
+                            std::vector<Eigen::Vector3d>& acceleration) {
+  const TimingRequest& request = p.request;
+  TimingResult& result = p.result;
+  const kin::Vehicle& vehicle = request.vehicle;
   double scale = 1.0;
   for (int attempt = 0;; ++attempt) {
     if (attempt > 0 || !checked) {
       try {
-        result.trajectory = resample(profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
+        result.trajectory = resample(p.profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
       } catch (const std::length_error& e) {
-        return fail(TimingStatus::InvalidRequest, e.what());
+        return Failure{TimingStatus::InvalidRequest, e.what()};
       } catch (const std::exception& e) {
-        return fail(TimingStatus::Infeasible, std::string("infeasible: ") + e.what());
+        return Failure{TimingStatus::Infeasible, std::string("infeasible: ") + e.what()};
       }
       result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, jerk);
     }
@@ -593,12 +670,20 @@ TimingResult time_path(const TimingRequest& request) {
       m << "limit check failed: " << result.limits.worst_limit << " at " << result.limits.max_ratio
         << " times its limit at t = " << result.limits.worst_time << " s";
       if (too_slow) m << " with the motion already " << request.max_slow_down << " times slower than the optimum";
-      return fail(TimingStatus::LimitCheckFailed, m.str());
+      return Failure{TimingStatus::LimitCheckFailed, m.str()};
     }
     scale *= uniform_slow_down(result.limits, jerk) * (1.0 + 1e-7);
   }
   result.time_scale = scale;
   result.jerk_window = window;
+  return std::nullopt;
+}
+
+// Stage 6: the notes on slow-downs and jerk smoothing, and the summary fields of an ok result.
+void finish(Pipeline& p, bool jerk) {
+  const TimingRequest& request = p.request;
+  TimingResult& result = p.result;
+  const double scale = result.time_scale, window = result.jerk_window;
   if (scale > 1.0 + 1e-12) {
     std::ostringstream m;
     if (!result.message.empty()) m << result.message << "; ";
@@ -619,9 +704,40 @@ TimingResult time_path(const TimingRequest& request) {
   result.limiting = result.limits.worst_limit;
   result.duration = result.trajectory.duration();
   result.status = TimingStatus::Ok;
-  result.total_time_s = seconds_since(t_start);
-  return result;
 }
+
+}  // namespace
+
+TimingResult time_path(const TimingRequest& request) {
+  const Clock::time_point t_start = Clock::now();
+  Pipeline p(request);
+  auto fail = [&](const Failure& f) {
+    p.result.status = f.status;
+    p.result.message = f.message;
+    p.result.total_time_s = seconds_since(t_start);
+    return std::move(p.result);
+  };
+  if (StageOutcome f = build_geometry(p)) {  // a rejected request is answered without a total time
+    p.result.status = f->status;
+    p.result.message = f->message;
+    return std::move(p.result);
+  }
+  if (StageOutcome f = solve(p)) return fail(*f);
+  p.result.optimum_duration = profile_duration(p.profiles);
+  if (StageOutcome f = check_sample_count(p)) return fail(*f);
+  const bool jerk = request.enforce_jerk && has_jerk_limits(request.vehicle);
+  double window = 0.0;
+  if (StageOutcome f = jerk_window_stage(p, jerk, window)) return fail(*f);
+  std::vector<Eigen::Vector3d> acceleration;
+  bool checked = false;
+  if (jerk && p.resolvable)
+    if (StageOutcome f = jerk_slow_downs(p, window, acceleration, checked)) return fail(*f);
+  if (StageOutcome f = enforce_limits(p, checked, jerk, window, acceleration)) return fail(*f);
+  finish(p, jerk);
+  p.result.total_time_s = seconds_since(t_start);
+  return std::move(p.result);
+}
+
 
 namespace {
 
