@@ -7,6 +7,8 @@
 ///  - rows  lo <= ca a + cb b + cv sqrt(b) <= hi  (acceleration-type and motor limits).
 /// cv is non-zero only for the motor voltage (back-EMF is proportional to speed, i.e. sqrt(b)): the
 /// reachability solver bounds that term conservatively by linear functions, Ipopt uses it exactly.
+/// The same objects check a timed sample (check()): the final check asks them, so a limit is defined
+/// in one place.
 
 #include "holoplan/kinematics/vehicle.hpp"
 
@@ -34,11 +36,37 @@ struct ConstraintRow {
   const char* limit = "";
 };
 
+/// A sample of a timed trajectory as the final check sees it (world frame, the trajectory's time).
+struct SampleState {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();        ///< (x_dot, y_dot, theta_dot)
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();    ///< (x_ddot, y_ddot, theta_ddot)
+  Eigen::Matrix3d body = Eigen::Matrix3d::Identity();        ///< world_to_body(theta)
+  Eigen::Vector3d actuator_rate = Eigen::Vector3d::Zero();   ///< A(theta) velocity: rod, front, rear sprocket
+  Eigen::Vector3d actuator_accel = Eigen::Vector3d::Zero();  ///< d/dt of actuator_rate
+};
+
+/// The families of LimitReport; how a ratio scales with a uniform slow-down t -> k t follows from it.
+enum class LimitFamily { Speed, Acceleration, Slip, Current, Voltage, Jerk };
+
+/// Receives |value| / limit for one limit at the sample being checked.
+class RatioSink {
+ public:
+  virtual ~RatioSink() = default;
+  virtual void note(double ratio, LimitFamily family, const char* limit) = 0;
+};
+
 /// One family of limits.
 class PathConstraint {
  public:
   virtual ~PathConstraint() = default;
   virtual const char* name() const = 0;
+  /// Reports the ratio |value| / limit of each of its limits at a timed sample.
+  virtual void check(const SampleState& sample, RatioSink& sink) const = 0;
+  /// Reports the ratios of the mean values over a step of h seconds from sample a to sample b, where
+  /// a mean can break a limit between samples (default: nothing). `a_rates`, `b_rates`: the samples'
+  /// actuator rates as written to the trajectory.
+  virtual void check_step(const Eigen::Vector3d& a_rates, const Eigen::Vector3d& b_rates, double h,
+                          RatioSink& sink) const;
   /// Upper bound on b = sdot^2 at the point (infinity when the constraint has none); `limit` gets the
   /// key of the tightest limit.
   virtual double max_b(const PathPoint& p, const char** limit) const;
@@ -54,6 +82,7 @@ class ActuatorSpeedConstraint final : public PathConstraint {
   explicit ActuatorSpeedConstraint(const kinematics::Vehicle& v) : vehicle_(v) {}
   const char* name() const override { return "actuator speed"; }
   double max_b(const PathPoint& p, const char** limit) const override;
+  void check(const SampleState& sample, RatioSink& sink) const override;
 
  private:
   kinematics::Vehicle vehicle_;
@@ -66,6 +95,10 @@ class ActuatorAccelerationConstraint final : public PathConstraint {
   const char* name() const override { return "actuator acceleration"; }
   int row_count() const override { return 3; }
   void rows(const PathPoint& p, ConstraintRow* out) const override;
+  void check(const SampleState& sample, RatioSink& sink) const override;
+  /// Mean actuator accelerations over the step (they can never exceed the limits either).
+  void check_step(const Eigen::Vector3d& a_rates, const Eigen::Vector3d& b_rates, double h,
+                  RatioSink& sink) const override;
 
  private:
   kinematics::Vehicle vehicle_;
@@ -77,6 +110,7 @@ class SlipSpeedConstraint final : public PathConstraint {
   explicit SlipSpeedConstraint(const kinematics::Vehicle& v) : vehicle_(v) {}
   const char* name() const override { return "slip speed"; }
   double max_b(const PathPoint& p, const char** limit) const override;
+  void check(const SampleState& sample, RatioSink& sink) const override;
 
  private:
   kinematics::Vehicle vehicle_;
@@ -96,6 +130,7 @@ class MotorConstraint final : public PathConstraint {
   const char* name() const override { return "motor"; }
   int row_count() const override { return 6; }
   void rows(const PathPoint& p, ConstraintRow* out) const override;
+  void check(const SampleState& sample, RatioSink& sink) const override;
 
  private:
   kinematics::Vehicle vehicle_;

@@ -226,85 +226,105 @@ kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin
   return traj;
 }
 
+namespace {
+
+// Collects the constraints' ratios into a LimitReport (and the per-sample slow-down factors).
+class ReportSink final : public RatioSink {
+ public:
+  ReportSink(LimitReport& report, std::vector<double>* slow_down) : r_(report), slow_down_(slow_down) {}
+  /// The sample the following notes belong to.
+  void at(size_t sample, double t) {
+    sample_ = sample;
+    t_ = t;
+  }
+  void note(double ratio, LimitFamily family, const char* limit) override {
+    double& worst = family_max(family);
+    worst = std::max(worst, ratio);
+    // How the value scales with a uniform slow-down: speed-type 1/k, acceleration-type 1/k^2, jerk 1/k^3.
+    const int root = family == LimitFamily::Acceleration || family == LimitFamily::Current ? 2
+                     : family == LimitFamily::Jerk                                         ? 3
+                                                                                           : 1;
+    if (slow_down_ && ratio > 1.0) {
+      const double f = root == 1 ? ratio : root == 2 ? std::sqrt(ratio) : std::cbrt(ratio);
+      (*slow_down_)[sample_] = std::max((*slow_down_)[sample_], f);
+    }
+    if (ratio > r_.max_ratio) {
+      r_.max_ratio = ratio;
+      r_.worst_limit = limit;
+      r_.worst_time = t_;
+    }
+  }
+
+ private:
+  double& family_max(LimitFamily family) {
+    switch (family) {
+      case LimitFamily::Speed: return r_.speed;
+      case LimitFamily::Acceleration: return r_.acceleration;
+      case LimitFamily::Slip: return r_.slip;
+      case LimitFamily::Current: return r_.current;
+      case LimitFamily::Voltage: return r_.voltage;
+      case LimitFamily::Jerk: break;
+    }
+    return r_.jerk;
+  }
+
+  LimitReport& r_;
+  std::vector<double>* slow_down_;
+  size_t sample_ = 0;
+  double t_ = 0.0;
+};
+
+}  // namespace
+
 LimitReport check_limits(const kin::TimedTrajectory& trajectory, const std::vector<Eigen::Vector3d>& world_acceleration,
-                         const kin::Vehicle& vehicle, bool use_motor_model, bool enforce_jerk,
-                         std::vector<double>* slow_down) {
+                         const std::vector<std::unique_ptr<PathConstraint>>& constraints,
+                         const kin::Vehicle& vehicle, bool enforce_jerk, std::vector<double>* slow_down) {
   LimitReport r;
   r.jerk_enforced = enforce_jerk && has_jerk_limits(vehicle);
   const kin::Geometry& g = vehicle.geometry;
   const kin::Limits& lim = vehicle.limits;
-  const double speed_limit[3] = {lim.rod_speed, lim.sprocket_speed, lim.sprocket_speed};
-  const double accel_limit[3] = {lim.rod_accel, lim.sprocket_accel, lim.sprocket_accel};
-  const char* speed_key[3] = {"rod_speed", "sprocket_speed", "sprocket_speed"};
-  const char* accel_key[3] = {"rod_accel", "sprocket_accel", "sprocket_accel"};
-  const bool motor = use_motor_model && vehicle.motor && vehicle.inertia;
-  const Eigen::Matrix3d jt = kin::jacobian(g).transpose();
   // world_to_actuator(g, theta) is inverse_jacobian(g) * world_to_body(theta) (and its derivative alike):
   // the constant factor once, the rotation once per sample (the jerk stage checks every round).
   const Eigen::Matrix3d ji = kin::inverse_jacobian(g);
   const size_t n = trajectory.samples.size();
   if (slow_down) slow_down->assign(n, 1.0);
-  // `root`: 1 for speed-type limits, 2 for acceleration-type, 3 for jerk (how the value scales with speed).
-  auto note = [&](double ratio, double& family, const char* key, double t, size_t sample = 0, int root = 0) {
-    family = std::max(family, ratio);
-    if (slow_down && root > 0 && ratio > 1.0) {
-      const double f = root == 1 ? ratio : root == 2 ? std::sqrt(ratio) : std::cbrt(ratio);
-      (*slow_down)[sample] = std::max((*slow_down)[sample], f);
-    }
-    if (ratio > r.max_ratio) {
-      r.max_ratio = ratio;
-      r.worst_limit = key;
-      r.worst_time = t;
-    }
-  };
+  ReportSink sink(r, slow_down);
   std::vector<Eigen::Vector3d> accel(n);
+  SampleState state;
   for (size_t k = 0; k < n; ++k) {
     const kin::TrajectorySample& s = trajectory.samples[k];
     const double theta = s.pose.theta;
-    const Eigen::Vector3d v = kin::to_vector(s.velocity);
-    const Eigen::Matrix3d body = kin::world_to_body(theta);
-    const Eigen::Matrix3d a = ji * body;
-    const Eigen::Vector3d u = a * v;
-    const Eigen::Vector3d& wa = world_acceleration.at(k);
-    accel[k] = a * wa + (ji * kin::world_to_body_derivative(theta)) * v * v.z();
-    for (int j = 0; j < 3; ++j) {
-      note(std::abs(u[j]) / speed_limit[j], r.speed, speed_key[j], s.t, k, 1);
-      note(std::abs(accel[k][j]) / accel_limit[j], r.acceleration, accel_key[j], s.t, k, 2);
-    }
-    note(kin::slip_speed(g, v.z()) / lim.slip_speed, r.slip, "slip_speed", s.t, k, 1);
-    if (motor) {
-      const kin::MotorModel& m = *vehicle.motor;
-      const Eigen::Vector3d mass(vehicle.inertia->mass, vehicle.inertia->mass, vehicle.inertia->yaw_inertia);
-      const Eigen::Vector3d tau = jt * mass.cwiseProduct(body * wa);
-      const double share[3] = {0.5, 1.0, 1.0};
-      for (int j = 0; j < 3; ++j) {
-        const double current = tau[j] * share[j] / (m.gear_ratio * m.gear_efficiency * m.back_emf_constant);
-        const double voltage = m.armature_resistance * current + m.back_emf_constant * m.gear_ratio * u[j];
-        note(std::abs(current) / m.current_limit, r.current, "current_limit", s.t, k, 2);
-        note(std::abs(voltage) / m.supply_voltage, r.voltage, "supply_voltage", s.t, k, 1);
-      }
-    }
+    state.velocity = kin::to_vector(s.velocity);
+    state.body = kin::world_to_body(theta);
+    const Eigen::Matrix3d a = ji * state.body;
+    state.actuator_rate = a * state.velocity;
+    state.acceleration = world_acceleration.at(k);
+    accel[k] = a * state.acceleration + (ji * kin::world_to_body_derivative(theta)) * state.velocity * state.velocity.z();
+    state.actuator_accel = accel[k];
+    sink.at(k, s.t);
+    for (const auto& c : constraints) c->check(state, sink);
   }
-  // Finite differences: mean accelerations over each step can never exceed the limits either.
+  const double jerk_limit[3] = {lim.rod_jerk.value_or(0.0), lim.sprocket_jerk.value_or(0.0),
+                                lim.sprocket_jerk.value_or(0.0)};
+  const char* jerk_key[3] = {"rod_jerk", "sprocket_jerk", "sprocket_jerk"};
+  // The jerk limits are no path constraint (the smoothing window enforces them): checked here.
+  auto note_jerk = [&](double ratio, const char* key) {
+    if (r.jerk_enforced)
+      sink.note(ratio, LimitFamily::Jerk, key);
+    else
+      r.jerk = std::max(r.jerk, ratio);
+  };
+  // Finite differences: mean values over each step can never exceed the limits either.
   for (size_t k = 0; k + 1 < n; ++k) {
     const kin::TrajectorySample& a = trajectory.samples[k];
     const kin::TrajectorySample& b = trajectory.samples[k + 1];
     const double h = b.t - a.t;
     if (h <= 0.0) continue;
-    const Eigen::Vector3d du = (kin::to_vector(b.actuators) - kin::to_vector(a.actuators)) / h;
+    sink.at(k, a.t);
+    for (const auto& c : constraints) c->check_step(kin::to_vector(a.actuators), kin::to_vector(b.actuators), h, sink);
     const Eigen::Vector3d dacc = (accel[k + 1] - accel[k]) / h;
-    const double jerk_limit[3] = {lim.rod_jerk.value_or(0.0), lim.sprocket_jerk.value_or(0.0),
-                                  lim.sprocket_jerk.value_or(0.0)};
-    const char* jerk_key[3] = {"rod_jerk", "sprocket_jerk", "sprocket_jerk"};
-    for (int j = 0; j < 3; ++j) {
-      note(std::abs(du[j]) / accel_limit[j], r.acceleration, accel_key[j], a.t, k, 2);
-      if (jerk_limit[j] <= 0.0) continue;
-      const double ratio = std::abs(dacc[j]) / jerk_limit[j];
-      if (r.jerk_enforced)
-        note(ratio, r.jerk, jerk_key[j], a.t, k, 3);
-      else
-        r.jerk = std::max(r.jerk, ratio);
-    }
+    for (int j = 0; j < 3; ++j)
+      if (jerk_limit[j] > 0.0) note_jerk(std::abs(dacc[j]) / jerk_limit[j], jerk_key[j]);
   }
   // The jerk a reader of the trajectory file sees: second divided differences of the actuator rates.
   for (size_t k = 1; k + 1 < n; ++k) {
@@ -316,19 +336,17 @@ LimitReport check_limits(const kin::TimedTrajectory& trajectory, const std::vect
     const Eigen::Vector3d d0 = (kin::to_vector(b.actuators) - kin::to_vector(a.actuators)) / h0;
     const Eigen::Vector3d d1 = (kin::to_vector(c.actuators) - kin::to_vector(b.actuators)) / h1;
     const Eigen::Vector3d jerk = 2.0 * (d1 - d0) / (h0 + h1);
-    const double jerk_limit[3] = {lim.rod_jerk.value_or(0.0), lim.sprocket_jerk.value_or(0.0),
-                                  lim.sprocket_jerk.value_or(0.0)};
-    const char* jerk_key[3] = {"rod_jerk", "sprocket_jerk", "sprocket_jerk"};
-    for (int j = 0; j < 3; ++j) {
-      if (jerk_limit[j] <= 0.0) continue;
-      const double ratio = std::abs(jerk[j]) / jerk_limit[j];
-      if (r.jerk_enforced)
-        note(ratio, r.jerk, jerk_key[j], b.t, k, 3);
-      else
-        r.jerk = std::max(r.jerk, ratio);
-    }
+    sink.at(k, b.t);
+    for (int j = 0; j < 3; ++j)
+      if (jerk_limit[j] > 0.0) note_jerk(std::abs(jerk[j]) / jerk_limit[j], jerk_key[j]);
   }
   return r;
+}
+
+LimitReport check_limits(const kin::TimedTrajectory& trajectory, const std::vector<Eigen::Vector3d>& world_acceleration,
+                         const kin::Vehicle& vehicle, bool use_motor_model, bool enforce_jerk) {
+  return check_limits(trajectory, world_acceleration, vehicle_constraints(vehicle, use_motor_model), vehicle,
+                      enforce_jerk);
 }
 
 }  // namespace holoplan::timing

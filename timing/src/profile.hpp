@@ -14,9 +14,12 @@
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/timing/limit_check.hpp"
+
+#include "constraint.hpp"
 #include "path_spline.hpp"
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,6 +55,19 @@ kinematics::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, co
 
 /// Duration of the profile resampled with `jerk_window` W at time scale 1: profile_duration + W per piece.
 double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window);
+
+/// Checks every limit on the samples: each constraint's check() and check_step() (the same objects
+/// that bound the solver; vehicle_constraints(vehicle, use_motor_model)), and the jerk limits, which
+/// count when the vehicle has them and `enforce_jerk` (jerk = finite differences of the actuator
+/// accelerations between neighbouring samples). `world_acceleration` as from resample().
+/// `slow_down` (optional) receives per sample the factor by which the speed there would have to drop
+/// for the sample to pass under a uniform slow-down (speed-type ratio, sqrt of acceleration-type, cube
+/// root of jerk; 1 when within the limits; a step's ratios go to its earlier sample).
+LimitReport check_limits(const kinematics::TimedTrajectory& trajectory,
+                         const std::vector<Eigen::Vector3d>& world_acceleration,
+                         const std::vector<std::unique_ptr<PathConstraint>>& constraints,
+                         const kinematics::Vehicle& vehicle, bool enforce_jerk = false,
+                         std::vector<double>* slow_down = nullptr);
 
 /// True when the vehicle file gives rod_jerk or sprocket_jerk.
 bool has_jerk_limits(const kinematics::Vehicle& vehicle);

@@ -620,7 +620,7 @@ StageOutcome jerk_slow_downs(Pipeline& p, double& window, std::vector<Eigen::Vec
     } catch (const std::length_error& e) {
       return Failure{TimingStatus::InvalidRequest, e.what()};
     }
-    result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, true, &slow);
+    result.limits = check_limits(result.trajectory, acceleration, p.constraints, vehicle, true, &slow);
     checked = result.limits.max_ratio <= 1.0 + kCheckTolerance ||
               uniform_slow_down(result.limits, true) <= 1.0 + kJerkUniformFinish;
     if (checked) return std::nullopt;
@@ -660,7 +660,7 @@ StageOutcome enforce_limits(Pipeline& p, bool checked, bool jerk, double window,
       } catch (const std::exception& e) {
         return Failure{TimingStatus::Infeasible, std::string("infeasible: ") + e.what()};
       }
-      result.limits = check_limits(result.trajectory, acceleration, vehicle, request.use_motor_model, jerk);
+      result.limits = check_limits(result.trajectory, acceleration, p.constraints, vehicle, jerk);
     }
     if (result.limits.max_ratio <= 1.0 + kCheckTolerance) break;
     const bool too_slow = result.trajectory.duration() > request.max_slow_down * result.optimum_duration;

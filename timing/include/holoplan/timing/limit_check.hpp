@@ -26,16 +26,13 @@ struct LimitReport {
   double worst_time = 0.0;    ///< s
 };
 
-/// Checks every limit on the samples, as time_path() checks its own output. `world_acceleration`:
-/// (x_ddot, y_ddot, theta_ddot) per sample, world frame. The motor families are
-/// checked when the vehicle has motor and inertia data and `use_motor_model`; the jerk limits count
-/// when the vehicle has them and `enforce_jerk` (jerk = finite difference of the actuator accelerations
-/// between neighbouring samples). `slow_down` (optional) receives per sample the factor by which the
-/// speed there would have to drop for the sample to pass under a uniform slow-down (speed-type ratio,
-/// sqrt of acceleration-type, cube root of jerk; 1 when within the limits; jerk goes to the earlier sample).
+/// Checks every limit of `vehicle` on the samples, as time_path() checks its own output: actuator
+/// speeds and accelerations (at the samples and as means over each step), slip speed, the motor
+/// current and voltage when the vehicle has motor and inertia data and `use_motor_model`, and the jerk
+/// limits (finite differences) when it has them and `enforce_jerk`. `world_acceleration`: per sample,
+/// (x_ddot, y_ddot, theta_ddot) in the world frame.
 LimitReport check_limits(const kinematics::TimedTrajectory& trajectory,
                          const std::vector<Eigen::Vector3d>& world_acceleration, const kinematics::Vehicle& vehicle,
-                         bool use_motor_model = true, bool enforce_jerk = false,
-                         std::vector<double>* slow_down = nullptr);
+                         bool use_motor_model = true, bool enforce_jerk = false);
 
 }  // namespace holoplan::timing
