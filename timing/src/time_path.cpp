@@ -45,6 +45,15 @@ const char* to_string(TimingStatus s) {
   return "unknown";
 }
 
+const char* to_string(TimingFallback f) {
+  switch (f) {
+    case TimingFallback::None: return "none";
+    case TimingFallback::IpoptFailed: return "ipopt failed";
+    case TimingFallback::IpoptGridTooCoarse: return "ipopt grid too coarse";
+  }
+  return "unknown";
+}
+
 std::string TimingRequest::validate() const {
   if (std::string e = vehicle.validate(); !e.empty()) return "vehicle: " + e;
   if (!(dt > 0.0) || !std::isfinite(dt)) return "dt must be positive and finite";
@@ -427,10 +436,12 @@ void solve_ipopt_stage(Pipeline& p, const Pieces& pieces) {
   // Of Ipopt's profile over the fine grid's when it ran, else of the largest grid's warm start.
   const double excess = o.ok ? pieces_duration(coarse) / result.reachability_duration - 1.0 : sized.sized_gap;
   if (too_coarse || (o.ok && request.grid_points == 0 && excess > kIpoptWorstGap)) {
-    std::ostringstream solver;
-    solver << "reachability (the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
-           << " % slower than the fine grid)";
-    result.solver = solver.str();
+    std::ostringstream reason;
+    reason << "the Ipopt grid, " << kMaxIpoptPoints << " points at most, was " << 100.0 * excess
+           << " % slower than the fine grid";
+    result.fallback = TimingFallback::IpoptGridTooCoarse;
+    result.fallback_reason = reason.str();
+    result.solver = "reachability (" + result.fallback_reason + ")";
   } else if (o.ok) {
     int coarse_total = 0;
     for (size_t k = 0; k < p.splines.size(); ++k) {
@@ -440,6 +451,8 @@ void solve_ipopt_stage(Pipeline& p, const Pieces& pieces) {
     result.solver = "ipopt";
     result.grid_points = coarse_total;
   } else {
+    result.fallback = TimingFallback::IpoptFailed;
+    result.fallback_reason = o.status;
     result.solver = "reachability (ipopt failed: " + o.status + ")";
     result.message = "Ipopt failed (" + o.status + "); used the reachability solution";
   }

@@ -66,6 +66,15 @@ const char* to_string(TimingStatus s);
 /// fails with InvalidRequest before the samples are allocated.
 constexpr std::size_t kMaxTrajectorySamples = 10'000'000;
 
+/// Whether the trajectory is the requested solver's own answer, or what replaced it.
+enum class TimingFallback {
+  None,
+  IpoptFailed,         ///< Ipopt failed or had no warm start: the fine grid's reachability profile is used
+  IpoptGridTooCoarse,  ///< Ipopt's largest grid was too coarse to get near the fine grid's optimum: ditto
+};
+/// "none", "ipopt failed", "ipopt grid too coarse".
+const char* to_string(TimingFallback f);
+
 struct TimingRequest {
   kinematics::Path path;        ///< poses in order, theta unwrapped
   kinematics::Vehicle vehicle;  ///< geometry and limits
@@ -97,6 +106,8 @@ struct TimingResult {
   kinematics::TimedTrajectory trajectory;  ///< empty unless ok()
   double duration = 0.0;                   ///< s
   std::string solver;              ///< what produced the trajectory, e.g. "ipopt", "reachability (ipopt failed: ...)"
+  TimingFallback fallback = TimingFallback::None;  ///< set when `solver` is not the requested one
+  std::string fallback_reason;     ///< why, e.g. Ipopt's status name; empty without a fallback
   int grid_points = 0;             ///< grid points of the solver that produced it
   int ipopt_iterations = 0;
   double reachability_time_s = 0.0;  ///< reachability solve(s), including grid set-up
