@@ -14,24 +14,14 @@
 /// (ratio <= 1 + 1e-6); if the grid solution overshoots a limit between grid points, the whole
 /// trajectory is slowed uniformly by the factor `time_scale` (>= 1) until it passes.
 /// Jerk limits (rod_jerk, sprocket_jerk), when the vehicle file gives them and `enforce_jerk`: the
-/// solver's profile (piecewise-constant path acceleration) is smoothed by a moving average over
-/// W = accel / jerk seconds per rest-to-rest piece (timing/src/profile.hpp), which on a straight line is the
-/// time-optimal S-curve; if that breaks a limit, W doubles (a switch from full acceleration to full
-/// braking needs 2 accel / jerk) and local slow-downs by reachability on the fine grid follow where
-/// the smoothed trajectory still breaks one (e.g. jerk from curvature changes of the path at speed).
-/// The final check then includes the jerk (finite differences at dt) under the same 1e-6 rule.
-/// `optimum_duration` keeps the jerk-free optimum's duration for comparison.
+/// solver's profile is smoothed by a moving average over a window of accel / jerk seconds per
+/// rest-to-rest piece (the time-optimal S-curve on a straight line), widened and followed by local
+/// slow-downs where that still breaks a limit; the final check then includes the jerk.
 ///
-/// Solvers. Reachability runs on ~1000 points (adaptive in curvature, plus every spline knot), refined
-/// where a limit breaks between grid points. Ipopt runs on a smaller grid chosen among those points
-/// where the reachability profile bends, sized by reachability alone (from 150 points, grown by a
-/// fitted power law until the coarse optimum is within 0.3% of the fine grid's duration, at most 600)
-/// and then solved once, warm-started from reachability on that grid, with only the rows that the warm
-/// start uses to >= 95% of their limit (the others are checked on the solution and added if broken).
-/// The discretisation (rows at both ends of each constant-acceleration interval) is conservative and
-/// first order in the spacing, so Ipopt's duration is slightly above the fine reachability's. With the
-/// motor model Ipopt handles the back-EMF term exactly, reachability by tangent/chord bounds
-/// re-linearised until converged. Times in the result are wall clock.
+/// Solvers: reachability on a fine grid (TOPP-RA style, no dependency); Ipopt on a coarser grid placed
+/// where the reachability profile bends and warm-started from it, falling back to the fine grid's
+/// profile (TimingResult::fallback says why); two trapezoid baselines. docs/timing.md has the stages,
+/// the grid sizes and the measured figures.
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -93,8 +83,7 @@ struct TimingRequest {
   bool enforce_jerk = true;
   /// The trajectory may take at most this many times the jerk-free optimum's duration (smoothing for
   /// jerk, local and uniform slow-downs); beyond that the timing fails (LimitCheckFailed), e.g. when jerk
-  /// limits are far too small for the acceleration limits. (With factory-agv's jerk limits the smoothing
-  /// alone exceeds 10 times the optimum for moves shorter than ~0.06 mm.)
+  /// limits are far too small for the acceleration limits (or the move is very short).
   double max_slow_down = 10.0;
 
   /// Empty when usable, else what is wrong (naming the path row or field).
