@@ -69,9 +69,7 @@ std::vector<double> profile_grid(const TimingGrid& grid, const std::vector<doubl
   double bend_mass = 0.0;
   auto accel = [&](int i) { return (b[i + 1] - b[i]) / (2.0 * (grid.s[i + 1] - grid.s[i])); };
   // |b''| / b: a point's loss of speed (the discretisation error, ~ the change of acceleration there)
-  // costs more time where the vehicle is slow (dt = ds / sdot). Measured on 8 curvy factory station
-  // paths against |b''| alone: 9-22% fewer points for the accepted gap, and smaller gaps (0.17-0.25%
-  // instead of 0.23-0.38%, the 600-point cap no longer reached).
+  // costs more time where the vehicle is slow (dt = ds / sdot); docs/timing.md has the comparison.
   double fastest = 0.0;
   for (double v : b) fastest = std::max(fastest, v);
   const double slowest = 1e-6 * fastest;  // rest points: b = 0

@@ -304,12 +304,10 @@ IpoptOutcome solve_with_ipopt(const std::vector<const TimingGrid*>& grids,
   app->Options()->SetStringValue("sb", "yes");  // no banner on stdout
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("linear_solver", "mumps");
-  // AMD ordering: the KKT matrix is banded (neighbouring grid points only); measured ~10% less CPU than
-  // MUMPS's automatic choice on the station paths.
+  // AMD ordering: the KKT matrix is banded (neighbouring grid points only); docs/timing.md has the figures.
   app->Options()->SetIntegerValue("mumps_pivot_order", 0);
   // Iterative refinement only when a back-solve's residual asks for it (Ipopt's default is at least
-  // one step per solve): same iterations and durations on the factory station paths, 8-14% fewer
-  // instructions in Ipopt (callgrind; wall-clock differences drown in the machine's load).
+  // one step per solve): the solutions are the same, the solves cheaper.
   app->Options()->SetIntegerValue("min_refinement_steps", 0);
   app->Options()->SetStringValue("hessian_approximation", "exact");
   app->Options()->SetNumericValue("tol", settings.tolerance);
