@@ -70,8 +70,10 @@ TEST(PlanCli, StationsToPathCsvAndJson) {
 TEST(PlanCli, OutTimesThePathWhereItsSplineWouldTouchAWall) {
   // dock_3 -> cnc_3 turns next to a wall: the spline through the path left the free space
   // there (exit 4 until 2026-12-17); now the vehicle rests where it would, and the trajectory is written.
+  // The pair plans in well under a second; the wide limit keeps a loaded machine or the sanitizer build
+  // from cutting the pipeline's later stages, which would give another path.
   const std::string traj = ::testing::TempDir() + "plan_cli_d3_c3.csv";
-  const CliRun r = run_cli(factory_args() + " --from dock_3 --to cnc_3 --json --out " + traj);
+  const CliRun r = run_cli(factory_args() + " --from dock_3 --to cnc_3 --time-limit 10 --json --out " + traj);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto timing = nlohmann::json::parse(r.out)["timing"];
   EXPECT_TRUE(timing["trajectory_collision_free"].get<bool>());
