@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "context_impl.hpp"
+#include "holoplan/core/angles.hpp"
 #include "holoplan/planner/path_postprocess.hpp"
 #include "holoplan/planner/planner_registry.hpp"
 
@@ -20,36 +21,31 @@ using Clock = std::chrono::steady_clock;
 using kinematics::Path;
 using kinematics::Pose;
 
-// One-layer paths costing more than kLayeredSearchTrigger times the inscribed disc's path (plus the
-// start-to-goal turn) also get the disc's track and, on graphs up to kSecondOpinionNodes nodes,
-// the layered search (see plan()).
+// The default pipeline's tuning (docs/planner.md, "Tuning constants", has the figures behind each).
+// A candidate costing more than kLayeredSearchTrigger times the inscribed disc's path (plus the
+// start-to-goal turn) gets a second opinion: the disc's track and, on graphs up to
+// kSecondOpinionNodes nodes, the layered search.
 constexpr double kLayeredSearchTrigger = 1.03;
-// Large fine maps (bitmap graphs over kSecondOpinionNodes nodes) are where speed comes first: the
-// searches there are weighted A* (kLargeMapHeuristicWeight; the shortcut recovers most of it) and
-// the second opinion runs only when nothing was found. The factory's graph has 250 k nodes, willow
-// 2010's 344 k, stata's 562 k; the Nav2 warehouse's 106 k (one of its paths went 1.09 -> 1.01 x the
-// disc bound with the second opinion). Optimal A* on the factory leaves 2 of 100 queries unsolved
-// in 1 s and triples the p95; on the 10 cm willow map (307 k nodes, exact checks) it finds the
-// shorter route of a 56 m query (1.062 -> 1.048 x the bound).
+// Large fine maps (bitmap graphs over kSecondOpinionNodes nodes) are where speed comes first: their
+// searches are weighted A* (the shortcut recovers most of the length) and the second opinion runs
+// only when nothing was found.
 constexpr int kSecondOpinionNodes = 200000;
 constexpr double kLargeMapHeuristicWeight = 1.5;
-// Half window (m along the dense path) of the final heading smoothing. On the bundled factory's 60
-// random station pairs +-18 cm took the drive time down by 6.1 % on average (+-9 cm and +-27 cm
-// did no better; docs/planner.md, step 7).
+// Half window (m along the dense path) of the final heading smoothing.
 constexpr double kHeadingSmoothing = 0.18;
 // The disc track's first try keeps this fraction of the inscribed radius more clearance; a track
 // whose path is at most kTrackAsShortAsDisc x the disc's length ends the tries.
 constexpr double kGuideMargin = 0.1;
 constexpr double kTrackAsShortAsDisc = 1.01;
-// How far (m) the disc track's heading pass may shift its fine search's line through a gap where
-// no heading reaches along the track: willow full's 0.50 m gap passes the 0.50 m square within
-// ~1.5 mm of a line that runs 1-12 mm off the gap's middle.
+// How far (m) the disc track's heading pass may shift its fine search's line through a gap where no
+// heading reaches along the track (a gap as wide as the footprint is passed only near its middle).
 constexpr double kPinchShift = 0.02;
-// Shares of the time left that the one-layer searches, and on bitmap graphs a layered search
-// before the disc track, may take (an exhaustive search on a 300 k-node map takes ~0.7 s).
+// Shares of the time left that the one-layer searches, a layered search before the disc track (on
+// bitmap graphs) and a larger disc's search may take, so that an exhaustive search on a large map
+// leaves time for the other attempts.
 constexpr double kOneLayerShare = 0.4;
 constexpr double kLayeredShare = 0.5;
-constexpr double kMarginTrackShare = 0.5;  // the searches for a disc larger than the inscribed one
+constexpr double kMarginTrackShare = 0.5;
 
 // What plan() keeps of its time limit for the work after a stopped search: at most 5 ms, 1 % of it.
 constexpr double kWrapUpS = 0.005;
@@ -77,7 +73,7 @@ void pin_ends(Path& path, const maps::Pose2& start, const maps::Pose2& goal) {
   path.front() = {start.x, start.y, start.theta};
   unwrap_headings(path);
   double last = path.back().theta;
-  path.back() = {goal.x, goal.y, last + std::remainder(goal.theta - last, 2.0 * 3.14159265358979323846)};
+  path.back() = {goal.x, goal.y, last + core::wrap_angle(goal.theta - last)};
 }
 
 }  // namespace
@@ -106,7 +102,7 @@ Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, co
   };
   // The heading pass can only help when the path turns more than start and goal force.
   const double rotation = total_rotation(sparse);
-  const double needed = std::fabs(std::remainder(request.goal.theta - request.start.theta, 2.0 * 3.14159265358979323846));
+  const double needed = std::fabs(core::wrap_angle(request.goal.theta - request.start.theta));
   const bool heading_pass = rotation > needed + 1e-6;
   HeadingPassParams hp_fewer_turns = hp;  // where it is to remove rotation
   hp_fewer_turns.max_rotation = rotation;
@@ -156,10 +152,6 @@ Path postprocess(const PlannerContext::Impl& ctx, const PlanRequest& request, co
 }
 
 }  // namespace detail
-
-namespace {
-using detail::postprocess;
-}  // namespace
 
 StopCondition StopCondition::after(double seconds) {
   StopCondition s;
@@ -256,246 +248,327 @@ long first_collision(const PlannerContext& context, const kinematics::Path& path
   return first_collision(path, context.checker());
 }
 
-PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& deadline) {
-  const auto t0 = Clock::now();
-  // The searches stop a little early, so that what runs after them (the cost, the result) still
-  // returns within the deadline: a stopped search overran a 1 s limit by up to 2 ms.
+namespace {
+
+// Sets the status; a solved path gets its headings smoothed (unless the time is up: the limit comes
+// first), its cost and the planning time.
+PlanResult finish(PlanResult result, PlanStatus status, std::string message, const PlannerContext::Impl& ctx,
+                  const PlanRequest& request, const StopCondition& stop, Clock::time_point t0) {
+  result.status = status;
+  result.message = std::move(message);
+  if (status == PlanStatus::Solved && request.smooth && !stop.should_stop()) {
+    const int half_window = std::max(1, static_cast<int>(std::lround(kHeadingSmoothing / request.output_spacing)));
+    Path smoothed = smooth_headings(result.path, ctx.checker, half_window);
+    if (!std::equal(smoothed.begin(), smoothed.end(), result.path.begin(),
+                    [](const Pose& a, const Pose& b) { return a.theta == b.theta; }))
+      result.stages.push_back("smooth-headings");
+    result.path = std::move(smoothed);
+  }
+  result.planning_time_s = seconds_since(t0);
+  if (status == PlanStatus::Solved) result.cost = evaluate_path(result.path, request.cost, &ctx.checker);
+  return result;
+}
+
+// The bad-input status of a request whose start or goal is unusable (Solved when both are fine).
+PlanStatus check_ends(const PlannerContext::Impl& ctx, const PlanRequest& request, std::string& message) {
+  if (std::string p = request.validate(); !p.empty()) {
+    message = std::move(p);
+    return PlanStatus::InvalidRequest;
+  }
+  const auto fail = [&](PlanStatus status, const char* which, const maps::Pose2& pose, const char* what) {
+    message = std::string(which) + " " + fmt_pose(pose) + what;
+    return status;
+  };
+  if (!ctx.grid.contains(request.start.x, request.start.y))
+    return fail(PlanStatus::StartOutsideMap, "start", request.start, " is outside the map");
+  if (!ctx.grid.contains(request.goal.x, request.goal.y))
+    return fail(PlanStatus::GoalOutsideMap, "goal", request.goal, " is outside the map");
+  if (!ctx.checker.is_free(request.start))
+    return fail(PlanStatus::StartInCollision, "start", request.start, ": the footprint collides");
+  if (!ctx.checker.is_free(request.goal))
+    return fail(PlanStatus::GoalInCollision, "goal", request.goal, ": the footprint collides");
+  return PlanStatus::Solved;
+}
+
+// The searches stop a little early, so that what runs after them (the cost, the result) still returns
+// within the caller's deadline.
+StopCondition search_deadline(const StopCondition& deadline) {
   StopCondition stop = deadline;
   if (deadline.deadline != Clock::time_point::max())
     stop.deadline -= std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(std::min(kWrapUpS, kWrapUpShare * deadline.remaining_s())));
+  return stop;
+}
+
+// Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
+Path turning_poses(const Path& path) {
+  Path sparse{path.front()};
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const Pose& a = path[i - 1];
+    const Pose& b = path[i];
+    const Pose& c = path[i + 1];
+    const bool turns = std::fabs((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x)) > 1e-9;
+    if (turns || b.theta != a.theta || c.theta != b.theta) sparse.push_back(b);
+  }
+  sparse.push_back(path.back());
+  return sparse;
+}
+
+// The default pipeline's searches on one query (docs/planner.md): one heading layer, all layers, and
+// the inscribed disc's tracks with headings from the heading pass. Every attempt that finds a path
+// post-processes it into a candidate; the cheapest candidate is the answer.
+class DefaultPipeline {
+ public:
+  DefaultPipeline(PlannerContext::Impl& ctx, const PlanRequest& request, const StopCondition& stop,
+                  PlanResult& result, std::vector<std::string>& tried)
+      : ctx_(ctx), request_(request), stop_(stop), result_(result), tried_(tried),
+        rotation_weight_(request.cost.rotation_weight()),
+        large_fine_map_(ctx.graph.node_count() > kSecondOpinionNodes && ctx.graph.uses_bitmaps()),
+        heuristic_weight_(large_fine_map_ ? kLargeMapHeuristicWeight : 1.0),
+        least_turn_cost_(rotation_weight_ * std::fabs(core::wrap_angle(request.goal.theta - request.start.theta))) {}
+
+  // Runs the attempts; true when there is a candidate (then in result.path and result.waypoints).
+  bool run() {
+    const bool found = one_layer_searches();
+    // Bitmap graphs search all layers fast: after a failed one-layer search that comes first there
+    // (on coarse maps the disc track is the cheaper first try).
+    if (!found && ctx_.graph.uses_bitmaps()) layered(share_of_remaining(kLayeredShare));
+    if (disc_track_wanted()) disc_tracks(found);
+    // A layered search stopped at its share gets the rest of the time.
+    if (best_path_.empty() && (!layered_done_ || !search_exhausted_)) layered(stop_);
+    if (best_path_.empty()) return false;
+    result_.path = std::move(best_path_);
+    result_.waypoints = std::move(best_waypoints_);
+    return true;
+  }
+  // true when the search with heading layers ran to the end of its graph without a path.
+  bool search_exhausted() const { return search_exhausted_; }
+
+ private:
+  static constexpr double kNoCandidate = std::numeric_limits<double>::infinity();
+
+  // Searches at the start heading's layer, then at the goal heading's; an optimal search on a bitmap
+  // graph that its share stopped tries again as weighted A*, which is several times faster.
+  bool one_layer_searches() {
+    const int start_layer = ctx_.graph.nearest_layer(request_.start.theta);
+    const int goal_layer = ctx_.graph.nearest_layer(request_.goal.theta);
+    const StopCondition first_stop = share_of_remaining(kOneLayerShare);
+    bool found = attempt(in_layer(request_.start, start_layer), in_layer(request_.goal, start_layer), false,
+                         "search:start-heading", first_stop, heuristic_weight_);
+    if (!found && !first_stop.should_stop() && goal_layer != start_layer)
+      found = attempt(in_layer(request_.start, goal_layer), in_layer(request_.goal, goal_layer), false,
+                      "search:goal-heading", first_stop, heuristic_weight_);
+    if (!found && first_stop.should_stop() && !large_fine_map_ && ctx_.graph.uses_bitmaps() && !stop_.should_stop())
+      found = attempt(in_layer(request_.start, start_layer), in_layer(request_.goal, start_layer), false,
+                      "search:start-heading-weighted", share_of_remaining(kOneLayerShare), kLargeMapHeuristicWeight);
+    return found;
+  }
+
+  // The disc's track is tried when there is no candidate yet, or (except on large fine maps, where
+  // its heading pass over long paths is too slow) when the candidate costs much more than the straight
+  // line and the unavoidable turn.
+  bool disc_track_wanted() const {
+    const double straight = std::hypot(request_.goal.x - request_.start.x, request_.goal.y - request_.start.y);
+    return ctx_.graph.headings_matter() && !stop_.should_stop() &&
+           (best_path_.empty() ||
+            (!large_fine_map_ && best_cost_ > kLayeredSearchTrigger * (straight + least_turn_cost_)));
+  }
+
+  // The inscribed disc's shortest path, then tracks of slightly larger discs (which keep off the walls,
+  // where the footprint can turn) and the inscribed disc's own track as the last resort; then the
+  // layered search when the candidate is still far from the disc's length.
+  void disc_tracks(bool one_layer_found) {
+    const maps::Point2 from{request_.start.x, request_.start.y}, to{request_.goal.x, request_.goal.y};
+    const double r_in = ctx_.graph.usable_clearance();
+    const double shorter_than =
+        best_path_.empty() ? std::numeric_limits<double>::infinity() : best_length_ / kLayeredSearchTrigger;
+    const detail::DiscPath disc = ctx_.search.disc_path(ctx_.graph, from, to, r_in, shorter_than, stop_);
+    for (const double margin : {kGuideMargin * r_in, 0.4 * kGuideMargin * r_in, 0.0}) {
+      if (disc.points.empty() || stop_.should_stop()) break;
+      // A larger disc's search may detour round the gaps it no longer passes: it gets a share of the
+      // time left, so that the smaller margins still have a turn.
+      const detail::DiscPath track =
+          margin > 0.0 ? ctx_.search.disc_path(ctx_.graph, from, to, r_in + margin, shorter_than,
+                                               share_of_remaining(kMarginTrackShare))
+                       : disc;
+      if (track.points.empty()) continue;
+      const double length = guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
+      if (near_disc(disc.length) || length <= kTrackAsShortAsDisc * disc.length) break;
+    }
+    if (!layered_done_ && (best_path_.empty() || (!near_disc(disc.length) &&
+                                                  (!one_layer_found || ctx_.graph.node_count() <= kSecondOpinionNodes))))
+      layered(stop_);
+  }
+
+  // A candidate is near the disc when it costs at most the trigger times the disc's length plus the
+  // unavoidable turn: a path as short as the disc's that turns much more is no better.
+  bool near_disc(double disc_length) const {
+    return best_cost_ <= kLayeredSearchTrigger * (disc_length + least_turn_cost_);
+  }
+
+  // The search with all heading layers (turns anywhere).
+  void layered(const StopCondition& until) {
+    layered_done_ = true;
+    if (!until.should_stop()) attempt(request_.start, request_.goal, true, "search:layers", until, heuristic_weight_);
+  }
+
+  // Post-processes a raw candidate and keeps it when it is the cheapest so far; returns its length, or
+  // kNoCandidate when it collides or is dropped (once there is a candidate, later ones are dropped when
+  // the time is up).
+  double consider(const Path& raw_candidate) {
+    Path waypoints;
+    const bool droppable = !best_path_.empty();
+    Path dense = detail::postprocess(ctx_, request_, raw_candidate, result_.stages, &waypoints,
+                                     droppable ? &stop_ : nullptr);
+    if (dense.empty()) return kNoCandidate;
+    const PathCost c = evaluate_path(dense, request_.cost, &ctx_.checker);
+    if (c.total < best_cost_) {
+      best_cost_ = c.total;
+      best_length_ = c.translation_length;
+      best_path_ = std::move(dense);
+      best_waypoints_ = std::move(waypoints);
+    }
+    return c.translation_length;
+  }
+
+  // One any-angle search from s to g (one layer, or all layers when `rotations`); true when its path
+  // became a candidate.
+  bool attempt(const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name,
+               const StopCondition& until, double weight) {
+    detail::SearchOutcome o = ctx_.search.run(ctx_.graph, s, g, rotation_weight_, rotations, until, weight);
+    result_.stages.push_back(name);
+    if (o.kind != detail::SearchOutcome::Kind::Found) {
+      const bool exhausted = o.kind == detail::SearchOutcome::Kind::Exhausted;
+      if (rotations) search_exhausted_ = exhausted;
+      std::string what = rotations ? "any-angle search with heading layers" : "one-layer search";
+      if (weight > 1.0) what += " (weighted A*)";
+      tried_.push_back(what + ": " + (exhausted ? "no path on the search graph" : "stopped") + " after " +
+                       std::to_string(o.expansions) + " expansions");
+      return false;
+    }
+    Path candidate = to_path(o.waypoints);
+    // Single-layer searches ran at one heading; the true start/goal headings are pinned by rotations
+    // in place at the ends (moved by the heading pass where they do not fit).
+    if (std::fabs(core::wrap_angle(s.theta - request_.start.theta)) > 1e-12)
+      candidate.insert(candidate.begin(), {request_.start.x, request_.start.y, request_.start.theta});
+    if (std::fabs(core::wrap_angle(g.theta - request_.goal.theta)) > 1e-12)
+      candidate.push_back({request_.goal.x, request_.goal.y, request_.goal.theta});
+    unwrap_headings(candidate);
+    return std::isfinite(consider(candidate));
+  }
+
+  // The disc's track with headings from the heading pass (turns checked between its samples), then
+  // the usual post-processing. Returns the candidate's length (or kNoCandidate).
+  double guided_attempt(const std::vector<maps::Point2>& points, const char* name) {
+    result_.stages.push_back(name);
+    Path track;
+    for (const maps::Point2& p : points) track.push_back({p.x, p.y, request_.start.theta});
+    HeadingPassParams hp;
+    hp.sample_spacing = std::clamp(0.25 * ctx_.grid.resolution, 0.01, 0.25);
+    hp.headings = 144;
+    hp.max_step = 0.09;
+    hp.max_repairs = 16;
+    hp.pinch_shift = kPinchShift;
+    // Like post-processing, the heading pass gives up at the time limit only when there is a path.
+    const bool droppable = !best_path_.empty();
+    hp.stop = droppable ? &stop_ : nullptr;
+    const std::optional<Path> headed =
+        assign_headings(track, ctx_.checker, request_.start.theta, request_.goal.theta, hp);
+    if (!headed || (droppable && stop_.should_stop())) {
+      tried_.push_back(std::string(name) +
+                       (droppable && stop_.should_stop() ? ": stopped" : ": no collision-free headings along it"));
+      return kNoCandidate;
+    }
+    const double length = consider(turning_poses(*headed));
+    if (!std::isfinite(length))
+      tried_.push_back(std::string(name) +
+                       (stop_.should_stop() ? ": stopped" : ": not collision-free after post-processing"));
+    return length;
+  }
+
+  // A stop condition that ends after `share` of the time left.
+  StopCondition share_of_remaining(double share) const {
+    StopCondition sooner = stop_;
+    if (stop_.deadline != Clock::time_point::max())
+      sooner.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(share * stop_.remaining_s()));
+    return sooner;
+  }
+
+  // The layers follow the map's walls, so the start/goal heading may lie between two layers.
+  maps::Pose2 in_layer(const maps::Pose2& p, int layer) const { return {p.x, p.y, ctx_.graph.layer_heading(layer)}; }
+
+  PlannerContext::Impl& ctx_;
+  const PlanRequest& request_;
+  const StopCondition& stop_;
+  PlanResult& result_;
+  std::vector<std::string>& tried_;
+  const double rotation_weight_;
+  const bool large_fine_map_;
+  const double heuristic_weight_;
+  const double least_turn_cost_;
+  Path best_path_, best_waypoints_;
+  double best_cost_ = std::numeric_limits<double>::infinity();
+  double best_length_ = std::numeric_limits<double>::infinity();
+  bool search_exhausted_ = false;
+  bool layered_done_ = false;
+};
+
+// One OMPL planner by name; the path (empty when it found none) and what it said in `tried`.
+Path run_ompl(const PlannerContext::Impl& ctx, const PlanRequest& request, const std::string& name, bool first_only,
+              const StopCondition& stop, PlanResult& result, std::vector<std::string>& tried) {
+  detail::OmplOutcome o =
+      detail::solve_ompl(ctx, name, request.start, request.goal, request.cost, request.seed, stop, first_only, true);
+  result.stages.push_back("ompl:" + name);
+  tried.push_back(name + ": " + o.message);
+  return o.solved ? o.path : Path{};
+}
+
+}  // namespace
+
+PlanResult plan(PlannerContext& context, const PlanRequest& request, const StopCondition& deadline) {
+  const auto t0 = Clock::now();
+  const StopCondition stop = search_deadline(deadline);
   PlannerContext::Impl& ctx = context.impl();
   PlanResult result;
   result.planner = request.planner;
-  auto finish = [&](PlanStatus status, std::string message) {
-    result.status = status;
-    result.message = std::move(message);
-    // Not once the time is up: the time limit comes first.
-    if (status == PlanStatus::Solved && request.smooth && !stop.should_stop()) {
-      const int half_window = std::max(1, static_cast<int>(std::lround(kHeadingSmoothing / request.output_spacing)));
-      Path smoothed = smooth_headings(result.path, ctx.checker, half_window);
-      if (!std::equal(smoothed.begin(), smoothed.end(), result.path.begin(),
-                      [](const Pose& a, const Pose& b) { return a.theta == b.theta; }))
-        result.stages.push_back("smooth-headings");
-      result.path = std::move(smoothed);
-    }
-    result.planning_time_s = seconds_since(t0);
-    if (status == PlanStatus::Solved) result.cost = evaluate_path(result.path, request.cost, &ctx.checker);
-    return result;
+  const auto done = [&](PlanStatus status, std::string message) {
+    return finish(std::move(result), status, std::move(message), ctx, request, stop, t0);
   };
-  if (const std::string p = request.validate(); !p.empty()) return finish(PlanStatus::InvalidRequest, p);
-  if (!ctx.grid.contains(request.start.x, request.start.y))
-    return finish(PlanStatus::StartOutsideMap, "start " + fmt_pose(request.start) + " is outside the map");
-  if (!ctx.grid.contains(request.goal.x, request.goal.y))
-    return finish(PlanStatus::GoalOutsideMap, "goal " + fmt_pose(request.goal) + " is outside the map");
-  if (!ctx.checker.is_free(request.start))
-    return finish(PlanStatus::StartInCollision, "start " + fmt_pose(request.start) + ": the footprint collides");
-  if (!ctx.checker.is_free(request.goal))
-    return finish(PlanStatus::GoalInCollision, "goal " + fmt_pose(request.goal) + ": the footprint collides");
+  std::string bad_input;
+  if (const PlanStatus status = check_ends(ctx, request, bad_input); status != PlanStatus::Solved)
+    return done(status, std::move(bad_input));
 
-  std::vector<std::string> tried;
-  auto run_ompl = [&](const std::string& name, bool first_only) -> Path {
-    detail::OmplOutcome o = detail::solve_ompl(ctx, name, request.start, request.goal, request.cost, request.seed, stop,
-                                               first_only, true);
-    result.stages.push_back("ompl:" + name);
-    tried.push_back(name + ": " + o.message);
-    return o.solved ? o.path : Path{};
-  };
-
-  Path raw;  // collision-free sparse or dense path before post-processing
-  bool search_exhausted = false;
   if (request.planner == kBaselinePlanner) {
     detail::OmplOutcome o = detail::solve_baseline(ctx, request.start, request.goal, request.seed, stop);
     result.stages.push_back("ompl-baseline");
-    if (!o.solved) return finish(PlanStatus::Timeout, "ompl-baseline (RRTConnect + FCL): " + o.message);
+    if (!o.solved) return done(PlanStatus::Timeout, "ompl-baseline (RRTConnect + FCL): " + o.message);
     // The baseline's path as the hand-written set-up gives it: interpolated, not post-processed.
     result.waypoints = o.path;
     result.path = densify(o.path, request.output_spacing, request.output_rotation_step);
-    return finish(PlanStatus::Solved, "");
+    return done(PlanStatus::Solved, "");
   }
+  std::vector<std::string> tried;
+  Path raw;  // collision-free sparse or dense path before post-processing
+  bool search_exhausted = false;
   if (request.planner == kDefaultPlanner) {
-    // 1. One heading layer (no turns in the search), the one nearest the start heading, else the
-    //    one nearest the goal heading; the heading pass places the turns. 2. All layers, when 1
-    //    failed or (small graphs) its path is much longer than the disc's. 3. OMPL RRTConnect.
-    const double rw = request.cost.rotation_weight();
-    const bool large_fine_map = ctx.graph.node_count() > kSecondOpinionNodes && ctx.graph.uses_bitmaps();
-    // Each attempt that succeeds leaves a post-processed candidate; the cheapest one is returned.
-    Path best_path, best_waypoints;
-    double best_cost = std::numeric_limits<double>::infinity(), best_length = best_cost;
-    constexpr double kNoCandidate = std::numeric_limits<double>::infinity();  // length of a candidate not kept
-    // Post-processes a raw candidate, keeps it when it is the cheapest so far and returns its length;
-    // kNoCandidate when it collides or is dropped: once there is a candidate, later ones are dropped when
-    // the time is up (post-processing a long disc track takes ~0.15 s on willow's 10 cm map and
-    // overran the limit).
-    auto consider = [&](const Path& raw_candidate) {
-      Path waypoints;
-      const bool droppable = !best_path.empty();
-      Path dense = postprocess(ctx, request, raw_candidate, result.stages, &waypoints, droppable ? &stop : nullptr);
-      if (dense.empty()) return kNoCandidate;
-      const PathCost c = evaluate_path(dense, request.cost, &ctx.checker);
-      if (c.total < best_cost)
-        best_cost = c.total, best_length = c.translation_length, best_path = std::move(dense), best_waypoints = std::move(waypoints);
-      return c.translation_length;
-    };
-    const double heuristic_weight = large_fine_map ? kLargeMapHeuristicWeight : 1.0;
-    auto attempt = [&](const maps::Pose2& s, const maps::Pose2& g, bool rotations, const char* name,
-                       const StopCondition& until, double weight) -> bool {
-      detail::SearchOutcome o = ctx.search.run(ctx.graph, s, g, rw, rotations, until, weight);
-      result.stages.push_back(name);
-      if (o.kind != detail::SearchOutcome::Kind::Found) {
-        const bool exhausted = o.kind == detail::SearchOutcome::Kind::Exhausted;
-        if (rotations) search_exhausted = exhausted;
-        std::string what = rotations ? "any-angle search with heading layers" : "one-layer search";
-        if (weight > 1.0) what += " (weighted A*)";
-        tried.push_back(what + ": " + (exhausted ? "no path on the search graph" : "stopped") + " after " +
-                        std::to_string(o.expansions) + " expansions");
-        return false;
-      }
-      Path candidate = to_path(o.waypoints);
-      // Single-layer searches ran at one heading; the true start/goal headings are pinned by
-      // rotations in place at the ends (moved by the heading pass where they do not fit).
-      if (std::fabs(std::remainder(s.theta - request.start.theta, 2 * 3.14159265358979323846)) > 1e-12)
-        candidate.insert(candidate.begin(), {request.start.x, request.start.y, request.start.theta});
-      if (std::fabs(std::remainder(g.theta - request.goal.theta, 2 * 3.14159265358979323846)) > 1e-12)
-        candidate.push_back({request.goal.x, request.goal.y, request.goal.theta});
-      unwrap_headings(candidate);
-      return std::isfinite(consider(candidate));
-    };
-    // The disc's track: headings by the heading pass (2.5 degree steps, turns checked between its
-    // samples), then the usual post-processing. Returns the candidate's length (or kNoCandidate).
-    auto guided_attempt = [&](const std::vector<maps::Point2>& points, const char* name) {
-      result.stages.push_back(name);
-      Path track;
-      for (const maps::Point2& p : points) track.push_back({p.x, p.y, request.start.theta});
-      HeadingPassParams hp;
-      hp.sample_spacing = std::clamp(0.25 * ctx.grid.resolution, 0.01, 0.25);
-      hp.headings = 144;
-      hp.max_step = 0.09;
-      hp.max_repairs = 16;
-      hp.pinch_shift = kPinchShift;
-      // Like post-processing, the heading pass gives up at the time limit only when there is a path.
-      const bool droppable = !best_path.empty();
-      hp.stop = droppable ? &stop : nullptr;
-      const std::optional<Path> headed = assign_headings(track, ctx.checker, request.start.theta, request.goal.theta, hp);
-      if (!headed || (droppable && stop.should_stop())) {
-        tried.push_back(std::string(name) + (droppable && stop.should_stop() ? ": stopped" : ": no collision-free headings along it"));
-        return kNoCandidate;
-      }
-      // Only the poses where the heading or the direction changes: the shortcut's work grows with the count.
-      Path sparse{headed->front()};
-      for (std::size_t i = 1; i + 1 < headed->size(); ++i) {
-        const Pose& a = (*headed)[i - 1];
-        const Pose& b = (*headed)[i];
-        const Pose& c = (*headed)[i + 1];
-        const bool turns = std::fabs((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x)) > 1e-9;
-        if (turns || b.theta != a.theta || c.theta != b.theta) sparse.push_back(b);
-      }
-      sparse.push_back(headed->back());
-      const double length = consider(sparse);
-      if (!std::isfinite(length))
-        tried.push_back(std::string(name) + (stop.should_stop() ? ": stopped" : ": not collision-free after post-processing"));
-      return length;
-    };
-    // The layers follow the map's walls, so the start/goal heading may lie between two layers.
-    const int start_layer = ctx.graph.nearest_layer(request.start.theta);
-    const int goal_layer = ctx.graph.nearest_layer(request.goal.theta);
-    auto in_layer = [&](const maps::Pose2& p, int layer) { return maps::Pose2{p.x, p.y, ctx.graph.layer_heading(layer)}; };
-    // The one-layer searches leave time for the disc track and the layered search where an
-    // exhaustive one-layer search on a large map would take all of it.
-    auto share_of_remaining = [&](double share) {
-      StopCondition sooner = stop;
-      if (stop.deadline != Clock::time_point::max())
-        sooner.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(share * stop.remaining_s()));
-      return sooner;
-    };
-    const StopCondition first_stop = share_of_remaining(kOneLayerShare);
-    bool found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false,
-                         "search:start-heading", first_stop, heuristic_weight);
-    if (!found && !first_stop.should_stop() && goal_layer != start_layer)
-      found = attempt(in_layer(request.start, goal_layer), in_layer(request.goal, goal_layer), false,
-                      "search:goal-heading", first_stop, heuristic_weight);
-    // An optimal one-layer search on a bitmap graph that its share stopped (a 60 m query on the 3 cm
-    // Nav2 warehouse needs ~0.45 s of the 1 s) tries again as weighted A*, which is several times
-    // faster: otherwise the layered search, larger still, gets what is left and finds nothing.
-    if (!found && first_stop.should_stop() && !large_fine_map && ctx.graph.uses_bitmaps() && !stop.should_stop())
-      found = attempt(in_layer(request.start, start_layer), in_layer(request.goal, start_layer), false,
-                      "search:start-heading-weighted", share_of_remaining(kOneLayerShare), kLargeMapHeuristicWeight);
-    // A one-layer path much longer than the inscribed disc's shortest path (or none) may have missed
-    // a passage that needs another heading. The disc's own track with headings from the heading pass
-    // finds passages the footprint passes only at a heading between the layers; the layered search
-    // (all layers, turns anywhere) finds the turns the one layer cannot make. On large fine maps
-    // (the factory: weighted-A* paths often 10 % above the disc's) the disc track's heading pass over
-    // long paths costs more than the speed goals allow: there the disc track runs only when the one
-    // layer and the layered search found nothing. Coarse maps (exact checks) are where the layers
-    // miss doors most.
-    bool layered_done = false;
-    auto layered = [&](const StopCondition& until) {
-      layered_done = true;
-      if (!until.should_stop()) attempt(request.start, request.goal, true, "search:layers", until, heuristic_weight);
-    };
-    // Bitmap graphs search all layers fast: after a failed one-layer search that comes first there
-    // (on coarse maps the disc track is the cheaper first try).
-    if (!found && ctx.graph.uses_bitmaps()) layered(share_of_remaining(kLayeredShare));
-    const double straight = std::hypot(request.goal.x - request.start.x, request.goal.y - request.start.y);
-    // Costs are compared with what the disc's length (never below the straight line) plus the turn
-    // between start and goal headings would cost: a path as short as the disc's that turns much more
-    // is no better.
-    const double least_turn_cost =
-        rw * std::fabs(std::remainder(request.goal.theta - request.start.theta, 2.0 * 3.14159265358979323846));
-    if (ctx.graph.headings_matter() && !stop.should_stop() &&
-        (best_path.empty() || (!large_fine_map && best_cost > kLayeredSearchTrigger * (straight + least_turn_cost)))) {
-      const maps::Point2 from{request.start.x, request.start.y}, to{request.goal.x, request.goal.y};
-      const double r_in = ctx.graph.usable_clearance();
-      const double shorter_than =
-          best_path.empty() ? std::numeric_limits<double>::infinity() : best_length / kLayeredSearchTrigger;
-      const detail::DiscPath disc = ctx.search.disc_path(ctx.graph, from, to, r_in, shorter_than, stop);
-      auto near_disc = [&] { return best_cost <= kLayeredSearchTrigger * (disc.length + least_turn_cost); };
-      // A slightly larger disc keeps the track off the walls, where the footprint can turn (a gap
-      // only a centimetre wider than the footprint needs the smaller margin); the inscribed disc's
-      // own track is the last resort (a gap about as wide as the footprint).
-      for (const double margin : {kGuideMargin * r_in, 0.4 * kGuideMargin * r_in, 0.0}) {
-        if (disc.points.empty() || stop.should_stop()) break;
-        // A larger disc detours round the gaps it no longer passes, which can take several times the
-        // inscribed disc's search (0.46 s against 0.12 s on a 41 m willow full query): it gets half
-        // of the time left, so the smaller margin's and the inscribed disc's tracks still have a turn.
-        const detail::DiscPath track =
-            margin > 0.0 ? ctx.search.disc_path(ctx.graph, from, to, r_in + margin, shorter_than,
-                                                share_of_remaining(kMarginTrackShare))
-                         : disc;
-        if (track.points.empty()) continue;
-        const double length = guided_attempt(track.points, margin > 0.0 ? "disc-track:margin" : "disc-track");
-        // A track about as short as the disc's leaves the smaller margins only the turns to improve,
-        // for a post-processing each (0.25 s for press_2 -> weld_2 on the bundled factory, 0.2 % cheaper).
-        if (near_disc() || length <= kTrackAsShortAsDisc * disc.length) break;
-      }
-      if (!layered_done &&
-          (best_path.empty() || (!near_disc() && (!found || ctx.graph.node_count() <= kSecondOpinionNodes))))
-        layered(stop);
-    }
-    // (A layered search stopped at its share gets the rest of the time.)
-    if (best_path.empty() && (!layered_done || !search_exhausted)) layered(stop);
-    if (!best_path.empty()) {
-      result.path = std::move(best_path);
-      result.waypoints = std::move(best_waypoints);
-      return finish(PlanStatus::Solved, "");
-    }
-    if (!stop.should_stop()) raw = run_ompl("RRTConnect", true);
+    DefaultPipeline pipeline(ctx, request, stop, result, tried);
+    if (pipeline.run()) return done(PlanStatus::Solved, "");
+    search_exhausted = pipeline.search_exhausted();
+    if (!stop.should_stop()) raw = run_ompl(ctx, request, "RRTConnect", true, stop, result, tried);
   } else {
-    raw = run_ompl(request.planner, request.first_solution_only);
+    raw = run_ompl(ctx, request, request.planner, request.first_solution_only, stop, result, tried);
   }
   if (raw.empty()) {
     std::string msg = "no path within the time limit; tried ";
     for (std::size_t i = 0; i < tried.size(); ++i) msg += (i ? "; " : "") + tried[i];
-    return finish(search_exhausted && !stop.should_stop() ? PlanStatus::NoPath : PlanStatus::Timeout, msg);
+    return done(search_exhausted && !stop.should_stop() ? PlanStatus::NoPath : PlanStatus::Timeout, msg);
   }
-  Path dense = postprocess(ctx, request, raw, result.stages, &result.waypoints);
-  if (dense.empty()) {
-    // Should not happen (the raw path is free); report rather than return a colliding path.
-    return finish(PlanStatus::Timeout, "post-processing could not keep the path collision-free");
-  }
+  Path dense = detail::postprocess(ctx, request, raw, result.stages, &result.waypoints);
+  // Should not happen (the raw path is free); report rather than return a colliding path.
+  if (dense.empty()) return done(PlanStatus::Timeout, "post-processing could not keep the path collision-free");
   result.path = std::move(dense);
-  return finish(PlanStatus::Solved, "");
+  return done(PlanStatus::Solved, "");
 }
 
 }  // namespace holoplan::planner

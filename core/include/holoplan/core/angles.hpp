@@ -1,0 +1,15 @@
+#pragma once
+/// \file angles.hpp
+/// pi and the one angle wrap the project uses, so that every module wraps headings the same way.
+
+#include <cmath>
+
+namespace holoplan::core {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+
+/// The angle equal to `a` modulo 2 pi that lies in [-pi, pi] (IEEE remainder: exact, no loop).
+inline double wrap_angle(double a) { return std::remainder(a, kTwoPi); }
+
+}  // namespace holoplan::core
