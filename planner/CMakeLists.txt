@@ -10,6 +10,7 @@ holoplan_add_module(planner SOURCES
   src/planner_registry.cpp
   src/any_angle.cpp
   src/path_postprocess.cpp
+  src/heading_pass.cpp
   src/pinch_passage.cpp
   src/plan.cpp
   src/ompl_planning.cpp
