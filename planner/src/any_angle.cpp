@@ -501,56 +501,106 @@ DiscPath AnyAngleSearch::disc_path(const SearchGraph& graph, const maps::Point2&
   return out;
 }
 
-SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
-                                  double rotation_weight, bool rotations, const StopCondition& stop,
-                                  double heuristic_weight) {
-  SearchOutcome out;
-  const int n_nodes = graph.node_count();
-  const int S = n_nodes, G = n_nodes + 1;
-  constexpr int L = kLayers + 1;  // layer kLayers = the exact start/goal heading at S/G
-  const std::size_t n_states = static_cast<std::size_t>(n_nodes + 2) * L;
-  reserve(n_states);
-  const maps::FootprintChecker& checker = graph.checker();
-  const double rw = std::max(rotation_weight, 1e-4);  // a tiny cost keeps needless turns out
+// One query of AnyAngleSearch::run: Lazy Theta* over (node, layer) states, with the start and the
+// goal as two extra nodes whose extra layer (kLayers) is their exact heading. It works in the search's
+// arrays (stamped per query, so nothing is cleared between queries).
+class LayeredSearch {
+ public:
+  LayeredSearch(AnyAngleSearch& search, const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
+                double rotation_weight, bool rotations, const StopCondition& stop, double heuristic_weight)
+      : a_(search), graph_(graph), checker_(graph.checker()), start_(start), goal_(goal),
+        rw_(std::max(rotation_weight, 1e-4)),  // a tiny cost keeps needless turns out
+        rotations_(rotations), stop_(stop), eps_(std::max(heuristic_weight, 1.0)), n_nodes_(graph.node_count()),
+        S_(n_nodes_), G_(n_nodes_ + 1), n_states_(static_cast<std::size_t>(n_nodes_ + 2) * L) {
+    a_.reserve(n_states_);
+    s_layer_ = exact_layer(start.theta, s_lo_, s_hi_);
+    g_layer_ = exact_layer(goal.theta, g_lo_, g_hi_);
+    graph.coarse_of(goal.x, goal.y, g_col_, g_row_);
+    start_state_ = state(S_, s_layer_ >= 0 ? s_layer_ : kLayers);
+    goal_state_ = state(G_, g_layer_ >= 0 ? g_layer_ : kLayers);
+  }
 
-  auto node_of = [&](int s) { return s / L; };
-  auto layer_of = [&](int s) { return s % L; };
-  auto state = [&](int node, int layer) { return node * L + layer; };
-  auto position = [&](int node) -> maps::Point2 {
-    if (node == S) return {start.x, start.y};
-    if (node == G) return {goal.x, goal.y};
-    return graph.point(node);
-  };
-  auto heading = [&](int node, int layer) {
-    if (layer == kLayers) return node == S ? start.theta : goal.theta;
-    return graph.layer_heading(layer);
-  };
-  auto pose = [&](int s) {
-    const maps::Point2 p = position(node_of(s));
-    return maps::Pose2{p.x, p.y, heading(node_of(s), layer_of(s))};
-  };
-  auto touch = [&](int s) {
-    if (stamp_[s] != generation_) {
-      stamp_[s] = generation_;
-      g_[s] = std::numeric_limits<float>::infinity();
-      fb_g_[s] = std::numeric_limits<float>::infinity();
-      parent_[s] = -1;
-      fb_parent_[s] = -1;
-      closed_[s] = 0;
+  SearchOutcome run() {
+    SearchOutcome out;
+    if (!checker_.is_free(start_) || !checker_.is_free(goal_) ||
+        (!rotations_ && (s_layer_ < 0 || g_layer_ != s_layer_))) {
+      out.kind = SearchOutcome::Kind::Exhausted;  // one layer cannot turn
+      return out;
     }
-  };
-  auto dist = [&](int a, int b) {
+    touch(start_state_);
+    a_.g_[start_state_] = 0.0f;
+    a_.parent_[start_state_] = start_state_;
+    open_.push({static_cast<float>(h(start_state_)), 0.0f, start_state_});
+    long expansions = 0;
+    bool found = false;
+    while (!open_.empty()) {
+      const HeapEntry top = open_.top();
+      open_.pop();
+      const int s = top.state;
+      if (a_.closed_[s] || top.g != a_.g_[s]) continue;
+      if ((++expansions & 255) == 0 && stop_.should_stop()) {
+        out.kind = SearchOutcome::Kind::Stopped;
+        out.expansions = expansions;
+        return out;
+      }
+      if (!parent_visible(s)) continue;
+      a_.closed_[s] = 1;
+      if (s == goal_state_) {
+        found = true;
+        break;
+      }
+      expand(s);
+    }
+    out.expansions = expansions;
+    if (!found) {
+      out.kind = SearchOutcome::Kind::Exhausted;
+      return out;
+    }
+    trace_path(out);
+    return out;
+  }
+
+ private:
+  static constexpr int L = kLayers + 1;  // layer kLayers = the exact start/goal heading at S/G
+
+  int node_of(int s) const { return s / L; }
+  int layer_of(int s) const { return s % L; }
+  int state(int node, int layer) const { return node * L + layer; }
+  maps::Point2 position(int node) const {
+    if (node == S_) return {start_.x, start_.y};
+    if (node == G_) return {goal_.x, goal_.y};
+    return graph_.point(node);
+  }
+  double heading(int node, int layer) const {
+    if (layer == kLayers) return node == S_ ? start_.theta : goal_.theta;
+    return graph_.layer_heading(layer);
+  }
+  maps::Pose2 pose(int s) const {
+    const maps::Point2 p = position(node_of(s));
+    return {p.x, p.y, heading(node_of(s), layer_of(s))};
+  }
+  void touch(int s) {
+    if (a_.stamp_[s] != a_.generation_) {
+      a_.stamp_[s] = a_.generation_;
+      a_.g_[s] = std::numeric_limits<float>::infinity();
+      a_.fb_g_[s] = std::numeric_limits<float>::infinity();
+      a_.parent_[s] = -1;
+      a_.fb_parent_[s] = -1;
+      a_.closed_[s] = 0;
+    }
+  }
+  double dist(int a, int b) const {
     const maps::Point2 p = position(node_of(a)), q = position(node_of(b));
     return std::hypot(p.x - q.x, p.y - q.y);
-  };
-  const double eps = std::max(heuristic_weight, 1.0);
-  auto h = [&](int s) {
+  }
+  double h(int s) const {
     const maps::Point2 p = position(node_of(s));
-    return eps * std::hypot(p.x - goal.x, p.y - goal.y) + rw * circular_distance(heading(node_of(s), layer_of(s)), goal.theta);
-  };
+    return eps_ * std::hypot(p.x - goal_.x, p.y - goal_.y) +
+           rw_ * circular_distance(heading(node_of(s), layer_of(s)), goal_.theta);
+  }
   // Layer of an exact heading, or -1 when it is between layers (then: lo/hi neighbours).
-  auto exact_layer = [&](double theta, int& lo, int& hi) {
-    double u = std::fmod(theta - graph.heading_offset(), 2.0 * kPi);
+  int exact_layer(double theta, int& lo, int& hi) const {
+    double u = std::fmod(theta - graph_.heading_offset(), 2.0 * kPi);
     if (u < 0) u += 2.0 * kPi;
     const double f = u / kLayerStep;
     const int nearest = static_cast<int>(std::lround(f)) % kLayers;
@@ -558,166 +608,157 @@ SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& s
     lo = static_cast<int>(std::floor(f)) % kLayers;
     hi = (lo + 1) % kLayers;
     return -1;
-  };
-  int s_lo = 0, s_hi = 0, g_lo = 0, g_hi = 0;
-  const int s_layer = exact_layer(start.theta, s_lo, s_hi);
-  const int g_layer = exact_layer(goal.theta, g_lo, g_hi);
-  if (!checker.is_free(start) || !checker.is_free(goal) || (!rotations && (s_layer < 0 || g_layer != s_layer))) {
-    out.kind = SearchOutcome::Kind::Exhausted;  // one layer cannot turn
-    return out;
   }
-  const int start_state = state(S, s_layer >= 0 ? s_layer : kLayers);
-  const int goal_state = state(G, g_layer >= 0 ? g_layer : kLayers);
+  bool near_goal(int node) const {
+    if (node >= n_nodes_) return node == S_;
+    const int c = node % graph_.cols(), r = node / graph_.cols();
+    return std::abs(c - g_col_) <= kLinkRadius && std::abs(r - g_row_) <= kLinkRadius;
+  }
 
-  int s_col, s_row, g_col, g_row;
-  graph.coarse_of(start.x, start.y, s_col, s_row);
-  graph.coarse_of(goal.x, goal.y, g_col, g_row);
-  auto near_goal = [&](int node) {
-    if (node >= n_nodes) return node == S;
-    const int c = node % graph.cols(), r = node / graph.cols();
-    return std::abs(c - g_col) <= kLinkRadius && std::abs(r - g_row) <= kLinkRadius;
-  };
-
-  std::priority_queue<HeapEntry> open;
-  touch(start_state);
-  g_[start_state] = 0.0f;
-  parent_[start_state] = start_state;
-  open.push({static_cast<float>(h(start_state)), 0.0f, start_state});
-
-  // Relaxes s -> t. `verified`: the edge s -> t is known free. Theta*: try parent(s) -> t directly
-  // when parent(s) reached s by a translation in the same layer (checked lazily at expansion).
-  auto relax = [&](int s, int t, double edge_cost, bool translation) {
+  // Relaxes s -> t. Theta*: try parent(s) -> t directly when parent(s) reached s by a translation in
+  // the same layer (its line of sight is checked lazily at expansion).
+  void relax(int s, int t, double edge_cost, bool translation) {
     touch(t);
-    if (closed_[t]) return;
-    const double via_s = g_[s] + edge_cost;
-    if (via_s < fb_g_[t]) {
-      fb_g_[t] = static_cast<float>(via_s);
-      fb_parent_[t] = s;
+    if (a_.closed_[t]) return;
+    const double via_s = a_.g_[s] + edge_cost;
+    if (via_s < a_.fb_g_[t]) {
+      a_.fb_g_[t] = static_cast<float>(via_s);
+      a_.fb_parent_[t] = s;
     }
     double best = via_s;
     int best_parent = s;
-    const int ps = parent_[s];
+    const int ps = a_.parent_[s];
     if (translation && ps != s && layer_of(ps) == layer_of(s) && node_of(ps) != node_of(s)) {
-      const double via_p = g_[ps] + dist(ps, t);
+      const double via_p = a_.g_[ps] + dist(ps, t);
       if (via_p < best) best = via_p, best_parent = ps;
     }
-    if (best < g_[t]) {
-      g_[t] = static_cast<float>(best);
-      parent_[t] = best_parent;
-      open.push({static_cast<float>(best + h(t)), static_cast<float>(best), t});
+    if (best < a_.g_[t]) {
+      a_.g_[t] = static_cast<float>(best);
+      a_.parent_[t] = best_parent;
+      open_.push({static_cast<float>(best + h(t)), static_cast<float>(best), t});
     }
-  };
+  }
 
-  long expansions = 0;
-  bool found = false;
-  while (!open.empty()) {
-    const HeapEntry top = open.top();
-    open.pop();
-    const int s = top.state;
-    if (closed_[s] || top.g != g_[s]) continue;
-    if ((++expansions & 255) == 0 && stop.should_stop()) {
-      out.kind = SearchOutcome::Kind::Stopped;
-      out.expansions = expansions;
-      return out;
-    }
-    // Lazy Theta*: verify the line of sight to the parent; fall back to the best checked edge.
-    const int ps = parent_[s];
-    if (ps != s && ps != fb_parent_[s]) {
-      const maps::Pose2 a = pose(ps), b = pose(s);
-      const bool special = node_of(ps) >= n_nodes || node_of(s) >= n_nodes;
-      const bool free = graph.segment_free(layer_of(s), {a.x, a.y}, {b.x, b.y}) ||
-                        (special && fast_motion_free(checker, a, b));
-      if (!free) {
-        g_[s] = fb_g_[s];
-        parent_[s] = fb_parent_[s];
-        if (parent_[s] < 0) continue;
-        // Re-queue with the corrected cost so the expansion order stays best-first.
-        open.push({static_cast<float>(g_[s] + h(s)), g_[s], s});
-        continue;
-      }
-    }
-    closed_[s] = 1;
-    if (s == goal_state) {
-      found = true;
-      break;
-    }
+  // Lazy Theta*: true when s's line of sight to its parent is free; else s falls back to its best
+  // checked edge and is queued again with the corrected cost (false), so the order stays best-first.
+  bool parent_visible(int s) {
+    const int ps = a_.parent_[s];
+    if (ps == s || ps == a_.fb_parent_[s]) return true;
+    const maps::Pose2 a = pose(ps), b = pose(s);
+    const bool special = node_of(ps) >= n_nodes_ || node_of(s) >= n_nodes_;
+    if (graph_.segment_free(layer_of(s), {a.x, a.y}, {b.x, b.y}) || (special && fast_motion_free(checker_, a, b)))
+      return true;
+    a_.g_[s] = a_.fb_g_[s];
+    a_.parent_[s] = a_.fb_parent_[s];
+    if (a_.parent_[s] >= 0) open_.push({static_cast<float>(a_.g_[s] + h(s)), a_.g_[s], s});
+    return false;
+  }
+
+  void expand(int s) {
     const int node = node_of(s), layer = layer_of(s);
     const maps::Pose2 here = pose(s);
     if (layer == kLayers) {
-      // Exact start/goal heading: rotate to the neighbouring layers first.
-      const int lo = node == S ? s_lo : g_lo, hi = node == S ? s_hi : g_hi;
-      for (int l : {lo, hi}) {
-        const maps::Pose2 to{here.x, here.y, graph.layer_heading(l)};
-        if (rotation_free(checker, here, to))
-          relax(s, state(node, l), rw * circular_distance(here.theta, to.theta), false);
-      }
-      continue;
+      expand_exact_heading(s, node, here);
+      return;
     }
-    // Rotations to the adjacent layers.
+    if (rotations_) expand_rotations(s, node, layer, here);
+    if (node == G_ && g_layer_ < 0 && (layer == g_lo_ || layer == g_hi_)) {
+      const maps::Pose2 to{here.x, here.y, goal_.theta};
+      if (rotation_free(checker_, here, to)) relax(s, goal_state_, rw_ * circular_distance(here.theta, goal_.theta), false);
+    }
+    if (node < n_nodes_)
+      expand_translations(s, node, layer);
+    else
+      link_endpoint(s, layer, here);
+    // The goal from nearby nodes (and from the start).
+    if (node != G_ && near_goal(node)) {
+      const maps::Pose2 to{goal_.x, goal_.y, here.theta};
+      if (checker_.is_free(to) &&
+          (graph_.segment_free(layer, {here.x, here.y}, {to.x, to.y}) || fast_motion_free(checker_, here, to)))
+        relax(s, state(G_, layer), dist(s, state(G_, layer)), true);
+    }
+  }
+
+  // At the exact start/goal heading: rotate to the neighbouring layers first.
+  void expand_exact_heading(int s, int node, const maps::Pose2& here) {
+    const int lo = node == S_ ? s_lo_ : g_lo_, hi = node == S_ ? s_hi_ : g_hi_;
+    for (int l : {lo, hi}) {
+      const maps::Pose2 to{here.x, here.y, graph_.layer_heading(l)};
+      if (rotation_free(checker_, here, to)) relax(s, state(node, l), rw_ * circular_distance(here.theta, to.theta), false);
+    }
+  }
+
+  // Rotations to the adjacent layers.
+  void expand_rotations(int s, int node, int layer, const maps::Pose2& here) {
     for (int d : {1, kLayers - 1}) {
-      if (!rotations) break;
       const int l2 = (layer + d) % kLayers;
-      bool free;
-      if (node < n_nodes) {
-        free = graph.rotation_free(node, d == 1 ? layer : l2);
-      } else {
-        free = rotation_free(checker, here, {here.x, here.y, graph.layer_heading(l2)});
-      }
-      if (free) relax(s, state(node, l2), rw * kLayerStep, false);
+      const bool free = node < n_nodes_ ? graph_.rotation_free(node, d == 1 ? layer : l2)
+                                        : rotation_free(checker_, here, {here.x, here.y, graph_.layer_heading(l2)});
+      if (free) relax(s, state(node, l2), rw_ * kLayerStep, false);
     }
-    if (node == G) {
-      if (g_layer < 0 && (layer == g_lo || layer == g_hi)) {
-        const maps::Pose2 to{here.x, here.y, goal.theta};
-        if (rotation_free(checker, here, to)) relax(s, goal_state, rw * circular_distance(here.theta, goal.theta), false);
-      }
+  }
+
+  // Translations to the 8 neighbouring nodes in the same layer.
+  void expand_translations(int s, int node, int layer) {
+    for (int dir = 0; dir < 8; ++dir) {
+      const int other = graph_.neighbour(node, dir);
+      if (other < 0 || !graph_.usable(other) || !graph_.pose_free(other, layer)) continue;
+      if (!graph_.edge_free(node, dir, layer)) continue;
+      relax(s, state(other, layer), dist(s, state(other, layer)), true);
     }
-    // Translations.
-    if (node < n_nodes) {
-      for (int dir = 0; dir < 8; ++dir) {
-        const int other = graph.neighbour(node, dir);
-        if (other < 0 || !graph.usable(other) || !graph.pose_free(other, layer)) continue;
-        if (!graph.edge_free(node, dir, layer)) continue;
+  }
+
+  // Start or goal: translations to the usable nodes around it.
+  void link_endpoint(int s, int layer, const maps::Pose2& here) {
+    int c0, r0;
+    graph_.coarse_of(here.x, here.y, c0, r0);
+    for (int r = r0 - kLinkRadius; r <= r0 + kLinkRadius; ++r) {
+      for (int c = c0 - kLinkRadius; c <= c0 + kLinkRadius; ++c) {
+        if (c < 0 || r < 0 || c >= graph_.cols() || r >= graph_.rows()) continue;
+        const int other = r * graph_.cols() + c;
+        if (!graph_.usable(other) || !graph_.pose_free(other, layer)) continue;
+        const maps::Point2 q = graph_.point(other);
+        if (!graph_.segment_free(layer, {here.x, here.y}, q) && !fast_motion_free(checker_, here, {q.x, q.y, here.theta}))
+          continue;
         relax(s, state(other, layer), dist(s, state(other, layer)), true);
       }
-    } else {
-      // Start or goal: link to the usable nodes around it.
-      int c0, r0;
-      graph.coarse_of(here.x, here.y, c0, r0);
-      for (int r = r0 - kLinkRadius; r <= r0 + kLinkRadius; ++r) {
-        for (int c = c0 - kLinkRadius; c <= c0 + kLinkRadius; ++c) {
-          if (c < 0 || r < 0 || c >= graph.cols() || r >= graph.rows()) continue;
-          const int other = r * graph.cols() + c;
-          if (!graph.usable(other) || !graph.pose_free(other, layer)) continue;
-          const maps::Point2 q = graph.point(other);
-          if (!graph.segment_free(layer, {here.x, here.y}, q) && !fast_motion_free(checker, here, {q.x, q.y, here.theta}))
-            continue;
-          relax(s, state(other, layer), dist(s, state(other, layer)), true);
-        }
-      }
-    }
-    // The goal from nearby nodes (and from the start).
-    if (node != G && near_goal(node)) {
-      const maps::Pose2 to{goal.x, goal.y, here.theta};
-      if (checker.is_free(to) && (graph.segment_free(layer, {here.x, here.y}, {to.x, to.y}) || fast_motion_free(checker, here, to)))
-        relax(s, state(G, layer), dist(s, state(G, layer)), true);
     }
   }
-  out.expansions = expansions;
-  if (!found) {
-    out.kind = SearchOutcome::Kind::Exhausted;
-    return out;
+
+  // The found path's poses from the start, and its cost.
+  void trace_path(SearchOutcome& out) const {
+    std::vector<int> chain;
+    for (int s = goal_state_; s != start_state_; s = a_.parent_[s]) {
+      chain.push_back(s);
+      if (chain.size() > n_states_) break;  // defensive: a cycle would be a bug
+    }
+    chain.push_back(start_state_);
+    std::reverse(chain.begin(), chain.end());
+    for (int s : chain) out.waypoints.push_back(pose(s));
+    out.cost = a_.g_[goal_state_];
+    out.kind = SearchOutcome::Kind::Found;
   }
-  std::vector<int> chain;
-  for (int s = goal_state; s != start_state; s = parent_[s]) {
-    chain.push_back(s);
-    if (chain.size() > n_states) break;  // defensive: a cycle would be a bug
-  }
-  chain.push_back(start_state);
-  std::reverse(chain.begin(), chain.end());
-  for (int s : chain) out.waypoints.push_back(pose(s));
-  out.cost = g_[goal_state];
-  out.kind = SearchOutcome::Kind::Found;
-  return out;
+
+  AnyAngleSearch& a_;
+  const SearchGraph& graph_;
+  const maps::FootprintChecker& checker_;
+  const maps::Pose2 start_, goal_;
+  const double rw_;
+  const bool rotations_;
+  const StopCondition& stop_;
+  const double eps_;
+  const int n_nodes_, S_, G_;  // S_ and G_: the start's and the goal's node
+  const std::size_t n_states_;
+  int s_lo_ = 0, s_hi_ = 0, g_lo_ = 0, g_hi_ = 0, s_layer_ = -1, g_layer_ = -1;
+  int start_state_ = 0, goal_state_ = 0;
+  int g_col_ = 0, g_row_ = 0;  // the goal's coarse cell
+  std::priority_queue<HeapEntry> open_;
+};
+
+SearchOutcome AnyAngleSearch::run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
+                                  double rotation_weight, bool rotations, const StopCondition& stop,
+                                  double heuristic_weight) {
+  return LayeredSearch(*this, graph, start, goal, rotation_weight, rotations, stop, heuristic_weight).run();
 }
 
 }  // namespace holoplan::planner::detail

@@ -109,6 +109,8 @@ struct DiscPath {
 /// to goal over (node, layer) states; `rotations` false keeps to the start's layer (then start and
 /// goal headings must be the same layer heading, else Exhausted at once). `heuristic_weight` > 1
 /// makes it weighted A* (paths at most that factor above the search's optimum, found faster).
+class LayeredSearch;
+
 class AnyAngleSearch {
  public:
   SearchOutcome run(const SearchGraph& graph, const maps::Pose2& start, const maps::Pose2& goal,
@@ -124,6 +126,7 @@ class AnyAngleSearch {
                      double max_length, const StopCondition& stop);
 
  private:
+  friend class LayeredSearch;  // one run() query, in any_angle.cpp
   void reserve(std::size_t n_states);
   std::vector<float> g_;
   std::vector<std::int32_t> parent_;
