@@ -275,11 +275,185 @@ Roadmap Roadmap::load_or_build(const PlannerContext& context, const std::string&
   return r;
 }
 
+// One query on a built roadmap: the start and the goal as two extra vertices (S, G) linked to their
+// nearest roadmap vertices, then A* (every vertex and edge was checked when the roadmap was built) or,
+// for LazyPRM*, lazy A* that checks what it pops and remembers it in the roadmap.
+class RoadmapQuery {
+ public:
+  RoadmapQuery(const Roadmap& roadmap, const maps::FootprintChecker& checker, const PlanRequest& request,
+               const StopCondition& stop)
+      : rm_(roadmap), checker_(checker), request_(request), stop_(stop), rw_(request.cost.rotation_weight()),
+        n_(static_cast<int>(roadmap.vertices_.size())), S_(n_), G_(n_ + 1),
+        g_(n_ + 2, std::numeric_limits<double>::infinity()), parent_(n_ + 2, -1) {
+    from_start_ = links(request.start);
+    goal_link_.assign(n_, -1.0);
+    for (const auto& [v, c] : links(request.goal)) goal_link_[v] = c;
+    direct_ = detail::fast_motion_free(checker, request.start,
+                                       {request.goal.x, request.goal.y,
+                                        request.start.theta + detail::shortest_turn(request.goal.theta - request.start.theta)});
+  }
+
+  // A* over the checked graph; false when the stop condition fired.
+  bool astar() {
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    g_[S_] = 0.0;
+    open.push({h(S_), S_});
+    if (direct_) {
+      g_[G_] = edge_cost(request_.start, request_.goal, rw_);
+      parent_[G_] = S_;
+      open.push({g_[G_], G_});
+    }
+    while (!open.empty()) {
+      const auto [f, v] = open.top();
+      open.pop();
+      if (f - h(v) > g_[v] + 1e-9) continue;
+      if (v == G_) break;
+      if (stop_.should_stop()) return false;
+      const auto relax = [&, v = v](int to, double c) {
+        if (g_[v] + c < g_[to]) {
+          g_[to] = g_[v] + c;
+          parent_[to] = v;
+          open.push({g_[to] + h(to), to});
+        }
+      };
+      if (v == S_) {
+        for (const auto& [to, c] : from_start_) relax(to, c);
+        continue;
+      }
+      for (const Roadmap::Edge& e : rm_.adjacency_[v]) relax(e.to, e.cost + turn_cost(v, e.to));
+      if (goal_link_[v] >= 0.0) relax(G_, goal_link_[v]);
+    }
+    return true;
+  }
+
+  // Lazy A*: an entry (vertex, parent) is checked when it is popped (the vertex, then the edge from the
+  // parent); a blocked one is dropped and the vertex can still be reached through its other entries.
+  // One search gives the shortest path of the valid graph and checks only what it pops. Start and goal
+  // links were checked when they were made. False when the stop condition fired.
+  bool lazy_astar() {
+    if (rm_.vertex_state_.size() != rm_.vertices_.size())
+      rm_.vertex_state_.assign(rm_.vertices_.size(), Roadmap::Validity::Unknown);
+    struct LazyEntry {
+      double f, g;
+      int v, from;
+      bool operator>(const LazyEntry& o) const { return f > o.f; }
+    };
+    std::vector<char> closed(n_ + 2, 0);
+    std::priority_queue<LazyEntry, std::vector<LazyEntry>, std::greater<LazyEntry>> open;
+    const auto push = [&](int to, int from, double cost) {
+      if (closed[to] || (to < n_ && rm_.vertex_state_[to] == Roadmap::Validity::Invalid) ||
+          (from < n_ && to < n_ && blocked(from, to)))
+        return;
+      open.push({cost + h(to), cost, to, from});
+    };
+    push(S_, -1, 0.0);
+    while (!open.empty()) {
+      const LazyEntry e = open.top();
+      open.pop();
+      if (closed[e.v]) continue;
+      if (stop_.should_stop()) return false;
+      if (e.v < n_) {
+        ++lazy_checks_;
+        if (!vertex_free(e.v) || (e.from >= 0 && e.from < n_ && !edge_free(e.from, e.v))) continue;
+      }
+      closed[e.v] = 1;
+      g_[e.v] = e.g;
+      parent_[e.v] = e.from;
+      if (e.v == G_) break;
+      if (e.v == S_) {
+        if (direct_) push(G_, S_, edge_cost(request_.start, request_.goal, rw_));
+        for (const auto& [to, c] : from_start_) push(to, S_, e.g + c);
+        continue;
+      }
+      for (const Roadmap::Edge& edge : rm_.adjacency_[e.v]) push(edge.to, e.v, e.g + edge.cost + turn_cost(e.v, edge.to));
+      if (goal_link_[e.v] >= 0.0) push(G_, e.v, e.g + goal_link_[e.v]);
+    }
+    return true;
+  }
+
+  bool reached_goal() const { return std::isfinite(g_[G_]); }
+  std::size_t lazy_checks() const { return lazy_checks_; }
+
+  // The path found, start to goal, headings unwrapped.
+  kinematics::Path path() const {
+    kinematics::Path raw;
+    for (int v = G_; v >= 0; v = parent_[v]) {
+      const maps::Pose2 p = pose(v);
+      raw.push_back({p.x, p.y, p.theta});
+      if (v == S_) break;
+    }
+    std::reverse(raw.begin(), raw.end());
+    unwrap_headings(raw);
+    return raw;
+  }
+
+ private:
+  // Links from a query pose to its nearest roadmap vertices (straight motions, shortest arc).
+  std::vector<std::pair<int, double>> links(const maps::Pose2& p) const {
+    std::vector<std::pair<double, int>> near;
+    for (int i = 0; i < n_; ++i) near.push_back({std::hypot(rm_.vertices_[i].x - p.x, rm_.vertices_[i].y - p.y), i});
+    const std::size_t k = std::min<std::size_t>(near.size(), static_cast<std::size_t>(rm_.options_.connect_neighbours));
+    std::partial_sort(near.begin(), near.begin() + k, near.end());
+    std::vector<std::pair<int, double>> out;
+    for (std::size_t i = 0; i < k; ++i) {
+      const maps::Pose2& v = rm_.vertices_[near[i].second];
+      const maps::Pose2 to{v.x, v.y, p.theta + detail::shortest_turn(v.theta - p.theta)};
+      if (detail::fast_motion_free(checker_, p, to)) out.push_back({near[i].second, edge_cost(p, v, rw_)});
+    }
+    return out;
+  }
+  maps::Pose2 pose(int v) const { return v == S_ ? request_.start : v == G_ ? request_.goal : rm_.vertices_[v]; }
+  double h(int v) const {
+    const maps::Pose2 p = pose(v);
+    return std::hypot(p.x - request_.goal.x, p.y - request_.goal.y);
+  }
+  double turn_cost(int u, int v) const {
+    return rw_ * std::fabs(detail::shortest_turn(rm_.vertices_[v].theta - rm_.vertices_[u].theta));
+  }
+  static std::uint64_t edge_key(int a, int b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+  }
+  // Known to collide (LazyPRM*'s remembered checks).
+  bool blocked(int a, int b) const {
+    const auto it = rm_.edge_state_.find(edge_key(a, b));
+    return it != rm_.edge_state_.end() && it->second == Roadmap::Validity::Invalid;
+  }
+  // Roadmap edge u-v, checked once and remembered.
+  bool edge_free(int u, int v) const {
+    Roadmap::Validity& state = rm_.edge_state_[edge_key(u, v)];
+    if (state == Roadmap::Validity::Unknown) {
+      const maps::Pose2 a = rm_.vertices_[u], b = rm_.vertices_[v];
+      const bool free = detail::fast_motion_free(checker_, a, {b.x, b.y, a.theta + detail::shortest_turn(b.theta - a.theta)});
+      state = free ? Roadmap::Validity::Valid : Roadmap::Validity::Invalid;
+    }
+    return state == Roadmap::Validity::Valid;
+  }
+  bool vertex_free(int v) const {
+    if (rm_.vertex_state_[v] == Roadmap::Validity::Unknown)
+      rm_.vertex_state_[v] = checker_.is_free(rm_.vertices_[v]) ? Roadmap::Validity::Valid : Roadmap::Validity::Invalid;
+    return rm_.vertex_state_[v] == Roadmap::Validity::Valid;
+  }
+
+  const Roadmap& rm_;
+  const maps::FootprintChecker& checker_;
+  const PlanRequest& request_;
+  const StopCondition& stop_;
+  const double rw_;
+  const int n_, S_, G_;
+  std::vector<std::pair<int, double>> from_start_;
+  std::vector<double> goal_link_;  // per vertex: the cost of its link to the goal, -1 for none
+  bool direct_ = false;            // the straight motion from start to goal is free
+  std::vector<double> g_;
+  std::vector<int> parent_;
+  std::size_t lazy_checks_ = 0;
+};
+
 PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, const StopCondition& stop) const {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult result;
   result.planner = "roadmap:" + options_.planner;
-  auto finish = [&](PlanStatus s, std::string m) {
+  const auto finish = [&](PlanStatus s, std::string m) {
     result.status = s;
     result.message = std::move(m);
     result.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -294,148 +468,14 @@ PlanResult Roadmap::plan(PlannerContext& context, const PlanRequest& request, co
   if (!context.grid().contains(request.goal.x, request.goal.y)) return finish(PlanStatus::GoalOutsideMap, "goal is outside the map");
   if (!checker.is_free(request.start)) return finish(PlanStatus::StartInCollision, "start: the footprint collides");
   if (!checker.is_free(request.goal)) return finish(PlanStatus::GoalInCollision, "goal: the footprint collides");
-  const double rw = request.cost.rotation_weight();
-  const int n = static_cast<int>(vertices_.size());
-  const int S = n, G = n + 1;
-  // Links from a query pose to its nearest roadmap vertices (straight motions, shortest arc).
-  auto links = [&](const maps::Pose2& p) {
-    std::vector<std::pair<double, int>> near;
-    for (int i = 0; i < n; ++i) near.push_back({std::hypot(vertices_[i].x - p.x, vertices_[i].y - p.y), i});
-    const std::size_t k = std::min<std::size_t>(near.size(), static_cast<std::size_t>(options_.connect_neighbours));
-    std::partial_sort(near.begin(), near.begin() + k, near.end());
-    std::vector<std::pair<int, double>> out;
-    for (std::size_t i = 0; i < k; ++i) {
-      const maps::Pose2& v = vertices_[near[i].second];
-      const maps::Pose2 to{v.x, v.y, p.theta + detail::shortest_turn(v.theta - p.theta)};
-      if (detail::fast_motion_free(checker, p, to)) out.push_back({near[i].second, edge_cost(p, v, rw)});
-    }
-    return out;
-  };
-  const auto from_start = links(request.start);
-  const auto to_goal = links(request.goal);
-  std::vector<double> goal_link(n, -1.0);
-  for (const auto& [v, c] : to_goal) goal_link[v] = c;
-  std::vector<double> g(n + 2);
-  std::vector<int> parent(n + 2);
-  using Entry = std::pair<double, int>;
-  auto pos = [&](int v) -> maps::Pose2 { return v == S ? request.start : v == G ? request.goal : vertices_[v]; };
-  auto h = [&](int v) { const maps::Pose2 p = pos(v); return std::hypot(p.x - request.goal.x, p.y - request.goal.y); };
+  RoadmapQuery query(*this, checker, request, stop);
   const bool lazy = options_.planner == "LazyPRM*";
-  if (lazy && vertex_state_.size() != vertices_.size()) vertex_state_.assign(vertices_.size(), Validity::Unknown);
-  auto edge_key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b)); };
-  auto blocked = [&](int a, int b) {
-    if (!lazy) return false;
-    const auto it = edge_state_.find(edge_key(a, b));
-    return it != edge_state_.end() && it->second == Validity::Invalid;
-  };
-  const bool direct = detail::fast_motion_free(
-      checker, request.start, {request.goal.x, request.goal.y, request.start.theta + detail::shortest_turn(request.goal.theta - request.start.theta)});
-  auto edge_free = [&](int u, int v) {  // roadmap edge u-v, checked once and remembered
-    Validity& state = edge_state_[edge_key(u, v)];
-    if (state == Validity::Unknown) {
-      const maps::Pose2 a = vertices_[u], b = vertices_[v];
-      state = detail::fast_motion_free(checker, a, {b.x, b.y, a.theta + detail::shortest_turn(b.theta - a.theta)}) ? Validity::Valid
-                                                                                                  : Validity::Invalid;
-    }
-    return state == Validity::Valid;
-  };
-  auto vertex_free = [&](int v) {
-    if (vertex_state_[v] == Validity::Unknown)
-      vertex_state_[v] = checker.is_free(vertices_[v]) ? Validity::Valid : Validity::Invalid;
-    return vertex_state_[v] == Validity::Valid;
-  };
-  std::size_t lazy_checks = 0;
-  if (!lazy) {
-    // A* on the graph (every vertex and edge was checked when the roadmap was built).
-    std::fill(g.begin(), g.end(), std::numeric_limits<double>::infinity());
-    std::fill(parent.begin(), parent.end(), -1);
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-    g[S] = 0.0;
-    open.push({h(S), S});
-    if (direct) {
-      g[G] = edge_cost(request.start, request.goal, rw);
-      parent[G] = S;
-      open.push({g[G], G});
-    }
-    while (!open.empty()) {
-      const auto [f, v] = open.top();
-      open.pop();
-      if (f - h(v) > g[v] + 1e-9) continue;
-      if (v == G) break;
-      if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped");
-      auto relax = [&](int to, double c) {
-        if (g[v] + c < g[to]) {
-          g[to] = g[v] + c;
-          parent[to] = v;
-          open.push({g[to] + h(to), to});
-        }
-      };
-      if (v == S) {
-        for (const auto& [to, c] : from_start) relax(to, c);
-        continue;
-      }
-      for (const Edge& e : adjacency_[v]) relax(e.to, e.cost + rw * std::fabs(detail::shortest_turn(vertices_[e.to].theta - vertices_[v].theta)));
-      if (goal_link[v] >= 0.0) relax(G, goal_link[v]);
-    }
-  } else {
-    // Lazy A*: an entry (vertex, parent) is checked when it is popped (the vertex, then the edge
-    // from the parent); a blocked one is dropped and the vertex can still be reached through its
-    // other entries. One search gives the shortest path of the valid graph and checks only what it
-    // pops. Start and goal links were checked when they were made.
-    struct LazyEntry {
-      double f, g;
-      int v, from;
-      bool operator>(const LazyEntry& o) const { return f > o.f; }
-    };
-    std::fill(g.begin(), g.end(), std::numeric_limits<double>::infinity());
-    std::fill(parent.begin(), parent.end(), -1);
-    std::vector<char> closed(n + 2, 0);
-    std::priority_queue<LazyEntry, std::vector<LazyEntry>, std::greater<LazyEntry>> open;
-    auto push = [&](int to, int from, double cost) {
-      if (closed[to] || (to < n && vertex_state_[to] == Validity::Invalid) || (from < n && to < n && blocked(from, to)))
-        return;
-      open.push({cost + h(to), cost, to, from});
-    };
-    push(S, -1, 0.0);
-    while (!open.empty()) {
-      const LazyEntry e = open.top();
-      open.pop();
-      if (closed[e.v]) continue;
-      if (stop.should_stop()) return finish(PlanStatus::Timeout, "roadmap query stopped");
-      if (e.v < n && e.from < n && e.from >= 0) {
-        ++lazy_checks;
-        if (!vertex_free(e.v) || !edge_free(e.from, e.v)) continue;
-      } else if (e.v < n) {
-        ++lazy_checks;
-        if (!vertex_free(e.v)) continue;
-      }
-      closed[e.v] = 1;
-      g[e.v] = e.g;
-      parent[e.v] = e.from;
-      if (e.v == G) break;
-      if (e.v == S) {
-        if (direct) push(G, S, edge_cost(request.start, request.goal, rw));
-        for (const auto& [to, c] : from_start) push(to, S, e.g + c);
-        continue;
-      }
-      for (const Edge& edge : adjacency_[e.v])
-        push(edge.to, e.v, e.g + edge.cost + rw * std::fabs(detail::shortest_turn(vertices_[edge.to].theta - vertices_[e.v].theta)));
-      if (goal_link[e.v] >= 0.0) push(G, e.v, e.g + goal_link[e.v]);
-    }
-  }
-  result.stages.push_back(lazy ? "roadmap-query:lazy(" + std::to_string(lazy_checks) + " checks)" : "roadmap-query");
-  if (!std::isfinite(g[G]))
-    return finish(PlanStatus::NoPath, "the roadmap (" + std::to_string(n) + " vertices, " + std::to_string(info_.components) +
-                                          " components) does not connect start and goal");
-  kinematics::Path raw;
-  for (int v = G; v >= 0; v = parent[v]) {
-    const maps::Pose2 p = pos(v);
-    raw.push_back({p.x, p.y, p.theta});
-    if (v == S) break;
-  }
-  std::reverse(raw.begin(), raw.end());
-  unwrap_headings(raw);
-  kinematics::Path dense = detail::postprocess(context.impl(), checked, raw, result.stages, &result.waypoints);
+  if (!(lazy ? query.lazy_astar() : query.astar())) return finish(PlanStatus::Timeout, "roadmap query stopped");
+  result.stages.push_back(lazy ? "roadmap-query:lazy(" + std::to_string(query.lazy_checks()) + " checks)" : "roadmap-query");
+  if (!query.reached_goal())
+    return finish(PlanStatus::NoPath, "the roadmap (" + std::to_string(vertices_.size()) + " vertices, " +
+                                          std::to_string(info_.components) + " components) does not connect start and goal");
+  kinematics::Path dense = detail::postprocess(context.impl(), checked, query.path(), result.stages, &result.waypoints);
   if (dense.empty()) return finish(PlanStatus::Timeout, "post-processing could not keep the roadmap path collision-free");
   result.path = std::move(dense);
   return finish(PlanStatus::Solved, "");

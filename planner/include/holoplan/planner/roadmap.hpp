@@ -84,6 +84,7 @@ class Roadmap {
   std::vector<int> component_ids() const;
 
  private:
+  friend class RoadmapQuery;  // one plan() query, in roadmap.cpp
   struct Edge {
     std::int32_t to;
     float cost;
