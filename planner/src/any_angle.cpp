@@ -365,140 +365,181 @@ void AnyAngleSearch::reserve(std::size_t n_states) {
   }
 }
 
-DiscPath AnyAngleSearch::disc_path(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
-                                   double radius, double max_length, const StopCondition& stop) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  DiscPath out;
-  const int n_nodes = graph.node_count();
-  reserve(static_cast<std::size_t>(n_nodes) + 2);
-  const maps::DistanceField& field = graph.checker().distance_field();
-  const double r = radius;
-  const double min_step = 0.25 * field.resolution();
+// One query of AnyAngleSearch::disc_path: Theta* for a disc alone over the graph's blocks, each
+// block's node the point with the most clearance in it (found when first reached), with the start and
+// the goal as two extra nodes. It works in the search's arrays (stamped per query).
+class DiscSearch {
+ public:
+  DiscSearch(AnyAngleSearch& search, const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
+             double radius, double max_length, const StopCondition& stop)
+      : a_(search), graph_(graph), field_(graph.checker().distance_field()), start_(start), goal_(goal), r_(radius),
+        max_length_(max_length), stop_(stop), min_step_(0.25 * field_.resolution()),
+        cos_o_(std::cos(field_.origin().theta)), sin_o_(std::sin(field_.origin().theta)),
+        n_nodes_(graph.node_count()), S_(n_nodes_), G_(n_nodes_ + 1) {
+    a_.reserve(static_cast<std::size_t>(n_nodes_) + 2);
+    if (a_.disc_stamp_.size() < static_cast<std::size_t>(n_nodes_)) {
+      a_.disc_stamp_.assign(n_nodes_, 0);
+      a_.disc_point_.resize(n_nodes_);
+      a_.disc_clear_.resize(n_nodes_);
+    }
+    graph.coarse_of(start.x, start.y, s_col_, s_row_);
+    graph.coarse_of(goal.x, goal.y, g_col_, g_row_);
+  }
+
+  DiscPath run() {
+    DiscPath out;
+    if (clear(start_, goal_)) {
+      out.length = std::hypot(goal_.x - start_.x, goal_.y - start_.y);
+      out.points = {start_, goal_};
+      return out;
+    }
+    touch(S_);
+    a_.g_[S_] = 0.0f;
+    a_.parent_[S_] = S_;
+    open_.push({static_cast<float>(h(S_)), 0.0f, S_});
+    long expansions = 0;
+    while (!open_.empty()) {
+      const HeapEntry top = open_.top();
+      open_.pop();
+      const int s = top.state;
+      if (a_.closed_[s] || top.g > a_.g_[s] + 1e-4f) continue;
+      if (top.f >= max_length_) return out;  // the heuristic is admissible: nothing shorter is left
+      a_.closed_[s] = 1;
+      if (s == G_) {
+        trace_path(out);
+        return out;
+      }
+      if ((++expansions & 1023) == 0 && stop_.should_stop()) return out;
+      if (s == S_)
+        link_start();
+      else
+        expand(s);
+    }
+    return out;
+  }
+
+ private:
   // The distance field's lower bound and interpolation are up to half a cell below the true distance
   // where a gap's middle line misses the grid corners, which closes gaps the disc passes.
-  auto clearance = [&](double x, double y) { return graph.site_clearance(x, y); };
-  auto clear = [&](const maps::Point2& a, const maps::Point2& b) {  // sphere tracing along a -> b
+  double clearance(double x, double y) const { return graph_.site_clearance(x, y); }
+
+  // Sphere tracing along a -> b: true when the disc clears the whole segment.
+  bool clear(const maps::Point2& a, const maps::Point2& b) const {
     const double length = std::hypot(b.x - a.x, b.y - a.y);
     for (double t = 0.0;;) {
       const double f = length > 0.0 ? std::min(1.0, t / length) : 1.0;
       const double x = a.x + f * (b.x - a.x), y = a.y + f * (b.y - a.y);
-      const double m = clearance(x, y) - r;
+      const double m = clearance(x, y) - r_;
       if (m < 0.0) return false;
       if (t >= length) return true;
-      t = std::min(length, t + std::max(m, min_step));
+      t = std::min(length, t + std::max(m, min_step_));
     }
-  };
-  if (clear(start, goal)) {
-    out.length = std::hypot(goal.x - start.x, goal.y - start.y);
-    out.points = {start, goal};
-    return out;
   }
-  // The disc's own nodes: the point of each block with the most clearance (5 x 5 pattern, edges
-  // included: a door whose centre line is a cell edge has no cell centre the disc fits at), computed
-  // when first reached. Nodes the footprint cannot use at any layer may still pass the disc.
-  if (disc_stamp_.size() < static_cast<std::size_t>(n_nodes)) {
-    disc_stamp_.assign(n_nodes, 0);
-    disc_point_.resize(n_nodes);
-    disc_clear_.resize(n_nodes);
-  }
-  const double cos_o = std::cos(field.origin().theta), sin_o = std::sin(field.origin().theta);
-  auto disc_node = [&](int node) {
-    if (disc_stamp_[node] != generation_) {
-      disc_stamp_[node] = generation_;
-      maps::Point2 best = graph.point(node);
-      double best_clear = graph.has_point(node) ? clearance(best.x, best.y) : -1.0;
-      if (graph.has_point(node)) {
-        const int f = graph.factor();
-        const double c0 = (node % graph.cols()) * f, r0 = (node / graph.cols()) * f;
-        const double w = std::min<double>(f, field.width() - c0), hgt = std::min<double>(f, field.height() - r0);
-        for (int a = 0; a <= 4; ++a)
-          for (int b = 0; b <= 4; ++b) {
-            const double gx = (c0 + 0.25 * a * w) * field.resolution(), gy = (r0 + 0.25 * b * hgt) * field.resolution();
-            const maps::Point2 p{field.origin().x + cos_o * gx - sin_o * gy, field.origin().y + sin_o * gx + cos_o * gy};
-            const double c = clearance(p.x, p.y);
-            if (c > best_clear) best_clear = c, best = p;
-          }
-      }
-      disc_point_[node] = best;
-      disc_clear_[node] = best_clear;
+
+  // The disc's node of a block: its point with the most clearance (5 x 5 pattern, edges included: a
+  // door whose centre line is a cell edge has no cell centre the disc fits at), computed when first
+  // reached. Nodes the footprint cannot use at any layer may still pass the disc.
+  int disc_node(int node) {
+    if (a_.disc_stamp_[node] == a_.generation_) return node;
+    a_.disc_stamp_[node] = a_.generation_;
+    maps::Point2 best = graph_.point(node);
+    double best_clear = graph_.has_point(node) ? clearance(best.x, best.y) : -1.0;
+    if (graph_.has_point(node)) {
+      const int f = graph_.factor();
+      const double c0 = (node % graph_.cols()) * f, r0 = (node / graph_.cols()) * f;
+      const double w = std::min<double>(f, field_.width() - c0), hgt = std::min<double>(f, field_.height() - r0);
+      for (int a = 0; a <= 4; ++a)
+        for (int b = 0; b <= 4; ++b) {
+          const double gx = (c0 + 0.25 * a * w) * field_.resolution(), gy = (r0 + 0.25 * b * hgt) * field_.resolution();
+          const maps::Point2 p{field_.origin().x + cos_o_ * gx - sin_o_ * gy, field_.origin().y + sin_o_ * gx + cos_o_ * gy};
+          const double c = clearance(p.x, p.y);
+          if (c > best_clear) best_clear = c, best = p;
+        }
     }
+    a_.disc_point_[node] = best;
+    a_.disc_clear_[node] = best_clear;
     return node;
-  };
-  auto disc_fits = [&](int node) { return disc_clear_[disc_node(node)] >= r; };
-  const int S = n_nodes, G = n_nodes + 1;
-  auto position = [&](int s) { return s == S ? start : s == G ? goal : disc_point_[s]; };
-  auto touch = [&](int s) {
-    if (stamp_[s] != generation_) stamp_[s] = generation_, g_[s] = static_cast<float>(kInf), parent_[s] = -1, closed_[s] = 0;
-  };
-  auto dist = [&](int a, int b) {
+  }
+  bool disc_fits(int node) { return a_.disc_clear_[disc_node(node)] >= r_; }
+  maps::Point2 position(int s) const { return s == S_ ? start_ : s == G_ ? goal_ : a_.disc_point_[s]; }
+  void touch(int s) {
+    if (a_.stamp_[s] != a_.generation_)
+      a_.stamp_[s] = a_.generation_, a_.g_[s] = std::numeric_limits<float>::infinity(), a_.parent_[s] = -1, a_.closed_[s] = 0;
+  }
+  double dist(int a, int b) const {
     const maps::Point2 p = position(a), q = position(b);
     return std::hypot(p.x - q.x, p.y - q.y);
-  };
-  auto h = [&](int s) { return dist(s, G); };
-  int s_col, s_row, g_col, g_row;
-  graph.coarse_of(start.x, start.y, s_col, s_row);
-  graph.coarse_of(goal.x, goal.y, g_col, g_row);
-  auto near = [&](int node, int col, int row) {
-    return std::abs(node % graph.cols() - col) <= kLinkRadius && std::abs(node / graph.cols() - row) <= kLinkRadius;
-  };
-  std::priority_queue<HeapEntry> open;
-  touch(S);
-  g_[S] = 0.0f;
-  parent_[S] = S;
-  open.push({static_cast<float>(h(S)), 0.0f, S});
-  auto relax = [&](int s, int t) {
+  }
+  double h(int s) const { return dist(s, G_); }
+  bool near(int node, int col, int row) const {
+    return std::abs(node % graph_.cols() - col) <= kLinkRadius && std::abs(node / graph_.cols() - row) <= kLinkRadius;
+  }
+
+  // Relaxes s -> t; Theta*: straight from the grandparent when the disc clears it.
+  void relax(int s, int t) {
     touch(t);
-    if (closed_[t]) return;
-    double best = g_[s] + dist(s, t);
+    if (a_.closed_[t]) return;
+    double best = a_.g_[s] + dist(s, t);
     int best_parent = s;
-    const int ps = parent_[s];
-    if (ps != s) {  // Theta*: straight from the grandparent when the disc clears it
-      const double via = g_[ps] + dist(ps, t);
-      if (via < best && via < g_[t] && clear(position(ps), position(t))) best = via, best_parent = ps;
+    const int ps = a_.parent_[s];
+    if (ps != s) {
+      const double via = a_.g_[ps] + dist(ps, t);
+      if (via < best && via < a_.g_[t] && clear(position(ps), position(t))) best = via, best_parent = ps;
     }
-    if (best < g_[t]) {
-      g_[t] = static_cast<float>(best);
-      parent_[t] = best_parent;
-      open.push({static_cast<float>(best + h(t)), static_cast<float>(best), t});
+    if (best < a_.g_[t]) {
+      a_.g_[t] = static_cast<float>(best);
+      a_.parent_[t] = best_parent;
+      open_.push({static_cast<float>(best + h(t)), static_cast<float>(best), t});
     }
-  };
-  long expansions = 0;
-  while (!open.empty()) {
-    const HeapEntry top = open.top();
-    open.pop();
-    const int s = top.state;
-    if (closed_[s] || top.g > g_[s] + 1e-4f) continue;
-    if (top.f >= max_length) return out;  // the heuristic is admissible: nothing shorter is left
-    closed_[s] = 1;
-    if (s == G) {
-      out.length = g_[G];
-      for (int t = G; t != S; t = parent_[t]) out.points.push_back(position(t));
-      out.points.push_back(start);
-      std::reverse(out.points.begin(), out.points.end());
-      return out;
-    }
-    if ((++expansions & 1023) == 0 && stop.should_stop()) return out;
+  }
+
+  // The start links to the blocks around it that the disc fits and reaches straight.
+  void link_start() {
+    for (int dr = -kLinkRadius; dr <= kLinkRadius; ++dr)
+      for (int dc = -kLinkRadius; dc <= kLinkRadius; ++dc) {
+        const int c = s_col_ + dc, rr = s_row_ + dr;
+        if (c < 0 || rr < 0 || c >= graph_.cols() || rr >= graph_.rows()) continue;
+        const int t = rr * graph_.cols() + c;
+        if (disc_fits(t) && clear(start_, position(t))) relax(S_, t);
+      }
+  }
+
+  // A block's node: to the goal when near it, and to the 8 neighbouring blocks the disc fits.
+  void expand(int s) {
     const maps::Point2 here = position(s);
-    if (s == S) {
-      for (int dr = -kLinkRadius; dr <= kLinkRadius; ++dr)
-        for (int dc = -kLinkRadius; dc <= kLinkRadius; ++dc) {
-          const int c = s_col + dc, rr = s_row + dr;
-          if (c < 0 || rr < 0 || c >= graph.cols() || rr >= graph.rows()) continue;
-          const int t = rr * graph.cols() + c;
-          if (disc_fits(t) && clear(here, position(t))) relax(s, t);
-        }
-      continue;
-    }
-    if (near(s, g_col, g_row) && clear(here, goal)) relax(s, G);
+    if (near(s, g_col_, g_row_) && clear(here, goal_)) relax(s, G_);
     for (int dir = 0; dir < 8; ++dir) {
-      const int t = graph.neighbour(s, dir);
+      const int t = graph_.neighbour(s, dir);
       if (t < 0 || !disc_fits(t)) continue;
       touch(t);
-      if (closed_[t]) continue;
+      if (a_.closed_[t]) continue;
       if (clear(here, position(t))) relax(s, t);
     }
   }
-  return out;
+
+  void trace_path(DiscPath& out) const {
+    out.length = a_.g_[G_];
+    for (int t = G_; t != S_; t = a_.parent_[t]) out.points.push_back(position(t));
+    out.points.push_back(start_);
+    std::reverse(out.points.begin(), out.points.end());
+  }
+
+  AnyAngleSearch& a_;
+  const SearchGraph& graph_;
+  const maps::DistanceField& field_;
+  const maps::Point2 start_, goal_;
+  const double r_, max_length_;
+  const StopCondition& stop_;
+  const double min_step_;  // m: the sphere tracing's smallest step
+  const double cos_o_, sin_o_;  // the field's origin rotation
+  const int n_nodes_, S_, G_;
+  int s_col_ = 0, s_row_ = 0, g_col_ = 0, g_row_ = 0;  // the start's and the goal's coarse cells
+  std::priority_queue<HeapEntry> open_;
+};
+
+DiscPath AnyAngleSearch::disc_path(const SearchGraph& graph, const maps::Point2& start, const maps::Point2& goal,
+                                   double radius, double max_length, const StopCondition& stop) {
+  return DiscSearch(*this, graph, start, goal, radius, max_length, stop).run();
 }
 
 // One query of AnyAngleSearch::run: Lazy Theta* over (node, layer) states, with the start and the

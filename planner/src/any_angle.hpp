@@ -110,6 +110,7 @@ struct DiscPath {
 /// goal headings must be the same layer heading, else Exhausted at once). `heuristic_weight` > 1
 /// makes it weighted A* (paths at most that factor above the search's optimum, found faster).
 class LayeredSearch;
+class DiscSearch;
 
 class AnyAngleSearch {
  public:
@@ -127,6 +128,7 @@ class AnyAngleSearch {
 
  private:
   friend class LayeredSearch;  // one run() query, in any_angle.cpp
+  friend class DiscSearch;     // one disc_path() query, in any_angle.cpp
   void reserve(std::size_t n_states);
   std::vector<float> g_;
   std::vector<std::int32_t> parent_;
