@@ -191,23 +191,74 @@ Path refine_corners(const Path& waypoints, const maps::FootprintChecker& checker
   return best;
 }
 
-Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker, double max_cut, double spacing) {
-  const std::size_t n = waypoints.size();
-  if (n <= 2 || max_cut <= 0.0) return densify(waypoints, spacing, 0.05);
-  // Per interior waypoint: the arc from `in` (on the incoming segment) to `out` (on the outgoing one).
-  struct Corner {
-    bool rounded = false;
-    double cut = 0.0;  // m along each leg
-    Pose in, out;
-    Path arc;  // samples strictly after `in` up to and including `out`
-  };
-  auto point_on = [](const Pose& a, const Pose& b, double t) {
-    return Pose{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)};
-  };
-  auto free_between = [&](const Pose& a, const Pose& b) { return detail::fast_motion_free(checker, to_pose2(a), to_pose2(b)); };
+namespace {
+
+// Per interior waypoint: the arc from `in` (on the incoming segment) to `out` (on the outgoing one).
+struct Corner {
+  bool rounded = false;
+  double cut = 0.0;  // m along each leg
+  Pose in, out;
+  Path arc;  // samples strictly after `in` up to and including `out`
+};
+
+Pose point_on(const Pose& a, const Pose& b, double t) {
+  return Pose{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)};
+}
+
+// round_corners() on one path: quadratic arcs at the corners, then each rounded vertex moved towards
+// its neighbours' chord while the arcs and legs stay free.
+class CornerRounding {
+ public:
+  CornerRounding(const Path& waypoints, const maps::FootprintChecker& checker, double spacing)
+      : checker_(checker), spacing_(spacing), n_(waypoints.size()), v_(waypoints), corners_(n_), trial_(3), best_(3) {}
+
+  // Each corner gets the largest arc (max_cut, halved up to three times) that fits its legs and is free.
+  void round(double max_cut) {
+    for (std::size_t i = 1; i + 1 < n_; ++i) {
+      const double l_in = std::hypot(v_[i].x - v_[i - 1].x, v_[i].y - v_[i - 1].y);
+      const double l_out = std::hypot(v_[i + 1].x - v_[i].x, v_[i + 1].y - v_[i].y);
+      double cut = std::min({max_cut, 0.5 * l_in, 0.5 * l_out});
+      for (int attempt = 0; attempt < 4 && cut > 1e-3; ++attempt, cut *= 0.5) {
+        if (auto corner = make_corner(v_[i - 1], v_[i], v_[i + 1], cut)) {
+          corners_[i] = std::move(*corner);
+          break;
+        }
+      }
+    }
+  }
+
+  // tighten() stops each vertex where its straight legs would touch an obstacle, but an arc cuts the
+  // vertex off: each rounded vertex moves on towards its neighbours' chord (same cut) as far as its own
+  // arc, its neighbours' arcs and the legs between them stay free. One pass, in order: a corner that
+  // moves turns its legs, which can leave the next corner less room.
+  void move_vertices() {
+    for (std::size_t i = 1; i + 1 < n_; ++i)
+      if (corners_[i].rounded) move_vertex(i);
+  }
+
+  // Straight pieces as waypoints, arcs as their samples.
+  Path sparse_path() const {
+    Path sparse;
+    sparse.push_back(v_.front());
+    for (std::size_t i = 1; i < n_; ++i) {
+      if (i + 1 < n_ && corners_[i].rounded) {
+        sparse.push_back(corners_[i].in);
+        for (const Pose& s : corners_[i].arc) sparse.push_back(s);
+      } else {
+        sparse.push_back(v_[i]);
+      }
+    }
+    return sparse;
+  }
+
+ private:
+  bool free_between(const Pose& a, const Pose& b) const {
+    return detail::fast_motion_free(checker_, to_pose2(a), to_pose2(b));
+  }
+
   // The arc at c between p and q with the given cut, if it is free; an unrounded corner where the
   // path goes straight on; nothing where the cut does not fit the legs or the arc collides.
-  auto make_corner = [&](const Pose& p, const Pose& c, const Pose& q, double cut) -> std::optional<Corner> {
+  std::optional<Corner> make_corner(const Pose& p, const Pose& c, const Pose& q, double cut) const {
     const double l_in = std::hypot(c.x - p.x, c.y - p.y), l_out = std::hypot(q.x - c.x, q.y - c.y);
     if (l_in < 1e-9 || l_out < 1e-9) return Corner{};
     const double cross = (c.x - p.x) * (q.y - c.y) - (c.y - p.y) * (q.x - c.x);
@@ -221,7 +272,7 @@ Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker,
     // pieces within `spacing` and 0.05 rad leave densify nothing to split, which would otherwise
     // alternate straight pairs and kinks along the arc (curvature spikes for the timing).
     const double turn = std::fabs(out.theta - in.theta);
-    const int m = std::max(2, static_cast<int>(std::ceil(std::max(2.0 * cut / spacing, turn / 0.05) + 1e-9)));
+    const int m = std::max(2, static_cast<int>(std::ceil(std::max(2.0 * cut / spacing_, turn / 0.05) + 1e-9)));
     Corner corner{true, cut, in, out, {}};
     Pose prev = in;
     for (int k = 1; k <= m; ++k) {
@@ -234,89 +285,80 @@ Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker,
       corner.arc.push_back(s);
     }
     return corner;
-  };
-  Path v = waypoints;  // the corners' vertices
-  std::vector<Corner> corners(n);
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    const double l_in = std::hypot(v[i].x - v[i - 1].x, v[i].y - v[i - 1].y);
-    const double l_out = std::hypot(v[i + 1].x - v[i].x, v[i + 1].y - v[i].y);
-    double cut = std::min({max_cut, 0.5 * l_in, 0.5 * l_out});
-    for (int attempt = 0; attempt < 4 && cut > 1e-3; ++attempt, cut *= 0.5) {
-      if (auto corner = make_corner(v[i - 1], v[i], v[i + 1], cut)) {
-        corners[i] = std::move(*corner);
-        break;
-      }
-    }
   }
-  // tighten() stops each vertex where its straight legs would touch an obstacle, but an arc cuts
-  // the vertex off: move each rounded vertex on towards its neighbours' chord (same cut) as far as
-  // its own arc, its neighbours' arcs and the legs between them stay free. One pass, in order: a
-  // corner that moves turns its legs, which can leave the next corner less room.
-  std::vector<Corner> trial(3), best(3);  // corners i - 1, i, i + 1 for a vertex tried at corner i
-  auto try_vertex = [&](std::size_t i, const Pose& vertex) {
-    v[i] = vertex;
+
+  // Vertex i at `vertex`: true when corners i - 1, i, i + 1 (in trial_) and the legs between them
+  // are free. Leaves v_[i] at `vertex`.
+  bool try_vertex(std::size_t i, const Pose& vertex) {
+    v_[i] = vertex;
     for (std::size_t j : {i, i - 1, i + 1}) {  // its own arc first: the one most likely to collide
-      Corner& t = trial[j - (i - 1)];
-      t = corners[j];
-      if (j == 0 || j + 1 == n || !corners[j].rounded) continue;
-      std::optional<Corner> moved = make_corner(v[j - 1], v[j], v[j + 1], corners[j].cut);
+      Corner& t = trial_[j - (i - 1)];
+      t = corners_[j];
+      if (j == 0 || j + 1 == n_ || !corners_[j].rounded) continue;
+      std::optional<Corner> moved = make_corner(v_[j - 1], v_[j], v_[j + 1], corners_[j].cut);
       if (!moved || (j == i && !moved->rounded)) return false;
       t = std::move(*moved);
     }
-    auto end_of = [&](int k) { return trial[k].rounded ? trial[k].out : v[i - 1 + k]; };
-    auto start_of = [&](int k) { return trial[k].rounded ? trial[k].in : v[i - 1 + k]; };
+    const auto end_of = [&](int k) { return trial_[k].rounded ? trial_[k].out : v_[i - 1 + k]; };
+    const auto start_of = [&](int k) { return trial_[k].rounded ? trial_[k].in : v_[i - 1 + k]; };
     return free_between(end_of(0), start_of(1)) && free_between(end_of(1), start_of(2));
-  };
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    if (!corners[i].rounded) continue;
-    const Pose& p = v[i - 1];
-    const Pose& q = v[i + 1];
-    const Pose c = v[i];
+  }
+
+  // Moves of up to half the cut (the arc bulges at most that far inside its vertex, which bounds the
+  // room it can have left). Most corners cannot move at all, which one try tells; the others bisect
+  // to ~3 % of the cut.
+  void move_vertex(std::size_t i) {
+    const Pose& p = v_[i - 1];
+    const Pose& q = v_[i + 1];
+    const Pose c = v_[i];
     const std::optional<Pose> target = closest_on_chord(p, c, q);
-    if (!target) continue;
-    // Moves of up to half the cut: the arc bulges at most that far inside its vertex, which bounds
-    // the room it can have left.
+    if (!target) return;
     const double reach = std::hypot(target->x - c.x, target->y - c.y);
-    if (reach < 1e-4) continue;
-    const double scale = std::min(1.0, 0.5 * corners[i].cut / reach);
-    auto at = [&](double m) {
+    if (reach < 1e-4) return;
+    const double scale = std::min(1.0, 0.5 * corners_[i].cut / reach);
+    const auto at = [&](double m) {
       return Pose{c.x + m * scale * (target->x - c.x), c.y + m * scale * (target->y - c.y), c.theta};
     };
-    // Most corners cannot move at all, which one try tells; the others bisect to ~3 % of the cut.
     constexpr double kFirst = 1.0 / 32;
     double lo = 0.0;
     if (try_vertex(i, at(kFirst))) {
       lo = kFirst;
-      best = trial;
+      best_ = trial_;
       double hi = 1.0;
       for (int k = 0; k < 4; ++k) {
         const double m = 0.5 * (lo + hi);
         if (try_vertex(i, at(m))) {
           lo = m;
-          best = trial;
+          best_ = trial_;
         } else {
           hi = m;
         }
       }
     }
     if (lo > 0.0) {
-      v[i] = at(lo);
-      for (std::size_t j = i - 1; j <= i + 1; ++j) corners[j] = std::move(best[j - (i - 1)]);
+      v_[i] = at(lo);
+      for (std::size_t j = i - 1; j <= i + 1; ++j) corners_[j] = std::move(best_[j - (i - 1)]);
     } else {
-      v[i] = c;  // try_vertex left the last try there
+      v_[i] = c;  // try_vertex left the last try there
     }
   }
-  Path sparse;  // straight pieces as waypoints, arcs as their samples
-  sparse.push_back(v.front());
-  for (std::size_t i = 1; i < n; ++i) {
-    if (i + 1 < n && corners[i].rounded) {
-      sparse.push_back(corners[i].in);
-      for (const Pose& s : corners[i].arc) sparse.push_back(s);
-    } else {
-      sparse.push_back(v[i]);
-    }
-  }
-  return densify(sparse, spacing, 0.05);
+
+  const maps::FootprintChecker& checker_;
+  const double spacing_;
+  const std::size_t n_;
+  Path v_;  // the corners' vertices
+  std::vector<Corner> corners_;
+  std::vector<Corner> trial_, best_;  // corners i - 1, i, i + 1 for a vertex tried at corner i
+};
+
+}  // namespace
+
+Path round_corners(const Path& waypoints, const maps::FootprintChecker& checker, double max_cut, double spacing) {
+  if (waypoints.size() <= 2 || max_cut <= 0.0) return densify(waypoints, spacing, 0.05);
+  CornerRounding rounding(waypoints, checker, spacing);
+  rounding.round(max_cut);
+  rounding.move_vertices();
+  return densify(rounding.sparse_path(), spacing, 0.05);
 }
 
 Path smooth_headings(const Path& path, const maps::FootprintChecker& checker, int half_window, int rounds) {
