@@ -5,6 +5,7 @@ add_subdirectory(maps)
 add_subdirectory(timing)
 add_subdirectory(planner)
 add_subdirectory(executor)
+add_subdirectory(mcap)
 add_subdirectory(app)
 add_subdirectory(architecture)
 
