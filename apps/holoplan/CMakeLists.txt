@@ -10,8 +10,9 @@ add_executable(holoplan
   cmd_bench.cpp
   cmd_render.cpp
   output_folder.cpp
-  map_cli.cpp)
-target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::timing holoplan::planner holoplan::executor
+  map_cli.cpp
+  mcap_export.cpp)
+target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::timing holoplan::planner holoplan::executor holoplan::mcap
   CLI11::CLI11 nlohmann_json::nlohmann_json
   holoplan_render holoplan_bench)
 target_compile_definitions(holoplan PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 #include "cli_common.hpp"
 #include "link_options.hpp"
 #include "map_cli.hpp"
+#include "mcap_export.hpp"
 #include "output_folder.hpp"
 
 #include "holoplan/executor/execution.hpp"
@@ -19,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -42,6 +44,7 @@ struct DemoOptions {
   BandSwitch band;
   bool real_time = false;
   bool json = false;
+  std::string format = "csv";  ///< "mcap": also run.mcap (map, path, trajectory, executed log, footprints)
   LinkKeyOptions key;
 };
 
@@ -86,6 +89,7 @@ auto or_bad_input(F&& f) {
 
 const std::vector<std::string> kDemoFiles = {"path.csv",     "trajectory.csv", "trajectory.json",
                                              "executed.csv", "plan.png",       "profiles.png"};
+constexpr const char* kDemoMcap = "run.mcap";  ///< with --format mcap
 
 void progress(const DemoOptions& o, const std::string& line) {
   if (!o.json) std::cerr << line << "\n";
@@ -109,6 +113,12 @@ void run_demo(const DemoOptions& o) {
   std::vector<std::string> written(kDemoFiles.begin(), kDemoFiles.end());
   written.push_back("summary.json");
   OutputFolder out(o.out, "demo", "--out", LegacyOutput{"", written});  // an older demo's folder holds only these
+  std::vector<std::string> files(kDemoFiles.begin(), kDemoFiles.end());  // listed in the summary
+  const bool mcap = o.format == "mcap";
+  if (mcap) {
+    files.push_back(kDemoMcap);
+    written.push_back(kDemoMcap);
+  }
   auto file = [&](const char* name) { return out.file(name); };
 
   // 1. Plan.
@@ -183,6 +193,17 @@ void run_demo(const DemoOptions& o) {
   profile.title = "motor speeds, slip speed and body twist against the limits";
   render::render_profiles(timing.trajectory, vehicle, file("profiles.png"), profile);
 
+  // 5. One MCAP file for Foxglove-style viewers.
+  McapWriteReport mcap_report;
+  double mcap_write_s = 0;  // building the file and writing it to disk
+  if (mcap) {
+    const auto started = std::chrono::steady_clock::now();
+    mcap_report = write_mcap(file(kDemoMcap), McapScene{&map.grid, &plan.path, &timing.trajectory, &run, &vehicle});
+    mcap_write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    progress(o, std::string("wrote ") + kDemoMcap + ": " + std::to_string(mcap_report.messages) + " messages, " +
+                    std::to_string(mcap_report.bytes) + " bytes in " + std::to_string(mcap_write_s) + " s");
+  }
+
   nlohmann::json summary = {
       {"map", bundled(o.map)},
       {"vehicle", vehicle.name},
@@ -211,15 +232,18 @@ void run_demo(const DemoOptions& o) {
         {"rms_tracking_error_m", run.rms_tracking_error_m},
         {"max_tracking_error_m", run.max_tracking_error_m},
         {"errors_from_ground_truth", run.errors_from_ground_truth}}},
-      {"files", kDemoFiles},
+      {"files", files},
   };
+  if (mcap)
+    summary["mcap"] = {{"file", kDemoMcap}, {"bytes", mcap_report.bytes}, {"messages", mcap_report.messages},
+                       {"build_time_s", mcap_report.build_time_s}, {"write_time_s", mcap_write_s}};
   kinematics::write_file_atomically(file("summary.json"), summary.dump(2) + "\n");
   out.commit(written);
   if (o.json) {
     std::cout << summary.dump() << "\n";
   } else {
     std::cout << "demo written to " << o.out << (o.out.back() == '/' ? "" : "/") << ": path.csv trajectory.csv trajectory.json executed.csv "
-              << "plan.png profiles.png summary.json\n";
+              << "plan.png profiles.png summary.json" << (mcap ? " run.mcap" : "") << "\n";
   }
   if (run.status != executor::ExecutionStatus::Completed) {
     CliError error(kExitExecutionFailed, std::string("execution did not complete: ") + executor::to_string(run.stop_reason) +
@@ -247,6 +271,9 @@ void add_demo_command(CLI::App& app) {
   add_band_options(*cmd, o->band);
   cmd->add_flag("--real-time", o->real_time, "Run the simulator in real time instead of lock-step");
   cmd->add_flag("--json", o->json, "Print the summary as one JSON object");
+  cmd->add_option("--format", o->format, "csv (the files above) or mcap (also run.mcap, for Foxglove-style viewers)")
+      ->check(CLI::IsMember({"csv", "mcap"}))
+      ->capture_default_str();
   cmd->add_option("--key-file", o->key.key_file, "Link key for the simulator and the executor (default: a new one of its own)");
   cmd->add_flag("--insecure", o->key.insecure, "Run the demo's link without authentication");
   cmd->callback([o] { with_json_errors(o->json, [&] { run_demo(*o); }); });

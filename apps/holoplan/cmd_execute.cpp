@@ -2,6 +2,7 @@
 // `holoplan sim` (the vehicle simulator process at the other end of that link).
 #include "cli_common.hpp"
 #include "link_options.hpp"
+#include "mcap_export.hpp"
 
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
@@ -117,6 +118,7 @@ void run_sim(const SimOptions& o) {
 
 struct ExecuteOptions {
   std::string trajectory, maneuver, part, vehicle, link, log;
+  std::string format;  ///< of --log: "csv" or "mcap"; empty: mcap when --log ends in .mcap
   double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
   bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false;
   int rt_priority = 0;
@@ -231,6 +233,7 @@ void check_stdout_writable() {
 void run_execute(const ExecuteOptions& o) {
   if (o.trajectory.empty() == o.maneuver.empty())
     throw CliError(kExitBadInput, "give exactly one of --trajectory FILE and --maneuver fig10");
+  if (!o.format.empty() && o.log.empty()) throw CliError(kExitBadInput, "--format " + o.format + " needs --log FILE");
   const kin::Vehicle v = load_vehicle_or_fail(o.vehicle);
   kin::TimedTrajectory traj;
   if (!o.trajectory.empty()) {
@@ -289,7 +292,10 @@ void run_execute(const ExecuteOptions& o) {
   std::string log_error;
   if (!o.log.empty() && drove) {
     try {
-      ex::write_execution_log_csv(o.log, r);
+      if (is_mcap_output(o.format, o.log))
+        write_mcap(o.log, McapScene{nullptr, nullptr, &traj, &r, &v});
+      else
+        ex::write_execution_log_csv(o.log, r);
     } catch (const std::exception& e) {
       log_error = std::string("--log: ") + e.what();
     }
@@ -323,7 +329,9 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--stale-ms", o->stale_ms, "Abort when no telemetry arrives for this long, ms")->capture_default_str();
     cmd->add_option("--settle", o->settle_s, "Hold the final pose up to this long after the end, s")->capture_default_str();
     cmd->add_flag("--pose-sensor", o->pose_sensor, "Fuse the vehicle's absolute pose sensor");
-    cmd->add_option("--log", o->log, "Write the executed trajectory CSV here");
+    cmd->add_option("--log", o->log, "Write the executed trajectory here (CSV, or MCAP with --format mcap or a .mcap name)");
+    cmd->add_option("--format", o->format, "Format of --log: csv or mcap (the trajectory, the executed log and the footprints for Foxglove)")
+        ->check(CLI::IsMember({"csv", "mcap"}));
     cmd->add_flag("--json", o->json, "Print one JSON object with the outcome");
     cmd->add_flag("--lockstep", o->lockstep, "Drive a lock-step simulator's clock (sim --lockstep)");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the control loop in SCHED_FIFO at this priority (1..99), if permitted");

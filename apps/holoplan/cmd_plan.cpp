@@ -180,7 +180,7 @@ void run_plan(const PlanOptions& o) {
   if (!trajectory_file.empty()) {
     timing = run_timing_and_write(result.path, vehicle, o.timing,
                                   [&context](const kinematics::Path& poses) { return planner::first_collision(*context, poses); },
-                                  trajectory_file);
+                                  trajectory_file, &map.grid);
     timing["trajectory_collision_free"] = true;
   }
   outputs.commit();

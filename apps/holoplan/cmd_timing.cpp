@@ -2,6 +2,7 @@
 #include "timing_cli.hpp"
 
 #include "map_cli.hpp"
+#include "mcap_export.hpp"
 #include "output_folder.hpp"
 
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -20,7 +21,7 @@ namespace holoplan::cli {
 namespace kin = holoplan::kinematics;
 
 void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
-  CLI::Option* out = cmd.add_option("--out", o.out, "Trajectory file to write (.csv or .json)");
+  CLI::Option* out = cmd.add_option("--out", o.out, "Trajectory file to write (.csv, .json or .mcap)");
   if (out_required) out->required();
   cmd.add_option("--dt", o.dt, "Sample period of the trajectory, s (1e-4 .. 10; at most 1e7 samples)")
       ->check(CLI::Validator(
@@ -32,8 +33,9 @@ void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
             return std::string();
           },
           "SECONDS"));
-  cmd.add_option("--format", o.format, "csv or json (default: from the --out extension)")
-      ->check(CLI::IsMember({"csv", "json"}));
+  cmd.add_option("--format", o.format,
+                 "csv, json or mcap (map, path, trajectory and footprint for Foxglove; default: from the --out extension)")
+      ->check(CLI::IsMember({"csv", "json", "mcap"}));
   cmd.add_option("--solver", o.solver, "ipopt, reachability, baseline (the paper's straight trapezoid) or trapezoid")
       ->check(CLI::IsMember({"ipopt", "reachability", "baseline", "trapezoid"}));
   cmd.add_option("--start-speed", o.start_speed, "Path speed at the first pose, m/s (default 0: from rest)");
@@ -44,7 +46,8 @@ void add_timing_options(CLI::App& cmd, TimingCliOptions& o, bool out_required) {
 }
 
 nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& vehicle, const TimingCliOptions& o,
-                                    const CollisionCheck& collides, const std::string& write_to) {
+                                    const CollisionCheck& collides, const std::string& write_to,
+                                    const maps::OccupancyGrid* grid) {
   timing::TimingRequest req;
   req.path = path;
   req.vehicle = vehicle;
@@ -62,9 +65,10 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   std::string format = o.format;
   if (format.empty()) {
     const bool json_ext = o.out.size() >= 5 && o.out.compare(o.out.size() - 5, 5, ".json") == 0;
-    format = json_ext ? "json" : "csv";
+    format = json_ext ? "json" : is_mcap_output("", o.out) ? "mcap" : "csv";
   }
-  if (format != "csv" && format != "json") throw CliError(kExitBadInput, "--format: '" + format + "' (csv or json)");
+  if (format != "csv" && format != "json" && format != "mcap")
+    throw CliError(kExitBadInput, "--format: '" + format + "' (csv, json or mcap)");
 
   // With a map: where the spline through the path leaves the free space, rest points make it straight.
   const timing::TimingResult r = timing::time_path_collision_free(req, collides);
@@ -78,15 +82,18 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   const std::string& file = write_to.empty() ? o.out : write_to;
   if (const std::string bad = kin::find_non_finite(r.trajectory); !bad.empty())
     throw CliError(kExitTimingFailed, "timing failed: the trajectory's " + bad + " (nothing written)");
+  McapWriteReport mcap;
   try {
     if (format == "json")
       kin::write_trajectory_json(file, r.trajectory, vehicle);
+    else if (format == "mcap")
+      mcap = write_mcap(file, McapScene{grid, &path, &r.trajectory, nullptr, &vehicle});
     else
       kin::write_trajectory_csv(file, r.trajectory);
   } catch (const std::exception& e) {
     throw CliError(kExitBadInput, "--out " + o.out + ": " + e.what());  // an output that cannot be written
   }
-  return nlohmann::json{{"duration", r.duration},
+  nlohmann::json summary{{"duration", r.duration},
                         {"timing_time_s", r.total_time_s},
                         {"solver", r.solver},
                         {"grid_points", r.grid_points},
@@ -120,6 +127,8 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
                         {"out", o.out},
                         {"format", format},
                         {"message", r.message}};
+  if (format == "mcap") summary["mcap"] = {{"bytes", mcap.bytes}, {"messages", mcap.messages}, {"build_time_s", mcap.build_time_s}};
+  return summary;
 }
 
 void add_timing_command(CLI::App& app) {
@@ -178,7 +187,7 @@ void add_timing_command(CLI::App& app) {
     if (checker) collides = [&checker](const kin::Path& poses) { return planner::first_collision(poses, *checker); };
     nlohmann::json summary;
     try {
-      summary = run_timing_and_write(path, vehicle, o->timing, collides, out_file);
+      summary = run_timing_and_write(path, vehicle, o->timing, collides, out_file, checker ? &map.grid : nullptr);
     } catch (const CliError& e) {
       throw CliError(e.exit_code, o->path + ": " + e.what());
     }

@@ -6,6 +6,7 @@
 
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/maps/occupancy_grid.hpp"
 #include "holoplan/timing/timing.hpp"
 
 #include <nlohmann/json.hpp>
@@ -20,7 +21,7 @@ constexpr double kMinDt = 1e-4, kMaxDt = 10.0;
 
 struct TimingCliOptions {
   std::string out;            ///< trajectory file to write
-  std::string format;         ///< "csv" or "json"; empty: from the extension of `out` (csv unless .json)
+  std::string format;         ///< "csv", "json" or "mcap"; empty: from the extension of `out` (csv unless .json or .mcap)
   std::string solver = "ipopt";
   double dt = 0.01;           ///< s
   double start_speed = 0.0;   ///< path metres/s
@@ -43,9 +44,10 @@ using CollisionCheck = timing::FirstCollision;
 /// through the path deviates from it a little). Throws CliError: kExitBadInput for bad options or an
 /// unusable path or an unwritable file, kExitTimingFailed when no trajectory meets the limits or the
 /// timed one collides (nothing is written then). `write_to` is the temporary of an OutputFiles when
-/// the caller commits several outputs together; the format still follows o.out.
+/// the caller commits several outputs together; the format still follows o.out. An MCAP file
+/// (mcap_export.hpp) holds the path and the trajectory, and `grid` when given.
 nlohmann::json run_timing_and_write(const kinematics::Path& path, const kinematics::Vehicle& vehicle,
                                     const TimingCliOptions& o, const CollisionCheck& collides = {},
-                                    const std::string& write_to = "");
+                                    const std::string& write_to = "", const maps::OccupancyGrid* grid = nullptr);
 
 }  // namespace holoplan::cli

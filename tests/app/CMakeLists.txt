@@ -33,3 +33,7 @@ find_package(octomap REQUIRED)
 holoplan_add_test(test_unknown_cli SOURCES test_unknown_cli.cpp LIBS nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES})
 target_include_directories(test_unknown_cli PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 add_dependencies(test_unknown_cli holoplan)
+# --format mcap (issue 20): the files read back by holoplan::mcap and by the reference reader (tests/mcap/check_mcap.mjs).
+holoplan_add_test(test_mcap_cli SOURCES test_mcap_cli.cpp
+  LIBS holoplan::mcap holoplan::executor holoplan::maps nlohmann_json::nlohmann_json)
+add_dependencies(test_mcap_cli holoplan)
