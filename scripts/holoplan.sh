@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine (run as root):
 #   scripts/holoplan.sh demo   install what is missing, build (Release), run the main job on the bundled map
-#   scripts/holoplan.sh test   install what is missing, build, run the whole test suite (also under ASan+UBSan)
+#   scripts/holoplan.sh test   install what is missing (and the MCAP reference reader from npm), build, run the
+#                              whole test suite (also under ASan+UBSan)
 # Environment: HOLOPLAN_JOBS (default: nproc), HOLOPLAN_SKIP_ASAN=1 skips the sanitizer build,
 # HOLOPLAN_SKIP_FUZZ=1 skips the short libFuzzer runs, HOLOPLAN_FUZZ_SECONDS (default 15) sets their length,
 # HOLOPLAN_SKIP_INSTALL=1 skips apt-get.
@@ -16,13 +17,17 @@ packages=(
   libeigen3-dev libompl-dev coinor-libipopt-dev libfcl-dev liboctomap-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang libclang-rt-14-dev libsodium-dev
+  nodejs npm
 )
 
 install_packages() {
   [ "${HOLOPLAN_SKIP_INSTALL:-0}" = 1 ] && return 0
   local missing=()
   for p in "${packages[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && continue
+    # A nodejs package that bundles npm (and conflicts with Debian's) already gives the command.
+    [ "$p" = npm ] && command -v npm >/dev/null 2>&1 && continue
+    missing+=("$p")
   done
   if [ ${#missing[@]} -gt 0 ]; then
     echo "== installing: ${missing[*]}"
@@ -30,6 +35,13 @@ install_packages() {
     apt-get update -qq
     apt-get install -y -qq --no-install-recommends "${missing[@]}"
   fi
+}
+
+# The reference MCAP reader (@mcap/core, pinned by tests/mcap/node/package-lock.json) that the MCAP ctest runs;
+# under CI that test fails when it is missing instead of skipping.
+install_mcap_reference_reader() {
+  echo "== npm ci: the reference MCAP reader (tests/mcap/node)"
+  npm ci --prefix tests/mcap/node --no-audit --no-fund --loglevel=error
 }
 
 # Each mode states every option it depends on: a build folder's cache keeps the values of the previous
@@ -67,6 +79,7 @@ case "$mode" in
     ;;
   test)
     install_packages
+    install_mcap_reference_reader
     build build -DCMAKE_BUILD_TYPE=Release -DHOLOPLAN_BUILD_TESTS=ON -DHOLOPLAN_BUILD_BENCHMARKS=ON \
       -DHOLOPLAN_SANITIZE=OFF -DHOLOPLAN_BUILD_FUZZERS=OFF
     ctest --test-dir build --output-on-failure --no-tests=error -j "$jobs"
