@@ -9,6 +9,7 @@
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
+#include "holoplan/maps/map_loader.hpp"
 #include "holoplan/timing/limit_check.hpp"
 
 #include <Eigen/Core>
@@ -119,6 +120,8 @@ void run_sim(const SimOptions& o) {
 struct ExecuteOptions {
   std::string trajectory, maneuver, part, vehicle, link, log;
   std::string format;  ///< of --log: "csv" or "mcap"; empty: mcap when --log ends in .mcap
+  std::string map;     ///< put into an MCAP log as its grid
+  double resolution = 0;
   double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
   bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false;
   int rt_priority = 0;
@@ -234,6 +237,20 @@ void run_execute(const ExecuteOptions& o) {
   if (o.trajectory.empty() == o.maneuver.empty())
     throw CliError(kExitBadInput, "give exactly one of --trajectory FILE and --maneuver fig10");
   if (!o.format.empty() && o.log.empty()) throw CliError(kExitBadInput, "--format " + o.format + " needs --log FILE");
+  const bool mcap_log = !o.log.empty() && is_mcap_output(o.format, o.log);
+  if (!o.map.empty() && !mcap_log)
+    throw CliError(kExitBadInput, "--map is only used by an MCAP log (--log FILE.mcap or --format mcap)");
+  maps::LoadedMap map;
+  if (!o.map.empty()) {
+    maps::MapLoadOptions load;
+    load.resolution = o.resolution;
+    try {
+      if (const std::string why = load.validate(); !why.empty()) throw std::invalid_argument("--resolution: " + why);
+      map = maps::load_map(o.map, load);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+  }
   const kin::Vehicle v = load_vehicle_or_fail(o.vehicle);
   kin::TimedTrajectory traj;
   if (!o.trajectory.empty()) {
@@ -292,8 +309,8 @@ void run_execute(const ExecuteOptions& o) {
   std::string log_error;
   if (!o.log.empty() && drove) {
     try {
-      if (is_mcap_output(o.format, o.log))
-        write_mcap(o.log, McapScene{nullptr, nullptr, &traj, &r, &v});
+      if (mcap_log)
+        write_mcap(o.log, McapScene{o.map.empty() ? nullptr : &map.grid, nullptr, &traj, &r, &v});
       else
         ex::write_execution_log_csv(o.log, r);
     } catch (const std::exception& e) {
@@ -332,6 +349,8 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--log", o->log, "Write the executed trajectory here (CSV, or MCAP with --format mcap or a .mcap name)");
     cmd->add_option("--format", o->format, "Format of --log: csv or mcap (the trajectory, the executed log and the footprints for Foxglove)")
         ->check(CLI::IsMember({"csv", "mcap"}));
+    cmd->add_option("--map", o->map, "Map to put into an MCAP log as its grid (the run itself does not use it)");
+    cmd->add_option("--resolution", o->resolution, "Metres per cell for a --map that is a .map file or a bare image");
     cmd->add_flag("--json", o->json, "Print one JSON object with the outcome");
     cmd->add_flag("--lockstep", o->lockstep, "Drive a lock-step simulator's clock (sim --lockstep)");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the control loop in SCHED_FIFO at this priority (1..99), if permitted");

@@ -97,7 +97,7 @@ class McapCli : public ::testing::Test {
     sim_params.plant.initial_pose = {1, 1, 0};
     holoplan::executor::SimulatorThread sim(v, sim_params);
     const auto exec = run_cli("execute --trajectory " + d + "/move.csv --vehicle " + kVehicle + " --link " + sim.link_url() +
-                              " --lockstep --insecure --format mcap --log " + d + "/execute.mcap");
+                              " --lockstep --insecure --format mcap --log " + d + "/execute.mcap --map " + kMap);
     sim.stop();
     must(exec, "execute");
     must(run_cli("demo --out " + d + "/demo --format mcap --json"), "demo");
@@ -193,7 +193,7 @@ TEST_F(McapCli, TimingWithAMapAddsTheGrid) {
 
 TEST_F(McapCli, ExecuteLogHoldsTheTrajectoryAndTheExecutedRun) {
   const mc::McapFile f = mc::read_mcap_file(file("execute.mcap"));
-  EXPECT_EQ(topics(f), (std::set<std::string>{"/trajectory/pose", "/trajectory/state", "/tf", "/footprint/planned",
+  EXPECT_EQ(topics(f), (std::set<std::string>{"/map", "/trajectory/pose", "/trajectory/state", "/tf", "/footprint/planned",
                                               "/executed/pose", "/executed/state", "/footprint/executed"}));
   EXPECT_EQ(schema_of(f, "/executed/state"), "holoplan.ExecutedSample");
   const auto executed = f.messages_on("/executed/state");
@@ -234,6 +234,10 @@ TEST(McapCliBadInput, UnknownFormatOrNoLogOrUnwritableOutputExitTwoWithOneLine) 
   for (const std::string& args :
        {"timing --path " + dir + "/p.csv --vehicle " + kVehicle + " --out " + dir + "/t.x --format mcapp",
         "execute --maneuver fig10 --vehicle " + kVehicle + " --link udp://127.0.0.1:9 --insecure --format mcap",
+        "execute --maneuver fig10 --vehicle " + kVehicle + " --link udp://127.0.0.1:9 --insecure --map " + kMap +
+            " --log " + dir + "/log.csv",
+        "execute --maneuver fig10 --vehicle " + kVehicle + " --link udp://127.0.0.1:9 --insecure --map " + dir +
+            "/nomap.yaml --log " + dir + "/log.mcap",
         "demo --format rosbag --out " + dir + "/demo",
         "timing --path " + dir + "/p.csv --vehicle " + kVehicle + " --out " + holoplan::testing::read_only_dir("mcap_ro") +
             "/t.mcap"}) {
