@@ -221,6 +221,20 @@ json pose_message(const kin::Pose& p, std::uint64_t ns) {
   return {{"timestamp", stamp(ns)}, {"frame_id", kMcapMapFrame}, {"pose", pose(p.x, p.y, p.theta)}};
 }
 
+json executed_state(const executor::ExecutedSample& s) {
+  json state = {{"t", s.t},
+                {"estimate", xyt(s.estimate)},
+                {"reference", xyt(s.reference)},
+                {"velocity", {{"x_dot", s.velocity.x_dot}, {"y_dot", s.velocity.y_dot}, {"theta_dot", s.velocity.theta_dot}}},
+                {"actuators",
+                 {{"phi_dot", s.actuators.phi_dot}, {"psi_f_dot", s.actuators.psi_f_dot}, {"psi_r_dot", s.actuators.psi_r_dot}}},
+                {"command", motors(s.command)},
+                {"speed_scale", s.speed_scale},
+                {"vehicle_status", s.vehicle_status}};
+  if (s.has_truth) state["truth"] = xyt(s.truth);
+  return state;
+}
+
 /// Says when a footprint is due: at the first time and at every kMcapFootprintPeriod after it (a
 /// sample within a microsecond of a period counts as on it, so rounded sample times do not skip one).
 class FootprintClock {
@@ -268,33 +282,31 @@ class Channels {
   std::map<std::string, std::uint16_t> schemas_, channels_;
 };
 
+/// One file being built: each add_* writes one part of a McapScene on its channels.
+struct Export {
+  explicit Export(double origin_s) : origin(origin_s) {}
 
-}  // namespace
-
-std::string mcap_bytes(const McapScene& scene, McapWriteReport* report) {
-  const auto started = std::chrono::steady_clock::now();
-  double origin = 0.0;
-  if (scene.trajectory && !scene.trajectory->samples.empty()) origin = std::min(origin, scene.trajectory->samples.front().t);
-  if (scene.executed && !scene.executed->log.empty()) origin = std::min(origin, scene.executed->log.front().t);
-  auto ns = [origin](double t) {
+  /// ns since `origin`; times before it (none, by the choice of origin) are clamped to 0.
+  std::uint64_t ns(double t) const {
     const double v = std::round((t - origin) * 1e9);
     return v <= 0.0 ? std::uint64_t{0} : static_cast<std::uint64_t>(v);
-  };
+  }
 
-  mcap::Writer writer;
-  Channels channels(writer);
-  if (scene.grid) writer.add_message(channels.get("/map", cached<grid_schema>), 0, grid_message(*scene.grid, 0).dump());
-  if (scene.path) {
-    json poses_json = json::array();
-    for (const kin::Pose& p : *scene.path) poses_json.push_back(pose(p.x, p.y, p.theta));
-    const json m = {{"timestamp", stamp(0)}, {"frame_id", kMcapMapFrame}, {"poses", poses_json}};
+  void add_grid(const maps::OccupancyGrid& grid) {
+    writer.add_message(channels.get("/map", cached<grid_schema>), 0, grid_message(grid, 0).dump());
+  }
+
+  void add_path(const kin::Path& path) {
+    json poses = json::array();
+    for (const kin::Pose& p : path) poses.push_back(pose(p.x, p.y, p.theta));
+    const json m = {{"timestamp", stamp(0)}, {"frame_id", kMcapMapFrame}, {"poses", poses}};
     writer.add_message(channels.get("/path", cached<poses_in_frame_schema>), 0, m.dump());
   }
-  const json planned_color = {{"r", 0.15}, {"g", 0.45}, {"b", 0.9}, {"a", 0.5}};
-  const json executed_color = {{"r", 0.9}, {"g", 0.4}, {"b", 0.1}, {"a", 0.5}};
-  if (scene.trajectory) {
+
+  void add_trajectory(const kin::TimedTrajectory& trajectory, const kin::Vehicle* vehicle) {
+    const json color = {{"r", 0.15}, {"g", 0.45}, {"b", 0.9}, {"a", 0.5}};
     FootprintClock footprints;
-    for (const kin::TrajectorySample& s : scene.trajectory->samples) {
+    for (const kin::TrajectorySample& s : trajectory.samples) {
       const std::uint64_t t = ns(s.t);
       writer.add_message(channels.get("/trajectory/pose", cached<pose_in_frame_schema>), t, pose_message(s.pose, t).dump());
       const json state = {{"t", s.t}, {"x", s.pose.x}, {"y", s.pose.y}, {"theta", s.pose.theta},
@@ -304,37 +316,46 @@ std::string mcap_bytes(const McapScene& scene, McapWriteReport* report) {
       writer.add_message(channels.get("/trajectory/state", cached<trajectory_sample_schema>), t, state.dump());
       writer.add_message(channels.get("/tf", cached<frame_transform_schema>), t,
                          transform_message(s.pose, t, kMcapPlannedFrame).dump());
-      if (scene.vehicle && footprints.due(s.t)) {
+      if (vehicle && footprints.due(s.t))
         writer.add_message(channels.get("/footprint/planned", cached<scene_update_schema>), t,
-                           footprint_message(*scene.vehicle, s.pose, t, "planned", planned_color).dump());
-      }
+                           footprint_message(*vehicle, s.pose, t, "planned", color).dump());
     }
   }
-  if (scene.executed) {
+
+  void add_executed(const executor::ExecutionResult& run, const kin::Vehicle* vehicle) {
+    const json color = {{"r", 0.9}, {"g", 0.4}, {"b", 0.1}, {"a", 0.5}};
     FootprintClock footprints;
-    for (const executor::ExecutedSample& s : scene.executed->log) {
+    for (const executor::ExecutedSample& s : run.log) {
       const std::uint64_t t = ns(s.t);
       writer.add_message(channels.get("/executed/pose", cached<pose_in_frame_schema>), t, pose_message(s.estimate, t).dump());
-      json state = {{"t", s.t},
-                    {"estimate", xyt(s.estimate)},
-                    {"reference", xyt(s.reference)},
-                    {"velocity", {{"x_dot", s.velocity.x_dot}, {"y_dot", s.velocity.y_dot}, {"theta_dot", s.velocity.theta_dot}}},
-                    {"actuators", {{"phi_dot", s.actuators.phi_dot}, {"psi_f_dot", s.actuators.psi_f_dot}, {"psi_r_dot", s.actuators.psi_r_dot}}},
-                    {"command", motors(s.command)},
-                    {"speed_scale", s.speed_scale},
-                    {"vehicle_status", s.vehicle_status}};
-      if (s.has_truth) state["truth"] = xyt(s.truth);
-      writer.add_message(channels.get("/executed/state", cached<executed_sample_schema>), t, state.dump());
+      writer.add_message(channels.get("/executed/state", cached<executed_sample_schema>), t, executed_state(s).dump());
       writer.add_message(channels.get("/tf", cached<frame_transform_schema>), t,
                          transform_message(s.estimate, t, kMcapExecutedFrame).dump());
-      if (scene.vehicle && footprints.due(s.t)) {
+      if (vehicle && footprints.due(s.t))
         writer.add_message(channels.get("/footprint/executed", cached<scene_update_schema>), t,
-                           footprint_message(*scene.vehicle, s.estimate, t, "executed", executed_color).dump());
-      }
+                           footprint_message(*vehicle, s.estimate, t, "executed", color).dump());
     }
   }
-  const std::uint64_t messages = writer.message_count();
-  std::string bytes = writer.finish();
+
+  double origin;  ///< s
+  mcap::Writer writer;
+  Channels channels{writer};
+};
+
+}  // namespace
+
+std::string mcap_bytes(const McapScene& scene, McapWriteReport* report) {
+  const auto started = std::chrono::steady_clock::now();
+  double origin = 0.0;
+  if (scene.trajectory && !scene.trajectory->samples.empty()) origin = std::min(origin, scene.trajectory->samples.front().t);
+  if (scene.executed && !scene.executed->log.empty()) origin = std::min(origin, scene.executed->log.front().t);
+  Export out(origin);
+  if (scene.grid) out.add_grid(*scene.grid);
+  if (scene.path) out.add_path(*scene.path);
+  if (scene.trajectory) out.add_trajectory(*scene.trajectory, scene.vehicle);
+  if (scene.executed) out.add_executed(*scene.executed, scene.vehicle);
+  const std::uint64_t messages = out.writer.message_count();
+  std::string bytes = out.writer.finish();
   if (report) {
     report->bytes = bytes.size();
     report->messages = messages;
