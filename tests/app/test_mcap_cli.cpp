@@ -67,52 +67,73 @@ std::string decode_base64(const std::string& text) {
   return out;
 }
 
-// The files every test here reads, written once per test process by the CLI.
+// The files the tests here read, written by the CLI on first use in each test process (ctest runs
+// every test in a process of its own, so each makes only what it reads).
 class McapCli : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(holoplan::testing::make_temp_dir("mcap_cli"));
-    ASSERT_FALSE(dir_->empty());
-    const std::string d = *dir_;
-    auto must = [](const holoplan::testing::CliRun& run, const std::string& what) {
-      ASSERT_EQ(run.exit_code, 0) << what << "\n" << run.out << run.err;
-    };
-    must(run_cli("plan --map " + kMap + " --vehicle " + kVehicle + " --stations " + kStations +
-                 " --from dock_1 --to dock_4 --time-limit 5 --path-out " + d + "/path.csv --dt 0.05 --out " + d +
-                 "/plan.mcap --format mcap"),
-         "plan");
-    must(run_cli("timing --path " + d + "/path.csv --vehicle " + kVehicle + " --dt 0.05 --out " + d + "/timing.csv"),
-         "timing csv");
-    must(run_cli("timing --path " + d + "/path.csv --vehicle " + kVehicle + " --dt 0.05 --out " + d + "/timing.mcap"),
-         "timing mcap (by extension)");
-    must(run_cli("timing --path " + d + "/path.csv --vehicle " + kVehicle + " --map " + kMap + " --dt 0.05 --out " + d +
-                 "/timing_map.out --format mcap"),
-         "timing mcap with --map");
-    // execute: a short move on a lock-step simulator in this process.
-    const kin::Vehicle v = kin::load_vehicle_file(kVehicle);
-    kin::write_trajectory_csv(d + "/move.csv", holoplan::executor::rest_to_rest_move(v, {1, 1, 0}, {1.6, 1.3, 0.4},
-                                                                                     holoplan::executor::ManeuverParams{}));
-    holoplan::executor::SimulatorParams sim_params;
-    sim_params.lockstep = true;
-    sim_params.plant.initial_pose = {1, 1, 0};
-    holoplan::executor::SimulatorThread sim(v, sim_params);
-    const auto exec = run_cli("execute --trajectory " + d + "/move.csv --vehicle " + kVehicle + " --link " + sim.link_url() +
-                              " --lockstep --insecure --format mcap --log " + d + "/execute.mcap --map " + kMap);
-    sim.stop();
-    must(exec, "execute");
-    must(run_cli("demo --out " + d + "/demo --format mcap --json"), "demo");
-  }
+  static void SetUpTestSuite() { dir_ = new std::string(holoplan::testing::make_temp_dir("mcap_cli")); }
   static void TearDownTestSuite() {
     std::error_code ignored;
     fs::remove_all(*dir_, ignored);
     delete dir_;
   }
   static std::string file(const std::string& name) { return *dir_ + "/" + name; }
+
+  // Each returns false (with a failure) when a command did not exit 0.
+  static bool must(const std::string& args, const std::string& what) {
+    const auto run = run_cli(args);
+    EXPECT_EQ(run.exit_code, 0) << what << "\n" << args << "\n" << run.out << run.err;
+    return run.exit_code == 0;
+  }
+  /// plan.mcap and path.csv.
+  static bool plan_files() {
+    static const bool ok = must("plan --map " + kMap + " --vehicle " + kVehicle + " --stations " + kStations +
+                                    " --from dock_1 --to dock_4 --time-limit 5 --path-out " + file("path.csv") +
+                                    " --dt 0.05 --out " + file("plan.mcap") + " --format mcap",
+                                "plan");
+    return ok;
+  }
+  /// timing.csv, timing.mcap (format from the extension) and timing_map.out (--format mcap, with --map).
+  static bool timing_files() {
+    static const bool ok = [] {
+      if (!plan_files()) return false;
+      const std::string timing = "timing --path " + file("path.csv") + " --vehicle " + kVehicle + " --dt 0.05 ";
+      return must(timing + "--out " + file("timing.csv"), "timing csv") &&
+             must(timing + "--out " + file("timing.mcap"), "timing mcap (by extension)") &&
+             must(timing + "--map " + kMap + " --out " + file("timing_map.out") + " --format mcap", "timing mcap with --map");
+    }();
+    return ok;
+  }
+  /// execute.mcap: a short move on a lock-step simulator in this process, with --map.
+  static bool execute_file() {
+    static const bool ok = [] {
+      const kin::Vehicle v = kin::load_vehicle_file(kVehicle);
+      kin::write_trajectory_csv(file("move.csv"), holoplan::executor::rest_to_rest_move(
+                                                      v, {1, 1, 0}, {1.6, 1.3, 0.4}, holoplan::executor::ManeuverParams{}));
+      holoplan::executor::SimulatorParams sim_params;
+      sim_params.lockstep = true;
+      sim_params.plant.initial_pose = {1, 1, 0};
+      holoplan::executor::SimulatorThread sim(v, sim_params);
+      const bool done = must("execute --trajectory " + file("move.csv") + " --vehicle " + kVehicle + " --link " +
+                                 sim.link_url() + " --lockstep --insecure --format mcap --log " + file("execute.mcap") +
+                                 " --map " + kMap,
+                             "execute");
+      sim.stop();
+      return done;
+    }();
+    return ok;
+  }
+  /// demo/ with run.mcap.
+  static bool demo_files() {
+    static const bool ok = must("demo --out " + file("demo") + " --format mcap --json", "demo");
+    return ok;
+  }
   static std::string* dir_;
 };
 std::string* McapCli::dir_ = nullptr;
 
 TEST_F(McapCli, PlanHoldsTheMapThePathTheTrajectoryAndTheFootprint) {
+  ASSERT_TRUE(plan_files());
   const mc::McapFile f = mc::read_mcap_file(file("plan.mcap"));
   EXPECT_EQ(topics(f), (std::set<std::string>{"/map", "/path", "/trajectory/pose", "/trajectory/state", "/tf",
                                               "/footprint/planned"}));
@@ -155,6 +176,7 @@ TEST_F(McapCli, PlanHoldsTheMapThePathTheTrajectoryAndTheFootprint) {
 }
 
 TEST_F(McapCli, TimingTrajectoryMatchesTheCsvSampleBySampleWithTimesInNanoseconds) {
+  ASSERT_TRUE(timing_files());
   const mc::McapFile f = mc::read_mcap_file(file("timing.mcap"));
   EXPECT_EQ(f.channel("/map"), nullptr);  // no --map
   const kin::TimedTrajectory csv = kin::read_trajectory_csv(file("timing.csv"));
@@ -186,12 +208,14 @@ TEST_F(McapCli, TimingTrajectoryMatchesTheCsvSampleBySampleWithTimesInNanosecond
 }
 
 TEST_F(McapCli, TimingWithAMapAddsTheGrid) {
+  ASSERT_TRUE(timing_files());
   const mc::McapFile f = mc::read_mcap_file(file("timing_map.out"));
   EXPECT_EQ(f.messages_on("/map").size(), 1u);
   EXPECT_EQ(f.messages_on("/path").size(), 1u);
 }
 
 TEST_F(McapCli, ExecuteLogHoldsTheTrajectoryAndTheExecutedRun) {
+  ASSERT_TRUE(execute_file());
   const mc::McapFile f = mc::read_mcap_file(file("execute.mcap"));
   EXPECT_EQ(topics(f), (std::set<std::string>{"/map", "/trajectory/pose", "/trajectory/state", "/tf", "/footprint/planned",
                                               "/executed/pose", "/executed/state", "/footprint/executed"}));
@@ -210,6 +234,7 @@ TEST_F(McapCli, ExecuteLogHoldsTheTrajectoryAndTheExecutedRun) {
 }
 
 TEST_F(McapCli, DemoWritesRunMcapIntoItsFolderAndManifest) {
+  ASSERT_TRUE(demo_files());
   const std::string demo = file("demo");
   std::ifstream manifest(demo + "/.holoplan-output");
   const json m = json::parse(manifest);
@@ -276,6 +301,7 @@ TEST_F(McapCli, TheReferenceReaderReadsEveryFileWithTheSameCounts) {
     if (std::getenv("CI")) FAIL() << node_modules << " is missing: scripts/holoplan.sh test installs it";
     GTEST_SKIP() << "no " << node_modules << " (npm ci --prefix tests/mcap/node)";
   }
+  ASSERT_TRUE(plan_files() && timing_files() && execute_file() && demo_files());
   const std::vector<std::string> files = {file("plan.mcap"), file("timing.mcap"), file("timing_map.out"),
                                           file("execute.mcap"), file("demo") + "/run.mcap"};
   std::string command = "node " + source_path("tests/mcap/check_mcap.mjs") + " --topics /trajectory/pose,/tf";
