@@ -322,11 +322,12 @@ struct Export {
     }
   }
 
-  void add_executed(const executor::ExecutionResult& run, const kin::Vehicle* vehicle) {
+  /// `start`: the trajectory time of the log's t = 0, s.
+  void add_executed(const executor::ExecutionResult& run, double start, const kin::Vehicle* vehicle) {
     const json color = {{"r", 0.9}, {"g", 0.4}, {"b", 0.1}, {"a", 0.5}};
     FootprintClock footprints;
     for (const executor::ExecutedSample& s : run.log) {
-      const std::uint64_t t = ns(s.t);
+      const std::uint64_t t = ns(start + s.t);
       writer.add_message(channels.get("/executed/pose", cached<pose_in_frame_schema>), t, pose_message(s.estimate, t).dump());
       writer.add_message(channels.get("/executed/state", cached<executed_sample_schema>), t, executed_state(s).dump());
       writer.add_message(channels.get("/tf", cached<frame_transform_schema>), t,
@@ -346,14 +347,17 @@ struct Export {
 
 std::string mcap_bytes(const McapScene& scene, McapWriteReport* report) {
   const auto started = std::chrono::steady_clock::now();
+  // The executed log's times count from the trajectory's first sample (as the executor follows it).
+  const bool timed = scene.trajectory && !scene.trajectory->samples.empty();
+  const double executed_start = timed ? scene.trajectory->samples.front().t : 0.0;
   double origin = 0.0;
-  if (scene.trajectory && !scene.trajectory->samples.empty()) origin = std::min(origin, scene.trajectory->samples.front().t);
-  if (scene.executed && !scene.executed->log.empty()) origin = std::min(origin, scene.executed->log.front().t);
+  if (timed) origin = std::min(origin, executed_start);
+  if (scene.executed && !scene.executed->log.empty()) origin = std::min(origin, executed_start + scene.executed->log.front().t);
   Export out(origin);
   if (scene.grid) out.add_grid(*scene.grid);
   if (scene.path) out.add_path(*scene.path);
   if (scene.trajectory) out.add_trajectory(*scene.trajectory, scene.vehicle);
-  if (scene.executed) out.add_executed(*scene.executed, scene.vehicle);
+  if (scene.executed) out.add_executed(*scene.executed, executed_start, scene.vehicle);
   const std::uint64_t messages = out.writer.message_count();
   std::string bytes = out.writer.finish();
   if (report) {

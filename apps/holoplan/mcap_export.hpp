@@ -35,7 +35,8 @@ struct McapWriteReport {
 };
 
 /// The file's bytes. Log times are ns from the earliest of the trajectory's and the executed log's
-/// first time (and 0); the map and the path are logged at that origin.
+/// first time (and 0); the executed log's t counts from the trajectory's first sample, as the
+/// executor follows it; the map and the path are logged at the origin.
 std::string mcap_bytes(const McapScene& scene, McapWriteReport* report = nullptr);
 
 /// Writes mcap_bytes() to `file` atomically. Throws std::runtime_error when it cannot be written.

@@ -37,3 +37,6 @@ add_dependencies(test_unknown_cli holoplan)
 holoplan_add_test(test_mcap_cli SOURCES test_mcap_cli.cpp
   LIBS holoplan::mcap holoplan::executor holoplan::maps nlohmann_json::nlohmann_json)
 add_dependencies(test_mcap_cli holoplan)
+holoplan_add_test(test_mcap_export SOURCES test_mcap_export.cpp ${PROJECT_SOURCE_DIR}/apps/holoplan/mcap_export.cpp
+  LIBS holoplan::mcap holoplan::executor holoplan::maps nlohmann_json::nlohmann_json)
+target_include_directories(test_mcap_export PRIVATE ${PROJECT_SOURCE_DIR}/apps/holoplan)
