@@ -18,9 +18,6 @@
 namespace holoplan::kinematics {
 namespace {
 
-const char* const kTrajectoryColumns[] = {"t",        "x",        "y",         "theta",    "xdot",
-                                          "ydot",     "thetadot", "phi_dot",   "psi_f_dot", "psi_r_dot"};
-
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> out;
   std::string item;

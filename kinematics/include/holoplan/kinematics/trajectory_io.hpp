@@ -13,6 +13,10 @@
 
 namespace holoplan::kinematics {
 
+/// The trajectory CSV's first ten columns, in the order the writers write them (JSON "columns" too).
+inline constexpr const char* kTrajectoryColumns[] = {"t",        "x",        "y",         "theta",    "xdot",
+                                                     "ydot",     "thetadot", "phi_dot",   "psi_f_dot", "psi_r_dot"};
+
 /// Reads a path CSV with header `x,y,theta` (extra columns ignored). Throws std::runtime_error naming
 /// the file and line on a missing column, a non-number, a non-finite value or a pose out of range
 /// (|x|, |y| <= 1e6 m, |theta| <= 1000 rad; core/input_ranges.hpp).
