@@ -568,11 +568,21 @@ kin::TimedTrajectory executed_trajectory(const ExecutionResult& result) {
   return out;
 }
 
+std::vector<std::string> execution_log_columns(bool with_truth) {
+  std::vector<std::string> names(std::begin(kin::kTrajectoryColumns), std::end(kin::kTrajectoryColumns));
+  for (const char* name : {"ref_x", "ref_y", "ref_theta", "cmd_rod_front", "cmd_rod_rear", "cmd_sprocket_front",
+                           "cmd_sprocket_rear"})
+    names.push_back(name);
+  if (with_truth)
+    for (const char* name : {"true_x", "true_y", "true_theta"}) names.push_back(name);
+  return names;
+}
+
 void write_execution_log_csv(const std::string& path, const ExecutionResult& result) {
   const bool truth = std::any_of(result.log.begin(), result.log.end(), [](const ExecutedSample& s) { return s.has_truth; });
-  std::string text = "t,x,y,theta,xdot,ydot,thetadot,phi_dot,psi_f_dot,psi_r_dot,ref_x,ref_y,ref_theta,"
-                     "cmd_rod_front,cmd_rod_rear,cmd_sprocket_front,cmd_sprocket_rear";
-  text += truth ? ",true_x,true_y,true_theta\n" : "\n";
+  std::string text;
+  for (const std::string& name : execution_log_columns(truth)) text += (text.empty() ? "" : ",") + name;
+  text += "\n";
   char line[512];
   for (const ExecutedSample& s : result.log) {
     int n = std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",

@@ -116,6 +116,10 @@ ExecutionResult execute(const kinematics::TimedTrajectory& trajectory, const kin
 /// true_x,true_y,true_theta. Atomic (temporary file, then rename).
 void write_execution_log_csv(const std::string& path, const ExecutionResult& result);
 
+/// The columns of that log, in order: the trajectory CSV's ten, the reference, the commands and, with
+/// `with_truth`, the ground truth.
+std::vector<std::string> execution_log_columns(bool with_truth);
+
 /// The log's estimated poses and commands as a TimedTrajectory.
 kinematics::TimedTrajectory executed_trajectory(const ExecutionResult& result);
 
