@@ -50,6 +50,7 @@ add_subdirectory(mcap)
 # The runner behind `holoplan bench` is part of the tool, so it builds even without the microbenchmarks.
 add_subdirectory(benchmarks/runner)
 add_subdirectory(apps/holoplan)
+add_subdirectory(python)
 
 if(HOLOPLAN_BUILD_TESTS)
   enable_testing()
