@@ -8,6 +8,10 @@ add_subdirectory(executor)
 add_subdirectory(mcap)
 add_subdirectory(app)
 add_subdirectory(architecture)
+# The Python bindings' pytest suites, when the bindings are built.
+if(TARGET holoplan_python)
+  add_subdirectory(python)
+endif()
 
 # find_package(holoplan) works after cmake --install, and every example built against it runs and prints the
 # right numbers (install_test.sh; its exit code decides). Skipped under sanitizers: the examples are built plain.
