@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""The Python bindings' call overhead on plan() and time_path() against the same C++ calls.
+
+    PYTHONPATH=build/python /usr/bin/python3 benchmarks/python_overhead.py \
+        build/benchmarks/bench_python_overhead_baseline [CALLS]
+
+Both sides: the factory map, the factory AGV, dock_1 -> dock_3 (a query the default planner answers in
+milliseconds, so that the overhead is not hidden in a long search), the planner context built once
+beforehand, and time_path on the path Python planned (written to a temporary CSV that the C++ side
+reads), each solver as given; median seconds per call over CALLS calls. Prints one line per call with
+both medians and the ratio Python / C++.
+"""
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import json
+
+import numpy as np
+
+import holoplan
+
+here = os.path.dirname(os.path.abspath(__file__))
+source = os.path.dirname(here)
+if len(sys.argv) not in (2, 3):
+    sys.exit(f"usage: {sys.argv[0]} BASELINE_BINARY [CALLS]")
+baseline, calls = sys.argv[1], int(sys.argv[2]) if len(sys.argv) == 3 else 21
+map_file = os.path.join(source, "data", "factory", "factory.yaml")
+stations_file = os.path.join(source, "data", "factory", "stations.yaml")
+vehicle_file = os.path.join(source, "vehicles", "factory-agv.yaml")
+start, goal = "dock_1", "dock_3"
+
+vehicle = holoplan.load_vehicle(vehicle_file)
+floor = holoplan.load_map(map_file)
+stations = holoplan.load_stations(stations_file)
+
+
+def median_seconds(call):
+    times = []
+    for _ in range(calls):
+        a = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - a)
+    return statistics.median(times)
+
+
+plan = lambda: holoplan.plan(floor, vehicle, stations[start], stations[goal], time_limit=5.0)
+path = plan()  # also builds the map's planner context, outside the measurement
+py_plan = median_seconds(plan)
+with tempfile.TemporaryDirectory() as folder:
+    path_csv = os.path.join(folder, "path.csv")
+    np.savetxt(path_csv, path.path, delimiter=",", header="x,y,theta", comments="", fmt="%.17g")
+    for solver in ("reachability", "ipopt"):
+        py_time = median_seconds(lambda: holoplan.time_path(path.path, vehicle, solver=solver))
+        done = subprocess.run([baseline, map_file, stations_file, vehicle_file, start, goal, path_csv, solver, str(calls)],
+                              capture_output=True, text=True, check=True)
+        cpp = json.loads(done.stdout)
+        if solver == "reachability":
+            print(f"plan ({start} -> {goal}, {len(path.path)} poses; C++ {cpp['plan_poses']}): "
+                  f"python {py_plan * 1e3:.3f} ms, C++ {cpp['plan_s'] * 1e3:.3f} ms, ratio {py_plan / cpp['plan_s']:.3f}")
+        print(f"time_path ({solver}, {len(path.path)} poses): python {py_time * 1e3:.3f} ms, "
+              f"C++ {cpp['time_path_s'] * 1e3:.3f} ms, ratio {py_time / cpp['time_path_s']:.3f}")
