@@ -18,6 +18,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang libclang-rt-14-dev libsodium-dev
   nodejs npm
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 install_packages() {

@@ -81,4 +81,19 @@ near "final position error" "$(field 'final position error')" 0 0.01
 near "end x" "$(field end 1)" 0.3 0.01
 near "end y" "$(field end 2)" 0.2 0.01
 near_angle "end theta" "$(field end 3)" 0.5 0.02
+# The Python package (when the build has it): importable from the install prefix alone, away from the
+# source and build trees, and its extension finds the installed libraries.
+python_dir=$(sed -n 's/^HOLOPLAN_PYTHON_INSTALL_DIR:STRING=//p' "$build_dir/CMakeCache.txt")
+if [ -f "$build_dir/python/holoplan/__init__.py" ] && [ -n "$python_dir" ]; then
+  python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' "$build_dir/CMakeCache.txt")
+  test -f "$prefix/$python_dir/holoplan/__init__.py" || { echo "FAIL: holoplan not installed in $prefix/$python_dir"; exit 1; }
+  out=$(cd "$prefix" && PYTHONPATH="$prefix/$python_dir" "${python:-/usr/bin/python3}" -c '
+import sys, holoplan
+assert holoplan.__file__.startswith(sys.argv[1]), holoplan.__file__
+v = holoplan.load_vehicle(sys.argv[2])
+r = holoplan.time_path([[0, 0, 0], [4, 0, 0]], v)
+print("duration", r.duration)' "$prefix" "$vehicle")
+  printf '%s\n' "$out"
+  near "python duration" "$(field duration)" "$(awk 'BEGIN { print 4 / 1.2 + 2.4 + 0.2 }')" 0.006
+fi
 echo "install test: all examples passed"
