@@ -3,7 +3,7 @@
 # (one example per installed component), runs each and checks its exit code and the numbers it prints
 # against values computed here from the inputs. Exits non-zero on the first mismatch.
 set -euo pipefail
-build_dir=$1 source_dir=$2
+build_dir=$(cd "$1" && pwd) source_dir=$(cd "$2" && pwd)
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build_dir" --prefix "$prefix" > /dev/null

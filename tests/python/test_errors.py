@@ -1,7 +1,6 @@
 """Bad input through Python raises the CLI's message for the same input, with the CLI's exit code."""
 import os
 
-import numpy as np
 import pytest
 
 import holoplan
@@ -89,4 +88,3 @@ def test_the_classes_say_the_exit_code():
     codes = {c.__name__: c.exit_code for c in
              (holoplan.Error, holoplan.BadInputError, holoplan.NoPathError, holoplan.TimingError, holoplan.ExecutionError)}
     assert codes == {"Error": 1, "BadInputError": 2, "NoPathError": 3, "TimingError": 4, "ExecutionError": 5}
-    assert np is not None
