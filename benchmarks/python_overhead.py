@@ -7,16 +7,17 @@
 Both sides: the factory map, the factory AGV, dock_1 -> dock_3 (a query the default planner answers in
 milliseconds, so that the overhead is not hidden in a long search), the planner context built once
 beforehand, and time_path on the path Python planned (written to a temporary CSV that the C++ side
-reads), each solver as given; median seconds per call over CALLS calls. Prints one line per call with
-both medians and the ratio Python / C++.
+reads) with the reachability and the Ipopt solver; one call to warm the caches, then CALLS timed calls.
+Prints one line per call with the medians and the least times of both sides and the ratios Python / C++ (the least time is the one a
+loaded machine disturbs least).
 """
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
-import time
 import json
+import time
 
 import numpy as np
 
@@ -37,28 +38,34 @@ floor = holoplan.load_map(map_file)
 stations = holoplan.load_stations(stations_file)
 
 
-def median_seconds(call):
+def seconds_per_call(call):
+    """(median, least) seconds per call over `calls` calls, after one call that warms the caches."""
+    call()
     times = []
     for _ in range(calls):
         a = time.perf_counter()
         call()
         times.append(time.perf_counter() - a)
-    return statistics.median(times)
+    return statistics.median(times), min(times)
+
+
+def line(what, py, cpp_median, cpp_min):
+    return (f"{what}: median python {py[0] * 1e3:.3f} ms, C++ {cpp_median * 1e3:.3f} ms, ratio {py[0] / cpp_median:.3f}; "
+            f"least python {py[1] * 1e3:.3f} ms, C++ {cpp_min * 1e3:.3f} ms, ratio {py[1] / cpp_min:.3f}")
 
 
 plan = lambda: holoplan.plan(floor, vehicle, stations[start], stations[goal], time_limit=5.0)
 path = plan()  # also builds the map's planner context, outside the measurement
-py_plan = median_seconds(plan)
+py_plan = seconds_per_call(plan)
 with tempfile.TemporaryDirectory() as folder:
     path_csv = os.path.join(folder, "path.csv")
     np.savetxt(path_csv, path.path, delimiter=",", header="x,y,theta", comments="", fmt="%.17g")
     for solver in ("reachability", "ipopt"):
-        py_time = median_seconds(lambda: holoplan.time_path(path.path, vehicle, solver=solver))
+        py_time = seconds_per_call(lambda: holoplan.time_path(path.path, vehicle, solver=solver))
         done = subprocess.run([baseline, map_file, stations_file, vehicle_file, start, goal, path_csv, solver, str(calls)],
                               capture_output=True, text=True, check=True)
         cpp = json.loads(done.stdout)
         if solver == "reachability":
-            print(f"plan ({start} -> {goal}, {len(path.path)} poses; C++ {cpp['plan_poses']}): "
-                  f"python {py_plan * 1e3:.3f} ms, C++ {cpp['plan_s'] * 1e3:.3f} ms, ratio {py_plan / cpp['plan_s']:.3f}")
-        print(f"time_path ({solver}, {len(path.path)} poses): python {py_time * 1e3:.3f} ms, "
-              f"C++ {cpp['time_path_s'] * 1e3:.3f} ms, ratio {py_time / cpp['time_path_s']:.3f}")
+            print(line(f"plan ({start} -> {goal}, {len(path.path)} poses; C++ {cpp['plan_poses']})", py_plan, cpp["plan_s"],
+                       cpp["plan_min_s"]))
+        print(line(f"time_path ({solver}, {len(path.path)} poses)", py_time, cpp["time_path_s"], cpp["time_path_min_s"]))

@@ -1,6 +1,6 @@
 // The C++ side of benchmarks/python_overhead.py: the same plan() and time_path() calls the Python script
-// makes, timed the same way (median seconds per call over N calls, the planner context built once
-// beforehand), printed as one JSON object.
+// makes, timed the same way (one call first to warm the caches, then the median and the least seconds per
+// call over N calls; the planner context built once beforehand), printed as one JSON object.
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/maps/map_loader.hpp"
@@ -18,8 +18,13 @@
 
 namespace {
 
+struct Seconds {
+  double median = 0, min = 0;  ///< per call
+};
+
 template <class F>
-double median_seconds(int calls, F&& f) {
+Seconds seconds_per_call(int calls, F&& f) {
+  f();
   std::vector<double> t;
   for (int i = 0; i < calls; ++i) {
     const auto a = std::chrono::steady_clock::now();
@@ -27,7 +32,7 @@ double median_seconds(int calls, F&& f) {
     t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
   }
   std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return {t[t.size() / 2], t.front()};
 }
 
 }  // namespace
@@ -56,7 +61,7 @@ int main(int argc, char** argv) {
     request.goal = to->pose;
     request.cost.slip_ratio = vehicle.geometry.slip_ratio();
     std::size_t poses = 0;
-    const double plan_s = median_seconds(calls, [&] {
+    const Seconds plan_s = seconds_per_call(calls, [&] {
       poses = planner::plan(context, request, planner::StopCondition::after(5.0)).path.size();
     });
 
@@ -65,9 +70,10 @@ int main(int argc, char** argv) {
     timing_request.vehicle = vehicle;
     timing_request.solver = timing::solver_from_string(argv[7]);
     double duration = 0;
-    const double time_path_s = median_seconds(calls, [&] { duration = timing::time_path(timing_request).duration; });
-    std::printf("{\"plan_s\": %.9g, \"plan_poses\": %zu, \"time_path_s\": %.9g, \"duration\": %.9g}\n", plan_s, poses,
-                time_path_s, duration);
+    const Seconds time_path_s = seconds_per_call(calls, [&] { duration = timing::time_path(timing_request).duration; });
+    std::printf("{\"plan_s\": %.9g, \"plan_min_s\": %.9g, \"plan_poses\": %zu, \"time_path_s\": %.9g, "
+                "\"time_path_min_s\": %.9g, \"duration\": %.9g}\n",
+                plan_s.median, plan_s.min, poses, time_path_s.median, time_path_s.min, duration);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
