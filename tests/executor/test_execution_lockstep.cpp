@@ -7,10 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <fstream>
+#include <string>
 #include <thread>
+#include <unistd.h>
+#include <vector>
 
 namespace ex = holoplan::executor;
 namespace kin = holoplan::kinematics;
@@ -278,4 +283,28 @@ TEST(ExecutionLockstep, NoTelemetryFromAnotherProtocolVersionSaysSo) {
   EXPECT_EQ(r.stop_reason, ex::StopReason::NoTelemetry) << r.message;
   EXPECT_GT(r.drops.bad_version, 0u);
   EXPECT_NE(r.message.find("another protocol version"), std::string::npos) << r.message;
+}
+
+TEST(ExecutionLockstep, TheLogCsvHasTheNamedColumnsInOrder) {
+  const kin::Vehicle v = load("factory-agv");
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {0.3, 0.0, 0.0}, ex::ManeuverParams{});
+  const SimRun run = run_lockstep(v, traj, ex::SimulatorParams{}, ex::ExecutorParams{});
+  ASSERT_EQ(run.result.status, ex::ExecutionStatus::Completed) << run.result.message;
+  char folder[] = "/tmp/holoplan-log-columns-XXXXXX";
+  ASSERT_NE(::mkdtemp(folder), nullptr);
+  const std::string file = std::string(folder) + "/log.csv";
+  ex::write_execution_log_csv(file, run.result);
+  std::ifstream in(file);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  std::string joined;
+  const std::vector<std::string> names = ex::execution_log_columns(true);  // the simulator sends ground truth
+  for (const std::string& name : names) joined += (joined.empty() ? "" : ",") + name;
+  EXPECT_EQ(header, joined);
+  EXPECT_EQ(names.size(), 20u);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')) + 1, names.size());
+  EXPECT_EQ(ex::execution_log_columns(false).size(), 17u);
+  std::remove(file.c_str());
+  ::rmdir(folder);
 }
