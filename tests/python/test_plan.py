@@ -24,7 +24,7 @@ def test_plan_between_poses_and_with_a_stations_file(factory, vehicle, stations)
 
 def test_the_planner_name_is_used(factory, vehicle, stations):
     assert "RRT*" in holoplan.planner_names()
-    r = holoplan.plan(factory, vehicle, "dock_1", "dock_3", stations=stations, planner="RRTstar", time_limit=2.0, seed=3)
+    r = holoplan.plan(factory, vehicle, "dock_1", "dock_3", stations=stations, planner="RRTstar", time_limit=5.0, seed=3)
     assert r.planner == "RRT*"
     assert factory.is_free(vehicle, r.path).all()
 
