@@ -176,15 +176,30 @@ nlohmann::json result_json(const ex::ExecutionResult& r, const timing::LimitRepo
   throw CliError(kExitBadInput, "execute: refused before driving: " + message);
 }
 
-// World accelerations of a trajectory that carries only velocities: central differences of the
-// sampled velocities (one-sided at the ends), for the timing's limit checker.
+// World-frame accelerations of the sampled velocities: at each sample the derivative of the parabola
+// through it and its two neighbours (at the ends, through the first or last three). It is exact for
+// the piecewise-quadratic velocity of a jerk-limited profile, also where the last step is shorter
+// than the others, so that the jerk the checker derives from it is the trajectory's own.
 std::vector<Eigen::Vector3d> world_accelerations(const kin::TimedTrajectory& traj) {
   const std::vector<kin::TrajectorySample>& s = traj.samples;
   std::vector<Eigen::Vector3d> a(s.size(), Eigen::Vector3d::Zero());
+  if (s.size() < 2) return a;
+  const auto v = [&](std::size_t k) { return kin::to_vector(s[k].velocity); };
+  if (s.size() == 2) {
+    const double h = s[1].t - s[0].t;
+    if (h > 0) a[0] = a[1] = (v(1) - v(0)) / h;
+    return a;
+  }
   for (std::size_t k = 0; k < s.size(); ++k) {
-    const std::size_t lo = k == 0 ? 0 : k - 1, hi = k + 1 == s.size() ? k : k + 1;
-    const double h = s[hi].t - s[lo].t;
-    if (h > 0) a[k] = (kin::to_vector(s[hi].velocity) - kin::to_vector(s[lo].velocity)) / h;
+    const std::size_t m = std::clamp<std::size_t>(k, 1, s.size() - 2);  // the middle of the three
+    const double h0 = s[m].t - s[m - 1].t, h1 = s[m + 1].t - s[m].t;
+    if (!(h0 > 0) || !(h1 > 0)) continue;
+    const double x = s[k].t - s[m].t;  // where on the parabola: -h0, 0 or h1
+    // Derivative at x of the Lagrange parabola through (-h0, v0), (0, v1), (h1, v2).
+    const double w0 = (2 * x - h1) / (h0 * (h0 + h1));
+    const double w1 = (h1 - h0 - 2 * x) / (h0 * h1);
+    const double w2 = (2 * x + h0) / (h1 * (h0 + h1));
+    a[k] = w0 * v(m - 1) + w1 * v(m) + w2 * v(m + 1);
   }
   return a;
 }

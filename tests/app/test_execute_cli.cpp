@@ -312,6 +312,34 @@ TEST(ExecuteCli, ATrajectoryOverTheLimitsIsRefusedWithExitTwoBeforeAnyCommand) {
   EXPECT_NE(moving.err.find("accel"), std::string::npos) << moving.err;
 }
 
+// execute's pre-flight check refused what `holoplan timing` wrote with jerk limits (rod_jerk at 1.87 times
+// its limit at the last sample): its accelerations were central differences, which the trajectory's
+// shorter last step turned into a jerk the trajectory does not have.
+TEST(ExecuteCli, AJerkLimitedTrajectoryFromTimingIsNotRefused) {
+  const std::string agv = source_path("vehicles/factory-agv.yaml");
+  const kin::Vehicle v = kin::load_vehicle_file(agv);
+  ASSERT_TRUE(v.limits.rod_jerk.has_value());
+  const std::string dir = fresh_dir("jerk");
+  ASSERT_FALSE(dir.empty());
+  {
+    std::ofstream path(dir + "/line.csv");
+    path << "x,y,theta\n0,0,0\n4,0,0\n";
+  }
+  const auto timed = run_cli("timing --path " + dir + "/line.csv --vehicle " + agv + " --out " + dir + "/line_t.csv");
+  ASSERT_EQ(timed.exit_code, 0) << timed.err;
+  const kin::TimedTrajectory traj = kin::read_trajectory_csv(dir + "/line_t.csv");
+  ASSERT_GE(traj.samples.size(), 3u);
+  const double last_step = traj.samples.back().t - traj.samples[traj.samples.size() - 2].t;
+  const double first_step = traj.samples[1].t - traj.samples[0].t;
+  ASSERT_LT(last_step, 0.99 * first_step);  // the case that was refused: a shorter last step
+  ex::SimulatorThread sim(v, lockstep_at({0, 0, 0}));
+  const auto run = run_cli("execute --trajectory " + dir + "/line_t.csv --vehicle " + agv + " --link " +
+                           sim.link_url() + " --lockstep");
+  sim.stop();
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_EQ(run.err.find("refused"), std::string::npos) << run.err;
+}
+
 // Issue 22 items 10 and 19: a trajectory that starts 100 m from the vehicle used to drive its whole length.
 TEST(ExecuteCli, ATrajectoryFarFromTheVehicleIsRefusedAndResetPutsTheSimulatorThere) {
   const kin::Vehicle v = kin::load_vehicle_file(kPrototype);
