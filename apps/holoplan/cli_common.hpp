@@ -61,5 +61,6 @@ void add_execute_commands(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 }  // namespace holoplan::cli
