@@ -40,3 +40,18 @@ add_dependencies(test_mcap_cli holoplan)
 holoplan_add_test(test_mcap_export SOURCES test_mcap_export.cpp ${PROJECT_SOURCE_DIR}/apps/holoplan/mcap_export.cpp
   LIBS holoplan::mcap holoplan::executor holoplan::maps nlohmann_json::nlohmann_json)
 target_include_directories(test_mcap_export PRIVATE ${PROJECT_SOURCE_DIR}/apps/holoplan)
+# holoplan view (issue 20): the page's contents and refusals, and the page in headless Chromium.
+holoplan_add_test(test_view_cli SOURCES test_view_cli.cpp LIBS holoplan_render PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+add_dependencies(test_view_cli holoplan)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(HOLOPLAN_CHROMIUM chromium)
+find_program(HOLOPLAN_CHROMEDRIVER chromedriver)
+if(HOLOPLAN_CHROMIUM AND HOLOPLAN_CHROMEDRIVER)
+  add_test(NAME view_browser
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.py --holoplan $<TARGET_FILE:holoplan>
+      --source ${PROJECT_SOURCE_DIR} --chromium ${HOLOPLAN_CHROMIUM} --chromedriver ${HOLOPLAN_CHROMEDRIVER})
+  # The script bounds itself (150 s) and kills chromedriver and Chromium; this is the outer bound.
+  set_tests_properties(view_browser PROPERTIES TIMEOUT 200)
+else()
+  message(STATUS "holoplan: the view_browser test is off (no chromium or chromedriver; apt-get install chromium chromium-driver)")
+endif()
