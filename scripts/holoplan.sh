@@ -18,6 +18,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang libclang-rt-14-dev libsodium-dev
   nodejs npm
+  chromium chromium-driver parallel
 )
 
 install_packages() {

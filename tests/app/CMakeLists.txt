@@ -10,6 +10,17 @@ holoplan_add_test(test_bench_formats SOURCES test_bench_formats.cpp LIBS holopla
 holoplan_add_test(test_bench_runner SOURCES test_bench_runner.cpp LIBS holoplan_bench)
 holoplan_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBS holoplan_bench)
 add_dependencies(test_bench_cli holoplan)
+# bench shards on a scheduler (issue 20): GNU parallel (local and --sshlogin) and the Slurm array script.
+find_program(HOLOPLAN_GNU_PARALLEL parallel)
+find_program(HOLOPLAN_OMPL_STATISTICS ompl_benchmark_statistics)
+if(HOLOPLAN_GNU_PARALLEL AND HOLOPLAN_OMPL_STATISTICS)
+  add_test(NAME bench_scheduler_shards
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_scheduler_test.sh $<TARGET_FILE:holoplan> ${HOLOPLAN_SHARED_DIR}
+      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_scheduler_shards PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "holoplan: the bench_scheduler_shards test is off (no GNU parallel or ompl_benchmark_statistics)")
+endif()
 # end holoplan bench
 holoplan_add_test(test_execute_cli SOURCES test_execute_cli.cpp LIBS holoplan::executor nlohmann_json::nlohmann_json)
 holoplan_add_test(test_link_key_cli SOURCES test_link_key_cli.cpp LIBS holoplan::executor)
