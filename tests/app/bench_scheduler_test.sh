@@ -65,13 +65,14 @@ start=$(date +%s)
 [ "$(keys "$work/whole" | grep -c .)" = "$expected_runs" ] || fail "the whole run does not hold $expected_runs runs"
 [ "$(ompl_runs "$work/whole")" = "$expected_runs" ] || fail "OMPL does not load the whole run's $expected_runs runs"
 
-# GNU parallel, this machine: 2 shards at a time; stop everything when one fails.
-parallel --jobs 2 --halt now,fail=1 "$holoplan" bench "${args[@]}" --shard {}/4 --out "$work/local/shard-{}" \
+# GNU parallel, this machine: 2 shards at a time; stop everything when one fails; -q passes each word
+# as it is (a planner named BIT* or a path with a space stays one argument).
+parallel -q --jobs 2 --halt now,fail=1 "$holoplan" bench "${args[@]}" --shard {}/4 --out "$work/local/shard-{}" \
   ::: 1 2 3 4 > "$work/local.txt" 2>&1 || fail "parallel: $(tail -3 "$work/local.txt")"
 check_shards "$work/local" "parallel"
 
 # GNU parallel's --sshlogin: ':' is this machine without ssh; node names go there on a cluster.
-parallel --sshlogin 2/: --halt now,fail=1 "$holoplan" bench "${args[@]}" --shard {}/4 --out "$work/ssh/shard-{}" \
+parallel -q --sshlogin 2/: --halt now,fail=1 "$holoplan" bench "${args[@]}" --shard {}/4 --out "$work/ssh/shard-{}" \
   ::: 1 2 3 4 > "$work/ssh.txt" 2>&1 || fail "parallel --sshlogin: $(tail -3 "$work/ssh.txt")"
 check_shards "$work/ssh" "parallel --sshlogin"
 
