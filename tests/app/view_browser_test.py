@@ -5,8 +5,10 @@ WebDriver's HTTP protocol on 127.0.0.1 (Python's standard library only).
 It runs `holoplan demo` for a plan, a trajectory and an executed log on the bundled factory, writes the
 page, loads it from a file:// URL, moves the time slider to a known time and checks screenshot pixels
 inside the footprint at the pose the trajectory CSV gives for that time (and that they are not the
-footprint's at the start, where the vehicle is elsewhere). It also checks that the page made no request
-and logged no console error, and prints the page's size and load time. Everything it writes is in a
+footprint's at the start, where the vehicle is elsewhere). It also checks that the page made no request,
+that hovering the trajectory shows the sample's speed and motor rates, that a click in the profiles
+moves the slider, that Play advances the time and Pause stops it, and that the page logged no console
+error; and prints the page's size and load time. Everything it writes is in a
 fresh temporary folder, removed at the end; chromedriver and Chromium are killed however it ends.
 
 Usage: view_browser_test.py --holoplan BIN --source SOURCE_DIR [--chromium BIN] [--chromedriver BIN] [--keep]
@@ -135,6 +137,19 @@ class WebDriver:
 
     def screenshot(self):
         return decode_png(base64.b64decode(self.call("GET", self.s("/screenshot"))))
+
+    def pointer(self, *steps):
+        """Real pointer input: ("move", u, v) in viewport CSS pixels, ("down",), ("up",)."""
+        actions = []
+        for step in steps:
+            if step[0] == "move":
+                actions.append({"type": "pointerMove", "duration": 0, "origin": "viewport",
+                                "x": int(step[1]), "y": int(step[2])})
+            else:
+                actions.append({"type": "pointer" + step[0].capitalize(), "button": 0})
+        self.call("POST", self.s("/actions"), {"actions": [
+            {"type": "pointer", "id": "mouse", "parameters": {"pointerType": "mouse"}, "actions": actions}]})
+        self.call("DELETE", self.s("/actions"))
 
     def browser_log(self):
         return self.call("POST", self.s("/se/log"), {"type": "browser"})
@@ -288,6 +303,31 @@ def main():
         misses = sum(not footprint_like(p, over_white) for p in at_start)
         check(misses >= 3, "at the start the vehicle is elsewhere, yet %s at %s look like the footprint"
               % (at_start, points))
+
+        # Hover read-outs: over the planned trajectory, the sample's speed and motor rates.
+        u, v = driver.script("return holoplanView.worldToClient(arguments[0], arguments[1]);", pose["x"], pose["y"])
+        driver.pointer(("move", u, v))
+        tip = driver.script("const e = document.getElementById('tip');"
+                            "return e.style.display === 'none' ? '' : e.textContent;")
+        check(tip.startswith("planned at t = ") and "speed [m/s]" in tip and "rod" in tip and "sprocket front" in tip,
+              "hovering the trajectory at (%d, %d) shows %r" % (u, v, tip))
+        # The profiles are linked to the slider: a click in them sets the time.
+        box = driver.script("const r = document.getElementById('profiles').getBoundingClientRect();"
+                            "return [r.left, r.top, r.width, r.height];")
+        driver.pointer(("move", box[0] + 0.75 * box[2], box[1] + 0.5 * box[3]), ("down",), ("up",))
+        t_click = driver.script("return holoplanView.time();")
+        slider_value = float(driver.script("return document.getElementById('slider').value;"))
+        check(t_first + 0.5 * (t_last - t_first) < t_click < t_last and abs(slider_value - t_click) < 1e-9,
+              "a click 3/4 across the plots set the time to %r s (slider %r s), run %r..%r s"
+              % (t_click, slider_value, t_first, t_last))
+        # Play advances the time; Pause stops it.
+        driver.script("holoplanView.setTime(arguments[0]); document.getElementById('play').click();", t_first)
+        time.sleep(1.0)
+        driver.script("document.getElementById('play').click();")
+        t_played = driver.script("return holoplanView.time();")
+        time.sleep(0.3)
+        check(t_first < t_played == driver.script("return holoplanView.time();"),
+              "play then pause left the time at %r s (start %r s)" % (t_played, t_first))
 
         # Console errors: none from the page. The probe shows that the log does reach us.
         driver.script("console.error('holoplan-view-test-probe');")
