@@ -34,9 +34,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// What the page keeps of each number (its JSON is most of the page): 0.1 mm, 0.1 ms, 1e-5 rad, and
-// 1e-4 m/s or rad/s for speeds and motor rates.
-// Kept as steps per unit: an integer divided by it is the nearest double to the short decimal.
+// What the page keeps of each number in its columns (they are most of the page): 0.1 mm, 0.1 ms,
+// 1e-5 rad, and 1e-4 m/s or rad/s for speeds and motor rates, as steps per unit.
 constexpr double kPositionStep = 1e4;  // per m, and per s for times
 constexpr double kHeadingStep = 1e5;   // per rad
 constexpr double kRateStep = 1e4;      // per m/s, per rad/s
@@ -153,6 +152,21 @@ nlohmann::json known_box(const maps::OccupancyGrid& grid) {
           rounded(box[3], kPositionStep)};
 }
 
+// A column as whole steps of 1 / `steps_per_unit`: the first value, then each value's difference from
+// the one before. The page's data is mostly columns of slowly changing numbers, and small integers are
+// short in JSON; the page adds them up again (view.js, decode_column).
+nlohmann::json delta_column(const std::vector<double>& values, double steps_per_unit) {
+  std::vector<long long> deltas;
+  deltas.reserve(values.size());
+  long long last = 0;
+  for (const double v : values) {
+    const long long q = std::llround(v * steps_per_unit);
+    deltas.push_back(q - last);
+    last = q;
+  }
+  return {{"per_unit", steps_per_unit}, {"delta", std::move(deltas)}};
+}
+
 // The trajectory as the page's columns; the slip speed needs the vehicle's track length.
 nlohmann::json trajectory_columns(const kin::TimedTrajectory& trajectory, const kin::Vehicle* vehicle) {
   const char* names[] = {"t", "x", "y", "theta", "speed", "vx", "vy", "omega", "phi_dot", "psi_f_dot", "psi_r_dot", "slip"};
@@ -163,22 +177,23 @@ nlohmann::json trajectory_columns(const kin::TimedTrajectory& trajectory, const 
     const double values[] = {s.t, s.pose.x, s.pose.y, s.pose.theta, std::hypot(s.velocity.x_dot, s.velocity.y_dot),
                              body.vx, body.vy, body.omega, s.actuators.phi_dot, s.actuators.psi_f_dot,
                              s.actuators.psi_r_dot, vehicle ? kin::slip_speed(vehicle->geometry, body.omega) : 0.0};
-    for (std::size_t k = 0; k < columns; ++k)
-      cols[k].push_back(rounded(values[k], k == 3 ? kHeadingStep : k < 3 ? kPositionStep : kRateStep));
+    for (std::size_t k = 0; k < columns; ++k) cols[k].push_back(values[k]);
   }
   nlohmann::json j = nlohmann::json::object();
-  for (std::size_t k = 0; k < columns; ++k) j[names[k]] = std::move(cols[k]);
+  for (std::size_t k = 0; k < columns; ++k)
+    j[names[k]] = delta_column(cols[k], k == 3 ? kHeadingStep : k < 3 ? kPositionStep : kRateStep);
   return j;
 }
 
 nlohmann::json path_columns(const kin::Path& path) {
   std::vector<double> x, y, theta;
   for (const kin::Pose& p : path) {
-    x.push_back(rounded(p.x, kPositionStep));
-    y.push_back(rounded(p.y, kPositionStep));
-    theta.push_back(rounded(p.theta, kHeadingStep));
+    x.push_back(p.x);
+    y.push_back(p.y);
+    theta.push_back(p.theta);
   }
-  return {{"x", x}, {"y", y}, {"theta", theta}};
+  return {{"x", delta_column(x, kPositionStep)}, {"y", delta_column(y, kPositionStep)},
+          {"theta", delta_column(theta, kHeadingStep)}};
 }
 
 // JSON text that may stand inside a <script> element: '<', '>' and '&' occur only in strings there,

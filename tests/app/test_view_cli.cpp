@@ -55,6 +55,17 @@ nlohmann::json page_data(const std::string& page) {
   return nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start));
 }
 
+// A column of the page's data, decoded: {per_unit, delta} -> the values (view.js does the same).
+std::vector<double> column(const nlohmann::json& c) {
+  std::vector<double> values;
+  long long steps = 0;
+  for (const nlohmann::json& d : c["delta"]) {
+    steps += d.get<long long>();
+    values.push_back(static_cast<double>(steps) / c["per_unit"].get<double>());
+  }
+  return values;
+}
+
 class ViewCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -100,23 +111,30 @@ TEST_F(ViewCli, WritesOneSelfContainedPageWithTheInputsAsItsData) {
   EXPECT_EQ(data["map"]["png"].get<std::string>().rfind("data:image/png;base64,iVBORw0KGgo", 0), 0u);
   EXPECT_EQ(data["stations"].size(), report["stations"].get<std::size_t>());
   EXPECT_GT(data["stations"].size(), 10u);
-  EXPECT_EQ(data["path"]["x"].size(), 21u);
+  EXPECT_EQ(column(data["path"]["x"]).size(), 21u);
+  EXPECT_NEAR(column(data["path"]["theta"]).back(), 1.0, 1e-5);
   EXPECT_EQ(data["vehicle"]["footprint_length"], 1.2);
   EXPECT_EQ(data["vehicle"]["limits"]["rod_speed"], 48.0);
   const nlohmann::json& t = data["trajectory"];
-  ASSERT_EQ(t["t"].size(), trajectory_.samples.size());
-  for (const char* column : {"x", "y", "theta", "speed", "vx", "vy", "omega", "phi_dot", "psi_f_dot", "psi_r_dot", "slip"})
-    EXPECT_EQ(t[column].size(), trajectory_.samples.size()) << column;
-  const std::size_t mid = trajectory_.samples.size() / 2;
-  const kin::TrajectorySample& s = trajectory_.samples[mid];
-  EXPECT_NEAR(t["t"][mid].get<double>(), s.t, 1e-4);
-  EXPECT_NEAR(t["x"][mid].get<double>(), s.pose.x, 1e-4);
-  EXPECT_NEAR(t["theta"][mid].get<double>(), s.pose.theta, 1e-5);
-  EXPECT_NEAR(t["phi_dot"][mid].get<double>(), s.actuators.phi_dot, 1e-4);
-  EXPECT_NEAR(t["speed"][mid].get<double>(), 0.5, 1e-4);
-  EXPECT_NEAR(t["omega"][mid].get<double>(), 0.05, 1e-4);
-  EXPECT_NEAR(t["slip"][mid].get<double>(), 0.05 * 0.7 / 2, 1e-4);
-  EXPECT_EQ(data["executed"]["t"].size(), trajectory_.samples.size());
+  for (const char* name : {"t", "x", "y", "theta", "speed", "vx", "vy", "omega", "phi_dot", "psi_f_dot", "psi_r_dot", "slip"})
+    EXPECT_EQ(column(t[name]).size(), trajectory_.samples.size()) << name;
+  // Every sample of the file, to the page's precision (0.1 mm, 0.1 ms, 1e-5 rad, 1e-4 rad/s and m/s).
+  const kin::TimedTrajectory read = kin::read_trajectory_csv(file("planned.csv"));
+  constexpr double kSlack = 1e-9;  // the rounding's own
+  const std::vector<double> ts = column(t["t"]), xs = column(t["x"]), thetas = column(t["theta"]),
+                            rods = column(t["phi_dot"]), speeds = column(t["speed"]), omegas = column(t["omega"]),
+                            slips = column(t["slip"]);
+  for (std::size_t i = 0; i < trajectory_.samples.size(); ++i) {
+    const kin::TrajectorySample& s = read.samples[i];
+    ASSERT_NEAR(ts[i], s.t, 0.5e-4 + kSlack) << i;
+    ASSERT_NEAR(xs[i], s.pose.x, 0.5e-4 + kSlack) << i;
+    ASSERT_NEAR(thetas[i], s.pose.theta, 0.5e-5 + kSlack) << i;
+    ASSERT_NEAR(rods[i], s.actuators.phi_dot, 0.5e-4 + kSlack) << i;
+    ASSERT_NEAR(speeds[i], 0.5, 0.5e-4 + kSlack) << i;
+    ASSERT_NEAR(omegas[i], 0.05, 0.5e-4 + kSlack) << i;
+    ASSERT_NEAR(slips[i], 0.05 * 0.7 / 2, 0.5e-4 + kSlack) << i;
+  }
+  EXPECT_EQ(column(data["executed"]["t"]).size(), trajectory_.samples.size());
   EXPECT_EQ(entries(dir_), (std::set<std::string>{"page.html", "path.csv", "planned.csv"}));
 }
 

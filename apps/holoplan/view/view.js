@@ -1,7 +1,7 @@
 // The script of the page `holoplan view` writes (page.html holds the markup and style). It reads the
 // page's data from the JSON element #holoplan-data: the map as a PNG data URL with its
-// geometry, stations, the path, and the planned and executed trajectories as columns (t, x, y, theta,
-// speed, vx, vy, omega, phi_dot, psi_f_dot, psi_r_dot and, with a vehicle, slip), plus the vehicle's
+// geometry, stations, the path, and the planned and executed trajectories as delta-coded columns (t, x,
+// y, theta, speed, vx, vy, omega, phi_dot, psi_f_dot, psi_r_dot and, with a vehicle, slip), the vehicle's
 // footprint and limits. It draws the map with everything on it, the vehicle's footprint at the slider's
 // time, the profiles against the limits with the same time as a cursor, and read-outs on hover.
 //
@@ -31,8 +31,26 @@
   const MIN_SCALE = 1e-3, MAX_SCALE = 1e5;  // px per metre
 
   // ---- trajectories -------------------------------------------------------------------------
+  // A column as the tool writes it: {per_unit, delta}, whole steps of 1/per_unit, the first value
+  // and then differences (cmd_view.cpp, delta_column).
+  function decodeColumn(column) {
+    const out = new Float64Array(column.delta.length);
+    let steps = 0;
+    for (let i = 0; i < out.length; ++i) {
+      steps += column.delta[i];
+      out[i] = steps / column.per_unit;
+    }
+    return out;
+  }
+  function decodeColumns(raw) {
+    const cols = {};
+    for (const k of Object.keys(raw)) cols[k] = decodeColumn(raw[k]);
+    return cols;
+  }
+
   // A trajectory as the columns the tool wrote; `at(t)` interpolates every column linearly.
-  function Track(cols) {
+  function Track(raw) {
+    const cols = decodeColumns(raw);
     this.cols = cols;
     this.keys = Object.keys(cols);
     this.n = cols.t.length;
@@ -68,6 +86,7 @@
     return s;
   };
 
+  const path = data.path ? decodeColumns(data.path) : null;
   const planned = new Track(data.trajectory);
   const executed = data.executed ? new Track(data.executed) : null;
   const vehicle = data.vehicle;  // null without --vehicle
@@ -105,7 +124,7 @@
       if (!tr) continue;
       for (let i = 0; i < tr.n; ++i) grow(tr.cols.x[i], tr.cols.y[i], reach);
     }
-    if (data.path) for (let i = 0; i < data.path.x.length; ++i) grow(data.path.x[i], data.path.y[i], 0);
+    if (path) for (let i = 0; i < path.x.length; ++i) grow(path.x[i], path.y[i], 0);
     for (const s of data.stations) grow(s.x, s.y, 0);
     return b;
   }
@@ -192,7 +211,7 @@
     ctx.fillStyle = "rgb(228,232,238)";
     ctx.fillRect(0, 0, view.w, view.h);
     drawGrid(ctx);
-    if (data.path) polyline(ctx, data.path.x, data.path.y, COLORS.path, 2, [6, 4]);
+    if (path) polyline(ctx, path.x, path.y, COLORS.path, 2, [6, 4]);
     polyline(ctx, planned.cols.x, planned.cols.y, COLORS.planned, 2.5);
     if (executed) polyline(ctx, executed.cols.x, executed.cols.y, COLORS.executed, 1.5);
     for (const s of data.stations) drawStation(ctx, s);
@@ -582,7 +601,7 @@
 
   function legend() {
     const items = [];
-    if (data.path) items.push(["path", COLORS.path]);
+    if (path) items.push(["path", COLORS.path]);
     items.push(["planned", COLORS.planned]);
     if (executed) items.push(["executed (dotted in the plots)", COLORS.executed]);
     items.push([vehicle ? "footprint" : "vehicle (no --vehicle: no footprint, no limits)", COLORS.footprint]);
