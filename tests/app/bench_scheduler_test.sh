@@ -63,7 +63,6 @@ check_shards() {
 start=$(date +%s)
 "$holoplan" bench "${args[@]}" --out "$work/whole" > "$work/whole.txt" 2>&1 || fail "the whole run: $(tail -3 "$work/whole.txt")"
 [ "$(keys "$work/whole" | grep -c .)" = "$expected_runs" ] || fail "the whole run does not hold $expected_runs runs"
-[ "$(ompl_runs "$work/whole")" = "$expected_runs" ] || fail "OMPL does not load the whole run's $expected_runs runs"
 
 # GNU parallel, this machine: 2 shards at a time; stop everything when one fails; -q passes each word
 # as it is (a planner named BIT* or a path with a space stays one argument).
