@@ -134,6 +134,7 @@ TEST_F(UnknownCli, BadValuesExit2NamingTheOption) {
       "timing --path " + file("none.csv") + v + " --map " + map_ + " --out " + file("t.csv"),
       "bench --maps " + map_ + v + " --out " + file("b"),
       "render --map " + map_ + " --out " + file("r.png"),
+      "view --map " + map_ + " --trajectory " + file("none.csv") + " --out " + file("v.html"),
       "demo --out " + file("demo"),
       "map info " + map_,
       "map check " + map_ + v + " --pose 1,1,0",
@@ -149,6 +150,7 @@ TEST_F(UnknownCli, BadValuesExit2NamingTheOption) {
   }
   EXPECT_FALSE(fs::exists(file("demo")));
   EXPECT_FALSE(fs::exists(file("b")));
+  EXPECT_FALSE(fs::exists(file("v.html")));
 }
 
 // A roadmap grown where unknown is free has edges through unknown cells: plan --roadmap under another
@@ -181,7 +183,7 @@ TEST_F(UnknownCli, HeightBandOnTheCommandsThatSliceAScan) {
   const CliRun above = run_cli(plan + " --z-min 5 --z-max 6");  // the scan's voxels end at 0.6 m
   EXPECT_EQ(above.exit_code, 2);
   EXPECT_NE(above.err.find("height band"), std::string::npos) << above.err;
-  for (const std::string command : {"timing --help", "render --help", "demo --help"})
+  for (const std::string command : {"timing --help", "render --help", "view --help", "demo --help"})
     EXPECT_NE(run_cli(command).out.find("--z-min"), std::string::npos) << command;
 }
 
