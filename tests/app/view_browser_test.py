@@ -234,10 +234,17 @@ def main():
         check(made["bytes"] == os.path.getsize(page), "view --json reports %d bytes, the page has %d"
               % (made["bytes"], os.path.getsize(page)))
 
-        port = free_port()
-        driver_proc = subprocess.Popen([a.chromedriver, "--port=%d" % port], stdout=subprocess.DEVNULL,
-                                       stderr=subprocess.DEVNULL, start_new_session=True)
-        wait_for_driver(port, driver_proc)
+        # A free port can be taken between free_port() and chromedriver's bind: then try another.
+        for attempt in range(3):
+            port = free_port()
+            driver_proc = subprocess.Popen([a.chromedriver, "--port=%d" % port], stdout=subprocess.DEVNULL,
+                                           stderr=subprocess.DEVNULL, start_new_session=True)
+            try:
+                wait_for_driver(port, driver_proc)
+                break
+            except Failure:
+                if attempt == 2 or driver_proc.poll() is None:
+                    raise
         driver = WebDriver(port)
         driver.start(a.chromium, os.path.join(work, "profile"))
         started = time.monotonic()
