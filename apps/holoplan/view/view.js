@@ -309,7 +309,7 @@
       }
       const reach = peak > 0 ? 1.15 * peak : 1;
       const top = prof.top + i * (ph + prof.gap);
-      return Object.assign({}, p, { top: top, height: ph, yMin: p.symmetric ? -reach : 0, yMax: reach });
+      return Object.assign({}, p, { top: top, height: ph, peak: peak, yMin: p.symmetric ? -reach : 0, yMax: reach });
     });
   }
   const panelV = (p, y) => p.top + (p.yMax - y) / (p.yMax - p.yMin) * p.height;
@@ -344,6 +344,9 @@
           yTicks.push(y);
         }
         ctx.setLineDash([]);
+      } else if (p.peak > 0) {  // no limit: the axis is labelled at the largest value
+        yTicks.push(p.peak);
+        if (p.symmetric) yTicks.push(-p.peak);
       }
       if (p.symmetric) {
         ctx.strokeStyle = "rgba(0,0,0,0.3)";
