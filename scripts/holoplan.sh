@@ -19,6 +19,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3 clang libclang-rt-14-dev libsodium-dev
   nodejs npm
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib
+  chromium chromium-driver parallel
 )
 
 install_packages() {
