@@ -7,12 +7,13 @@ holoplan_add_module(executor SOURCES
   src/simulator.cpp
   src/controller.cpp
   src/execution.cpp
-  src/maneuvers.cpp)
+  src/maneuvers.cpp
+  src/obstacles.cpp)
 find_package(Threads REQUIRED)
 # libsodium (Debian's libsodium-dev): the link's HMAC-SHA-512-256 tags and random nonces.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
-target_link_libraries(holoplan_executor PUBLIC holoplan::kinematics Threads::Threads PRIVATE PkgConfig::SODIUM)
+target_link_libraries(holoplan_executor PUBLIC holoplan::kinematics Threads::Threads PRIVATE PkgConfig::SODIUM yaml-cpp)
 
 # libFuzzer target for the link's decoder and gates (clang only; see maps/CMakeLists.txt). The
 # protocol source is compiled into it so that it carries the fuzzer's coverage instrumentation.
@@ -22,4 +23,10 @@ if(HOLOPLAN_BUILD_FUZZERS)
   target_link_libraries(fuzz_protocol PRIVATE PkgConfig::SODIUM)
   target_compile_options(fuzz_protocol PRIVATE ${holoplan_fuzz_flags})
   target_link_options(fuzz_protocol PRIVATE ${holoplan_fuzz_flags})
+  # The obstacles file reader (people, boxes), its source compiled in for coverage.
+  add_executable(fuzz_obstacles_yaml fuzz/fuzz_obstacles_yaml.cpp src/obstacles.cpp)
+  target_include_directories(fuzz_obstacles_yaml PRIVATE include)
+  target_link_libraries(fuzz_obstacles_yaml PRIVATE holoplan::core yaml-cpp)
+  target_compile_options(fuzz_obstacles_yaml PRIVATE ${holoplan_fuzz_flags})
+  target_link_options(fuzz_obstacles_yaml PRIVATE ${holoplan_fuzz_flags})
 endif()

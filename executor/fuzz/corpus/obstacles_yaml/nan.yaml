@@ -1,0 +1,2 @@
+boxes:
+  - pose: [1, 2, .nan]

@@ -1,0 +1,3 @@
+people:
+  - radius: -1
+    route: [[1, 1]]

@@ -1,0 +1,3 @@
+people:
+  - radius: 0.3
+    rout: [[1, 1]]
