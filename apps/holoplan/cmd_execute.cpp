@@ -2,10 +2,12 @@
 // `holoplan sim` (the vehicle simulator process at the other end of that link).
 #include "cli_common.hpp"
 #include "link_options.hpp"
+#include "map_cli.hpp"
 #include "mcap_export.hpp"
 
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
+#include "holoplan/executor/obstacles.hpp"
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -15,6 +17,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -46,10 +49,50 @@ kin::Vehicle load_vehicle_or_fail(const std::string& path) {
   }
 }
 
+// A map file loaded for the moving floor (sim) or the reaction (execute): exit 2 naming it when bad.
+maps::LoadedMap load_map_or_fail(const std::string& path, const UnknownSwitch& unknown) {
+  maps::MapLoadOptions load;
+  apply_unknown_options(unknown, load);
+  try {
+    if (const std::string p = load.validate(); !p.empty()) throw CliError(kExitBadInput, p);
+    return maps::load_map(path, load);
+  } catch (const CliError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, "--map: " + std::string(e.what()));
+  }
+}
+
+// The map's free space for the obstacles: its bounding box and a free-cell test (unknown blocks).
+ex::FloorSpace floor_space(const maps::LoadedMap& map) {
+  const maps::OccupancyGrid& g = map.grid;
+  ex::FloorSpace f;
+  const double w = g.width * g.resolution, h = g.height * g.resolution;
+  f.x_min = f.y_min = 1e300;
+  f.x_max = f.y_max = -1e300;
+  for (const auto& c : {g.grid_to_map(0, 0), g.grid_to_map(w, 0), g.grid_to_map(0, h), g.grid_to_map(w, h)}) {
+    f.x_min = std::min(f.x_min, c.x);
+    f.y_min = std::min(f.y_min, c.y);
+    f.x_max = std::max(f.x_max, c.x);
+    f.y_max = std::max(f.y_max, c.y);
+  }
+  const bool unknown_blocks = map.unknown_is_occupied;
+  f.free = [&g, unknown_blocks](double x, double y) {
+    const auto q = g.map_to_grid(x, y);
+    const int col = static_cast<int>(std::floor(q.x / g.resolution)), row = static_cast<int>(std::floor(q.y / g.resolution));
+    return g.inside(col, row) && !g.blocked(col, row, unknown_blocks);
+  };
+  return f;
+}
+
 struct SimOptions {
   std::string listen = "127.0.0.1:47600", vehicle, start = "0,0,0";
+  std::string map, obstacles;
+  UnknownSwitch unknown;
+  int people = 0;
+  double tracker_rate = 20, tracker_latency_ms = 30, sensor_range = 8, tracker_noise = 0, tracker_miss = 0;
   std::uint64_t seed = 1;
-  bool lockstep = false, quiet = false;
+  bool lockstep = false, quiet = false, json = false;
   double friction_variation = 0, pose_rate = 0, pose_noise = 0.002, watchdog_ms = 100, duration = 0;
   double packet_loss = 0, jitter_ms = 0;
   int rt_priority = 0;
@@ -75,6 +118,39 @@ void run_sim(const SimOptions& o) {
   p.realtime_priority = o.rt_priority;
   const auto s = parse_triple(o.start, "--start");
   p.plant.initial_pose = {s[0], s[1], s[2]};
+  p.tracker.rate_hz = o.tracker_rate;
+  p.tracker.latency_s = o.tracker_latency_ms * 1e-3;
+  p.tracker.range_m = o.sensor_range;
+  p.tracker.noise_m = o.tracker_noise;
+  p.tracker.miss_probability = o.tracker_miss;
+  if (o.people < 0 || o.people > 1000) throw CliError(kExitBadInput, "sim: --people must be in [0, 1000]");
+  // The moving floor: the map's free space bounds the file's routes and carries the random crossings.
+  maps::LoadedMap map;
+  ex::FloorSpace floor;
+  if (!o.map.empty()) {
+    map = load_map_or_fail(o.map, o.unknown);
+    floor = floor_space(map);
+  }
+  if (!o.obstacles.empty()) {
+    try {
+      p.obstacles = ex::load_obstacles_file(o.obstacles, o.map.empty() ? nullptr : &floor);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+  }
+  if (o.people > 0) ex::add_random_people(p.obstacles, o.people, o.seed, {s[0], s[1]}, 3.0);
+  const bool random = std::any_of(p.obstacles.people.begin(), p.obstacles.people.end(),
+                                  [](const ex::PersonSpec& q) { return q.random_crossings > 0; });
+  if (random && o.map.empty())
+    throw CliError(kExitBadInput, std::string("sim: ") + (o.people > 0 ? "--people" : o.obstacles + ": random_crossings") +
+                                      " needs --map (people cross the map's free space)");
+  if (random) {
+    try {
+      ex::resolve_routes(p.obstacles, floor);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, "sim: " + o.map + ": " + e.what());
+    }
+  }
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "sim: " + why);
   ex::Endpoint listen;
   try {
@@ -115,6 +191,23 @@ void run_sim(const SimOptions& o) {
                static_cast<unsigned long long>(st.received.corrupt), static_cast<unsigned long long>(st.received.duplicate),
                static_cast<unsigned long long>(st.received.out_of_order), static_cast<unsigned long long>(st.received.stale),
                static_cast<unsigned long long>(st.injected_drops));
+  if (st.people + st.boxes > 0)
+    std::fprintf(stderr, "sim: moving floor: %llu people, %llu boxes (%llu and %llu seen by the tracker), %llu collisions, minimum separation %.3f m\n",
+                 static_cast<unsigned long long>(st.people), static_cast<unsigned long long>(st.boxes),
+                 static_cast<unsigned long long>(st.people_seen), static_cast<unsigned long long>(st.boxes_seen),
+                 static_cast<unsigned long long>(st.collisions), st.min_separation_m);
+  if (o.json) {
+    const nlohmann::json j = {{"collisions", st.collisions},
+                              {"min_separation_m", st.min_separation_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(st.min_separation_m)},
+                              {"people", st.people},
+                              {"boxes", st.boxes},
+                              {"people_seen", st.people_seen},
+                              {"boxes_seen", st.boxes_seen},
+                              {"obstacle_reports", st.obstacle_reports},
+                              {"sim_time_s", st.sim_time_s}};
+    std::cout << j.dump() << "\n";
+    std::cout.flush();
+  }
 }
 
 struct ExecuteOptions {
@@ -376,6 +469,16 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--start", o->start, "Initial pose x,y,theta (m, m, rad)")->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "No event lines on stderr");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the physics loop in SCHED_FIFO at this priority (1..99), if permitted");
+    cmd->add_option("--map", o->map, "Map of the floor: bounds the obstacles' routes, and people's random crossings walk its free space");
+    add_unknown_options(*cmd, o->unknown);
+    cmd->add_option("--people", o->people, "Add this many people walking seeded random crossings (needs --map)")->capture_default_str();
+    cmd->add_option("--obstacles", o->obstacles, "Obstacles file: people and boxes (docs/obstacles.md)");
+    cmd->add_option("--tracker-rate", o->tracker_rate, "Obstacle tracker frames per second")->capture_default_str();
+    cmd->add_option("--tracker-latency-ms", o->tracker_latency_ms, "From detection to the ObstacleTrack message, ms")->capture_default_str();
+    cmd->add_option("--sensor-range", o->sensor_range, "Obstacles within this distance of the vehicle are reported, m")->capture_default_str();
+    cmd->add_option("--tracker-noise", o->tracker_noise, "1-sigma noise on reported obstacle positions, m")->capture_default_str();
+    cmd->add_option("--tracker-miss", o->tracker_miss, "Probability that a detection is missed in a frame")->capture_default_str();
+    cmd->add_flag("--json", o->json, "At exit print one JSON line of ground truth: collisions, min_separation_m, people and boxes seen");
     add_link_key_options(cmd, o->key);
     cmd->callback([o] { run_sim(*o); });
   }

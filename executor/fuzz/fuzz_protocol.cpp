@@ -1,4 +1,4 @@
-// libFuzzer target: the link's decoder and both ends' gates (protocol version 3).
+// libFuzzer target: the link's decoder and both ends' gates (protocol version 4).
 // Input: one mode byte, then datagrams each prefixed by a one-byte length. Mode bit 0 signs each
 // datagram first (fixes its CRC and tag under the fuzzer's key), so that the code after the tag
 // check (the handshake, the sessions, the sequence filters) is reached too; unsigned datagrams test

@@ -398,7 +398,7 @@ ExecutionResult Session::run() {
     if (result_.drops.unauthenticated > 0) {
       hint = "? (its packets fail authentication: does it use the same --key-file, or --insecure as this end?)";
     } else if (result_.drops.bad_version > 0) {
-      hint = "? (its packets are another protocol version; this executor speaks version 3)";
+      hint = "? (its packets are another protocol version; this executor speaks version 4)";
     } else if (result_.drops.corrupt > 0) {
       hint = "? (its packets are corrupt)";
     } else if (!link_.established()) {

@@ -69,7 +69,7 @@ struct Reader {
   }
 };
 
-bool known_type(std::uint16_t t) { return t >= 1 && t <= 12; }
+bool known_type(std::uint16_t t) { return t >= 1 && t <= 13; }
 
 static_assert(sizeof(crypto_auth_hmacsha512256_state) <= 416, "LinkKey::state_ holds the HMAC state");
 static_assert(crypto_auth_hmacsha512256_BYTES == kTagSize && crypto_auth_hmacsha512256_KEYBYTES == kKeySize);
@@ -158,6 +158,7 @@ const char* to_string(MessageType t) {
     case MessageType::Reset: return "reset";
     case MessageType::Hello: return "hello";
     case MessageType::Welcome: return "welcome";
+    case MessageType::ObstacleTrack: return "obstacle_track";
   }
   return "unknown";
 }
@@ -199,6 +200,7 @@ std::size_t payload_size(MessageType t) {
     case MessageType::Reset: return 24;
     case MessageType::Hello: return 8;
     case MessageType::Welcome: return 16;
+    case MessageType::ObstacleTrack: return 88;
     default: return 0;
   }
 }
@@ -256,6 +258,16 @@ std::size_t encode(const Message& m, PacketBuffer& buf, const LinkAuth& auth) {
       w.u64(m.welcome.nonce);
       w.u64(m.welcome.link_nonce);
       break;
+    case MessageType::ObstacleTrack: {
+      const ObstaclePayload& o = m.obstacle;
+      w.u64(o.sim_time_ns);
+      w.u32(o.track_id);
+      *w.p++ = o.shape;
+      *w.p++ = o.flags;
+      w.u16(o.frame_tracks);
+      for (double v : {o.x, o.y, o.vx, o.vy, o.radius, o.length, o.width, o.theta, o.sigma}) w.f64(v);
+      break;
+    }
     default:
       break;
   }
@@ -338,6 +350,16 @@ DecodeStatus decode(const std::uint8_t* data, std::size_t size, Message& out, co
       out.welcome.nonce = r.u64();
       out.welcome.link_nonce = r.u64();
       break;
+    case MessageType::ObstacleTrack: {
+      ObstaclePayload& o = out.obstacle;
+      o.sim_time_ns = r.u64();
+      o.track_id = r.u32();
+      o.shape = *r.p++;
+      o.flags = *r.p++;
+      o.frame_tracks = r.u16();
+      for (double* v : {&o.x, &o.y, &o.vx, &o.vy, &o.radius, &o.length, &o.width, &o.theta, &o.sigma}) *v = r.f64();
+      break;
+    }
     default:
       break;
   }
@@ -451,7 +473,7 @@ LinkVerdict VehicleLink::accept(const std::uint8_t* data, std::size_t size, Mess
     return LinkVerdict::Handshake;
   }
   if (type == MessageType::Welcome || type == MessageType::Telemetry || type == MessageType::PoseMeasurement ||
-      type == MessageType::GroundTruth) {
+      type == MessageType::GroundTruth || type == MessageType::ObstacleTrack) {
     ++gate_drops_.corrupt;  // the vehicle's own kinds of packet: not for it
     return LinkVerdict::Dropped;
   }

@@ -16,7 +16,18 @@ constexpr std::uint64_t kMaxStepNs = 1'000'000'000;
 std::uint64_t to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
 }  // namespace
 
+std::string TrackerParams::validate() const {
+  if (!std::isfinite(rate_hz) || rate_hz < 1 || rate_hz > 1000) return "tracker.rate_hz must be in [1, 1000]";
+  if (!std::isfinite(latency_s) || latency_s < 0 || latency_s > 1) return "tracker.latency_s must be in [0, 1] s";
+  if (!std::isfinite(range_m) || range_m <= 0) return "tracker.range_m must be > 0";
+  if (!std::isfinite(noise_m) || noise_m < 0 || noise_m > 1) return "tracker.noise_m must be in [0, 1] m";
+  if (!std::isfinite(miss_probability) || miss_probability < 0 || miss_probability >= 1)
+    return "tracker.miss_probability must be in [0, 1)";
+  return {};
+}
+
 std::string SimulatorParams::validate() const {
+  if (std::string why = tracker.validate(); !why.empty()) return why;
   if (std::string why = plant.validate(); !why.empty()) return "plant." + why;
   auto rate_ok = [](double r) { return std::isfinite(r) && r >= 10 && r <= 20000; };
   if (!rate_ok(physics_rate_hz)) return "physics_rate_hz must be in [10, 20000]";
@@ -61,12 +72,152 @@ struct Simulator::Impl {
   mutable std::mutex mutex;  // guards `shared` for other threads
   SimulatorStats shared_stats;
   kin::Pose shared_pose;
+  // The moving floor, its ground truth and the tracker.
+  ObstacleWorld world;
+  std::vector<bool> in_contact, seen, reported;  // per obstacle: people first, then boxes
+  Random tracker_rng;
+  std::uint64_t next_track_ns = 0;
+  struct PendingTrack {
+    bool used = false;
+    std::uint64_t release_ns = 0;
+    ObstaclePayload payload;
+  };
+  std::vector<PendingTrack> track_queue;
 
   Impl(const kin::Vehicle& v, const SimulatorParams& p, const Endpoint& listen)
       : vehicle(v), params(p), plant(v, p.plant), socket(listen), link(p.key, 500'000'000), stamper(0),
         link_rng(p.link_seed),
-        sensor_rng(p.plant.seed * 7919u + 13u) {
+        sensor_rng(p.plant.seed * 7919u + 13u), world(p.obstacles), tracker_rng(p.plant.seed * 104729u + 71u) {
+    const std::size_t n = world.people() + world.boxes();
+    in_contact.assign(n, false);
+    seen.assign(n, false);
+    reported.assign(n, false);
+    track_queue.resize(std::max<std::size_t>(64, 4 * n));
+    stats.people = world.people();
+    stats.boxes = world.boxes();
     shared_pose = plant.pose();
+  }
+
+  Rect footprint() const {
+    const kin::Pose& p = plant.pose();
+    return {p.x, p.y, p.theta, 0.5 * vehicle.geometry.footprint_length, 0.5 * vehicle.geometry.footprint_width};
+  }
+
+  // Ground truth after each physics step: the footprint against every obstacle present.
+  void check_contacts() {
+    const double t = plant.time();
+    const Rect fp = footprint();
+    for (std::size_t i = 0; i < world.people() + world.boxes(); ++i) {
+      double gap;
+      if (i < world.people()) {
+        Point pos, vel;
+        world.person_at(i, t, pos, vel);
+        gap = rect_disc_gap(fp, pos.x, pos.y, world.person_radius(i));
+      } else {
+        const std::size_t b = i - world.people();
+        if (!world.box_present(b, t)) continue;
+        gap = rect_rect_distance(fp, world.box_rect(b));
+      }
+      const bool contact = gap <= 0;
+      if (contact && !in_contact[i]) {
+        ++stats.collisions;
+        emit(PlantEvent::None, i < world.people() ? "collision with a person" : "collision with a box");
+      }
+      in_contact[i] = contact;
+      const double sep = std::max(gap, 0.0);
+      if (stats.min_separation_m < 0 || sep < stats.min_separation_m) stats.min_separation_m = sep;
+    }
+  }
+
+  void queue_track(const ObstaclePayload& p, std::uint64_t release) {
+    for (PendingTrack& q : track_queue) {
+      if (q.used) continue;
+      q.used = true;
+      q.release_ns = release;
+      q.payload = p;
+      return;
+    }
+    ++stats.injected_drops;  // queue full
+  }
+
+  // One tracker frame when due: each obstacle in range (unless missed), and "gone" for those that left.
+  void maybe_track() {
+    const std::size_t n = world.people() + world.boxes();
+    if (n == 0 || sim_ns() < next_track_ns) return;
+    const std::uint64_t now = sim_ns();
+    next_track_ns = now + to_ns(1.0 / params.tracker.rate_hz);
+    const TrackerParams& tp = params.tracker;
+    const double t = plant.time();
+    const kin::Pose& v = plant.pose();
+    std::uint16_t in_range = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      ObstaclePayload p;
+      p.sim_time_ns = now;
+      p.track_id = static_cast<std::uint32_t>(i + 1);
+      bool present = true;
+      if (i < world.people()) {
+        Point pos, vel;
+        world.person_at(i, t, pos, vel);
+        p.shape = static_cast<std::uint8_t>(ObstacleShape::Disc);
+        p.x = pos.x;
+        p.y = pos.y;
+        p.vx = vel.x;
+        p.vy = vel.y;
+        p.radius = world.person_radius(i);
+      } else {
+        const std::size_t b = i - world.people();
+        present = world.box_present(b, t);
+        const BoxSpec& spec = world.scene().boxes[b];
+        p.shape = static_cast<std::uint8_t>(ObstacleShape::Box);
+        p.x = spec.x;
+        p.y = spec.y;
+        p.theta = spec.theta;
+        p.length = spec.length;
+        p.width = spec.width;
+      }
+      const bool visible = present && std::hypot(p.x - v.x, p.y - v.y) <= tp.range_m;
+      if (!visible) {
+        if (reported[i]) {
+          reported[i] = false;
+          p.flags = kObstacleGone;
+          queue_track(p, now + to_ns(tp.latency_s));
+        }
+        continue;
+      }
+      ++in_range;
+      if (tp.miss_probability > 0 && tracker_rng.uniform() < tp.miss_probability) continue;
+      if (tp.noise_m > 0) {
+        p.x += tracker_rng.normal(tp.noise_m);
+        p.y += tracker_rng.normal(tp.noise_m);
+        if (p.shape == static_cast<std::uint8_t>(ObstacleShape::Disc)) {
+          p.vx += tracker_rng.normal(tp.noise_m * tp.rate_hz / 4);
+          p.vy += tracker_rng.normal(tp.noise_m * tp.rate_hz / 4);
+        }
+        p.sigma = tp.noise_m;
+      }
+      reported[i] = true;
+      seen[i] = true;
+      queue_track(p, now + to_ns(tp.latency_s));
+    }
+    for (PendingTrack& q : track_queue)
+      if (q.used && q.payload.sim_time_ns == now) q.payload.frame_tracks = in_range;
+  }
+
+  // Sends the tracker's reports whose latency has passed, oldest first (through the fault injector).
+  void release_tracks() {
+    const std::uint64_t now = sim_ns();
+    for (;;) {
+      PendingTrack* first = nullptr;
+      for (PendingTrack& q : track_queue)
+        if (q.used && q.release_ns <= now && (!first || q.release_ns < first->release_ns)) first = &q;
+      if (!first) return;
+      first->used = false;
+      if (!have_peer) continue;
+      Message m;
+      m.obstacle = first->payload;
+      ++stats.obstacle_reports;
+      send_faulty(m, MessageType::ObstacleTrack);
+    }
   }
 
   std::uint64_t sim_ns() const { return to_ns(plant.time()); }
@@ -172,6 +323,8 @@ struct Simulator::Impl {
   void step_plant(double dt) {
     const PlantEvent e = plant.step(dt);
     if (e != PlantEvent::None) emit(e, to_string(e));
+    check_contacts();
+    maybe_track();
   }
 
   void advance(std::uint64_t dt_ns) {
@@ -236,6 +389,7 @@ struct Simulator::Impl {
           advance(m.step.dt_ns);
           send_telemetry();
           maybe_send_pose();
+          release_tracks();
           flush_queue();
           // The step is done: a Heartbeat the link faults never touch (it is the simulation's clock).
           Message done;
@@ -290,7 +444,7 @@ struct Simulator::Impl {
   void tell_drop() {
     if (link.last_status() == DecodeStatus::BadVersion && !told_bad_version) {
       told_bad_version = true;
-      emit(PlantEvent::None, "dropped a packet of another protocol version (this simulator speaks version 3)");
+      emit(PlantEvent::None, "dropped a packet of another protocol version (this simulator speaks version 4)");
     }
     if (link.last_status() == DecodeStatus::BadTag && !told_unauthenticated) {
       told_unauthenticated = true;
@@ -303,6 +457,8 @@ struct Simulator::Impl {
     stats.received = link.counters();
     stats.hellos = link.hellos();
     stats.sim_time_s = plant.time();
+    stats.people_seen = stats.boxes_seen = 0;
+    for (std::size_t i = 0; i < seen.size(); ++i) (i < world.people() ? stats.people_seen : stats.boxes_seen) += seen[i];
     shared_stats = stats;
     shared_pose = plant.pose();
   }
@@ -342,6 +498,7 @@ struct Simulator::Impl {
         send_telemetry();
       }
       maybe_send_pose();
+      release_tracks();
       flush_queue();
       if (++publish_count % 10 == 0) publish();
     }

@@ -1,4 +1,4 @@
-// The authenticated link (protocol version 3): tags, the session handshake, the replay window, and
+// The authenticated link (protocol version 4): tags, the session handshake, the replay window, and
 // a simulator that neither moves nor answers for forged or replayed packets.
 #include "holoplan/executor/link_key.hpp"
 #include "holoplan/executor/protocol.hpp"

@@ -37,7 +37,7 @@ TEST(Protocol, HeaderIsLittleEndianWithTheDocumentedLayout) {
   const std::size_t n = encode(m, buf);
   ASSERT_EQ(n, ex::kHeaderSize + 8 + ex::kTagSize);
   EXPECT_EQ(std::memcmp(buf.data(), "HPLN", 4), 0);
-  EXPECT_EQ(buf[4], 3);  // version
+  EXPECT_EQ(buf[4], 4);  // version
   EXPECT_EQ(buf[5], 0);
   EXPECT_EQ(buf[6], 7);  // type Step
   EXPECT_EQ(buf[8], 0x04);
@@ -48,7 +48,7 @@ TEST(Protocol, HeaderIsLittleEndianWithTheDocumentedLayout) {
 }
 
 TEST(Protocol, EveryMessageTypeRoundTrips) {
-  for (int type = 1; type <= 12; ++type) {
+  for (int type = 1; type <= 13; ++type) {
     ex::Message m = telemetry(5, 123456789);
     m.header.type = static_cast<ex::MessageType>(type);
     for (int i = 0; i < 4; ++i) m.command.motor_velocity[i] = 1.5 * i - 2;
@@ -57,6 +57,7 @@ TEST(Protocol, EveryMessageTypeRoundTrips) {
     m.reset = {4.5, -6.25, 0.75};
     m.hello.nonce = 0x1234567890ABCDEFull;
     m.welcome = {0xFEDCBA0987654321ull, 77};
+    m.obstacle = {555, 9, 2, ex::kObstacleGone, 3, 1.5, -2.5, 0.25, -0.5, 0.3, 1.2, 0.8, 0.75, 0.02};
     ex::PacketBuffer buf;
     const std::size_t n = encode(m, buf);
     EXPECT_EQ(n, ex::kHeaderSize + ex::payload_size(m.header.type) + ex::kTagSize);
@@ -102,6 +103,19 @@ TEST(Protocol, EveryMessageTypeRoundTrips) {
         EXPECT_EQ(out.welcome.nonce, 0xFEDCBA0987654321ull);
         EXPECT_EQ(out.welcome.link_nonce, 77u);
         break;
+      case ex::MessageType::ObstacleTrack:
+        EXPECT_EQ(ex::payload_size(m.header.type), 88u);
+        EXPECT_LE(n, ex::kMaxPacketSize);
+        EXPECT_EQ(out.obstacle.sim_time_ns, 555u);
+        EXPECT_EQ(out.obstacle.track_id, 9u);
+        EXPECT_EQ(out.obstacle.shape, 2);
+        EXPECT_EQ(out.obstacle.flags, ex::kObstacleGone);
+        EXPECT_EQ(out.obstacle.frame_tracks, 3);
+        EXPECT_EQ(out.obstacle.x, 1.5);
+        EXPECT_EQ(out.obstacle.vy, -0.5);
+        EXPECT_EQ(out.obstacle.width, 0.8);
+        EXPECT_EQ(out.obstacle.sigma, 0.02);
+        break;
       default:
         break;
     }
@@ -122,8 +136,9 @@ TEST(Protocol, CorruptPacketsAreRejectedWithTheirReason) {
   EXPECT_EQ(with(0, 'X'), ex::DecodeStatus::BadMagic);
   EXPECT_EQ(with(4, 1), ex::DecodeStatus::BadVersion);  // version 1 (before Reset) is not understood
   EXPECT_EQ(with(4, 2), ex::DecodeStatus::BadVersion);  // nor version 2 (no authentication)
+  EXPECT_EQ(with(4, 3), ex::DecodeStatus::BadVersion);  // nor version 3 (no obstacle tracks)
   EXPECT_EQ(with(6, 0), ex::DecodeStatus::BadType);
-  EXPECT_EQ(with(6, 13), ex::DecodeStatus::BadType);
+  EXPECT_EQ(with(6, 14), ex::DecodeStatus::BadType);
   EXPECT_EQ(with(6, 200), ex::DecodeStatus::BadType);
   EXPECT_EQ(with(24, 79), ex::DecodeStatus::BadLength);
   // A flipped payload bit, a flipped header bit, a flipped CRC bit.

@@ -281,3 +281,99 @@ TEST(Simulator, RejectsBadParams) {
   p.packet_loss = 1.5;
   EXPECT_THROW(ex::Simulator(prototype(), p, ex::Endpoint{0x7F000001, 0}), std::invalid_argument);
 }
+
+namespace {
+kin::Vehicle factory_agv() {
+  return kin::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml");
+}
+ex::PersonSpec standing(double x, double y, double radius) {
+  ex::PersonSpec p;
+  p.radius = radius;
+  p.speed = 0;
+  p.route = {{x, y}};
+  return p;
+}
+}  // namespace
+
+// The ground truth against hand-computed distances: the factory AGV (1.2 m x 0.8 m) at rest at the
+// origin, a person of radius 0.3 standing at (2.0, 0.5): off the front-left corner (0.6, 0.4) by
+// (1.4, 0.1), so 1.40357 - 0.3 m; a 1.0 x 0.5 box at (0, -2) appearing at 0.05 s: 2 - 0.4 - 0.25 m.
+// A third person 20 m away is outside the 8 m sensor range and is never reported.
+TEST(SimulatorObstacles, GroundTruthAndTrackerMatchHandComputedValues) {
+  ex::SimulatorParams p = lockstep();
+  p.obstacles.people = {standing(2.0, 0.5, 0.3), standing(20, 0, 0.3)};
+  ex::BoxSpec box;
+  box.length = 1.0;
+  box.width = 0.5;
+  box.x = 0;
+  box.y = -2;
+  box.appear_at = 0.05;
+  p.obstacles.boxes = {box};
+  ex::SimulatorThread sim(factory_agv(), p);
+  Driver d;
+  d.sim = sim.endpoint();
+  for (int i = 0; i < 30; ++i) ASSERT_TRUE(d.step(10'000'000));
+  sim.stop();
+  const ex::SimulatorStats st = sim.stats();
+  EXPECT_EQ(st.collisions, 0u);
+  EXPECT_NEAR(st.min_separation_m, std::hypot(1.4, 0.1) - 0.3, 1e-9);
+  EXPECT_EQ(st.people, 2u);
+  EXPECT_EQ(st.boxes, 1u);
+  EXPECT_EQ(st.people_seen, 1u);
+  EXPECT_EQ(st.boxes_seen, 1u);
+  // Tracker frames at 20 Hz, each delivered 30 ms after its detection.
+  int person = 0, boxes = 0;
+  for (const ex::Message& m : d.received) {
+    if (m.header.type != ex::MessageType::ObstacleTrack) continue;
+    const ex::ObstaclePayload& o = m.obstacle;
+    EXPECT_GE(m.header.timestamp_ns, o.sim_time_ns + 30'000'000u);
+    EXPECT_NE(o.track_id, 2u);  // out of range
+    if (o.track_id == 1) {
+      ++person;
+      EXPECT_EQ(o.shape, static_cast<std::uint8_t>(ex::ObstacleShape::Disc));
+      EXPECT_DOUBLE_EQ(o.x, 2.0);
+      EXPECT_DOUBLE_EQ(o.radius, 0.3);
+    } else if (o.track_id == 3) {
+      ++boxes;
+      EXPECT_GE(o.sim_time_ns, 50'000'000u);
+      EXPECT_EQ(o.shape, static_cast<std::uint8_t>(ex::ObstacleShape::Box));
+      EXPECT_DOUBLE_EQ(o.width, 0.5);
+    }
+  }
+  EXPECT_GE(person, 5);  // detections at 0, 50, ..., 250 ms delivered by 300 ms
+  EXPECT_GE(boxes, 4);
+}
+
+// A person walking towards the standing vehicle, stopped 0.1 m short of it in time.
+TEST(SimulatorObstacles, APersonWalkingTowardsTheVehicleComesWithinTheHandComputedGap) {
+  ex::SimulatorParams p = lockstep();
+  ex::PersonSpec walker;
+  walker.radius = 0.3;
+  walker.speed = 1.0;
+  walker.route = {{3, 0}, {-3, 0}};
+  p.obstacles.people = {walker};
+  ex::SimulatorThread sim(factory_agv(), p);
+  Driver d;
+  d.sim = sim.endpoint();
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(d.step(100'000'000));  // 2 s: contact begins at 2.1 s
+  sim.stop();
+  EXPECT_EQ(sim.stats().collisions, 0u);
+  EXPECT_NEAR(sim.stats().min_separation_m, 0.1, 1e-4);  // the 1 ms steps of simulated time
+}
+
+// A person walking through the standing vehicle: one collision (contact entered once), separation 0.
+TEST(SimulatorObstacles, APersonWalkingThroughTheVehicleCountsOneCollision) {
+  ex::SimulatorParams p = lockstep();
+  ex::PersonSpec walker;
+  walker.radius = 0.3;
+  walker.speed = 1.0;
+  walker.route = {{3, 0}, {-3, 0}};
+  p.obstacles.people = {walker};
+  ex::SimulatorThread sim(factory_agv(), p);
+  Driver d;
+  d.sim = sim.endpoint();
+  for (int i = 0; i < 70; ++i) ASSERT_TRUE(d.step(100'000'000));  // 7 s: in at 2.1 s, out at 3.9 s
+  sim.stop();
+  EXPECT_EQ(sim.stats().collisions, 1u);
+  EXPECT_EQ(sim.stats().min_separation_m, 0.0);
+}

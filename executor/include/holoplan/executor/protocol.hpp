@@ -15,7 +15,7 @@
 namespace holoplan::executor {
 
 constexpr std::uint32_t kProtocolMagic = 0x4E4C5048;  ///< "HPLN" read as little-endian bytes
-constexpr std::uint16_t kProtocolVersion = 3;
+constexpr std::uint16_t kProtocolVersion = 4;
 constexpr std::size_t kHeaderSize = 32;
 constexpr std::size_t kTagSize = 32;         ///< HMAC-SHA-512-256 tag after the payload
 constexpr std::size_t kKeySize = 32;         ///< pre-shared key
@@ -35,6 +35,7 @@ enum class MessageType : std::uint16_t {
   Reset = 10,           ///< executor -> simulator: put the simulated vehicle at rest at a pose (a vehicle drops it)
   Hello = 11,           ///< executor -> vehicle: asks for a session, with the executor's fresh nonce
   Welcome = 12,         ///< vehicle -> executor: the session granted, the nonce echoed, the vehicle's link nonce
+  ObstacleTrack = 13,   ///< vehicle -> executor: one tracked obstacle within sensor range (or its leaving)
 };
 /// Hello and Welcome are the handshake: their tags do not cover the link nonce (not known yet).
 constexpr bool is_handshake(MessageType t) { return t == MessageType::Hello || t == MessageType::Welcome; }
@@ -91,6 +92,28 @@ struct PosePayload {
   double sigma_theta = 0;          ///< rad
 };
 
+/// Shapes of a tracked obstacle.
+enum class ObstacleShape : std::uint8_t { Disc = 1, Box = 2 };
+/// ObstaclePayload::flags: the track left the sensor's range (the tracker no longer follows it).
+constexpr std::uint8_t kObstacleGone = 1u << 0;
+
+/// One tracked obstacle (world frame) as a safety scanner's tracker reports it: a person as a disc
+/// with its velocity, a box as a rectangle. Values are unchecked on the wire: a receiver drops a
+/// report with a non-finite value, an unknown shape or a negative size.
+struct ObstaclePayload {
+  std::uint64_t sim_time_ns = 0;   ///< time of the detection (vehicle clock)
+  std::uint32_t track_id = 0;      ///< stable per obstacle
+  std::uint8_t shape = static_cast<std::uint8_t>(ObstacleShape::Disc);
+  std::uint8_t flags = 0;          ///< kObstacleGone
+  std::uint16_t frame_tracks = 0;  ///< how many tracks the tracker's frame holds
+  double x = 0, y = 0;             ///< m: centre
+  double vx = 0, vy = 0;           ///< m/s
+  double radius = 0;               ///< m (Disc)
+  double length = 0, width = 0;    ///< m, along theta and across (Box)
+  double theta = 0;                ///< rad (Box)
+  double sigma = 0;                ///< m: 1-sigma of the position
+};
+
 /// Hello: the executor's random nonce, echoed by the Welcome that answers it.
 struct HelloPayload {
   std::uint64_t nonce = 0;
@@ -113,6 +136,7 @@ struct Message {
   ResetPayload reset;          ///< Reset
   HelloPayload hello;          ///< Hello
   WelcomePayload welcome;      ///< Welcome
+  ObstaclePayload obstacle;    ///< ObstacleTrack
 };
 
 /// A pre-shared 32-byte key, or none: then the link is insecure (tags are sent as zeros and never
@@ -239,7 +263,7 @@ class StreamFilter {
   void reset();
 
  private:
-  static constexpr int kTypes = 13;
+  static constexpr int kTypes = 14;
   PacketFilter filters_[kTypes];
   std::uint64_t corrupt_ = 0, bad_version_ = 0;
 };

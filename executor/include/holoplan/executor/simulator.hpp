@@ -7,6 +7,7 @@
 /// telemetry (so that an executor in real time learns the mode). It honours Reset (docs/protocol.md). It can act as the absolute pose sensor,
 /// and can inject packet loss and delay jitter (seeded) to test the executor against a poor link.
 
+#include "holoplan/executor/obstacles.hpp"
 #include "holoplan/executor/protocol.hpp"
 #include "holoplan/executor/udp_link.hpp"
 #include "holoplan/executor/vehicle_plant.hpp"
@@ -19,6 +20,18 @@
 #include <thread>
 
 namespace holoplan::executor {
+
+/// The simulated safety scanner and tracker (docs/protocol.md, ObstacleTrack): every period it
+/// reports each obstacle whose centre is within range of the vehicle's centre, as it was at the
+/// detection, delivered latency_s later; a track that leaves the range is reported once as gone.
+struct TrackerParams {
+  double rate_hz = 20;            ///< frames per second of simulated time
+  double latency_s = 0.03;        ///< from detection to sending
+  double range_m = 8;             ///< sensor range from the vehicle's centre
+  double noise_m = 0;             ///< 1-sigma on each reported coordinate (velocity: noise_m * rate_hz / 4)
+  double miss_probability = 0;    ///< a detection is missed (no report in that frame) with this probability
+  std::string validate() const;
+};
 
 struct SimulatorParams {
   PlantParams plant;
@@ -35,6 +48,8 @@ struct SimulatorParams {
   std::uint64_t link_seed = 7;      ///< the link faults' own generator
   int realtime_priority = 0;        ///< > 0: run in SCHED_FIFO at this priority, if permitted
   LinkKey key;                      ///< the link's pre-shared key; default: none (insecure)
+  ObstacleScene obstacles;          ///< people and boxes (routes resolved); empty: a static floor
+  TrackerParams tracker;
   std::string validate() const;     ///< empty when valid
 };
 
@@ -56,6 +71,13 @@ struct SimulatorStats {
   std::uint64_t rejected_steps = 0;     ///< lock-step Steps of 0 or more than 1 s (dropped, unanswered)
   std::uint64_t hellos = 0;             ///< authenticated Hellos answered with a Welcome
   double sim_time_s = 0;
+  // Ground truth of the moving floor, checked at every physics step (1 ms): the footprint's exact
+  // rectangle against each person's disc and each box present.
+  std::uint64_t collisions = 0;         ///< times the footprint came into contact with an obstacle
+  double min_separation_m = -1;         ///< smallest footprint-obstacle gap seen (-1: no obstacle ever present)
+  std::uint64_t people = 0, boxes = 0;  ///< in the scene
+  std::uint64_t people_seen = 0, boxes_seen = 0;  ///< reported by the tracker at least once
+  std::uint64_t obstacle_reports = 0;   ///< ObstacleTrack messages sent (before injected loss)
 };
 
 class Simulator {
