@@ -8,7 +8,8 @@ holoplan_add_module(executor SOURCES
   src/controller.cpp
   src/execution.cpp
   src/maneuvers.cpp
-  src/obstacles.cpp)
+  src/obstacles.cpp
+  src/reaction.cpp)
 find_package(Threads REQUIRED)
 # libsodium (Debian's libsodium-dev): the link's HMAC-SHA-512-256 tags and random nonces.
 find_package(PkgConfig REQUIRED)

@@ -213,10 +213,12 @@ void run_sim(const SimOptions& o) {
 struct ExecuteOptions {
   std::string trajectory, maneuver, part, vehicle, link, log;
   std::string format;  ///< of --log: "csv" or "mcap"; empty: mcap when --log ends in .mcap
-  std::string map;     ///< put into an MCAP log as its grid
+  std::string map;     ///< put into an MCAP log as its grid; with --react, the floor the run is on
   double resolution = 0;
   double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
-  bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false;
+  ex::ReactParams reaction;
+  double react_latency_ms = ex::ReactParams{}.latency_s * 1e3;
+  bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false, react = false;
   int rt_priority = 0;
   LinkKeyOptions key;
 };
@@ -224,6 +226,28 @@ struct ExecuteOptions {
 // A trajectory's limit ratio above this is refused; below it, the rounding of a written file and the
 // finite differences of its velocities are within it.
 constexpr double kLimitTolerance = 1.01;
+
+// The reaction's part of --json: what it did, why, and what the executor saw.
+nlohmann::json reaction_json(const ex::ExecutionResult& r) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const ex::Reaction& x : r.reactions) {
+    nlohmann::json j = {{"kind", ex::to_string(x.kind)}, {"t_s", x.t},          {"path_time_s", x.path_time},
+                        {"track_id", x.track_id},         {"stop_m", x.stop_m}, {"free_m", x.free_m},
+                        {"speed_mps", x.speed_mps},       {"why", x.why}};
+    if (x.kind == ex::ReactionKind::Brake)
+      j["measured_stop_m"] = x.measured_stop_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(x.measured_stop_m);
+    list.push_back(j);
+  }
+  return {{"reactions", list},
+          {"min_separation_m", r.min_separation_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.min_separation_m)},
+          {"held_s", r.held_s},
+          {"guarantee_violations", r.guarantee_violations},
+          {"margin_intrusions", r.margin_intrusions},
+          {"obstacles", {{"reports", r.obstacle_reports},
+                         {"invalid", r.obstacle_invalid},
+                         {"out_of_order", r.obstacle_out_of_order},
+                         {"overflow", r.obstacle_overflow}}}};
+}
 
 nlohmann::json result_json(const ex::ExecutionResult& r, const timing::LimitReport& limits) {
   return {{"status", ex::to_string(r.status)},
@@ -331,8 +355,8 @@ void run_execute(const ExecuteOptions& o) {
     throw CliError(kExitBadInput, "give exactly one of --trajectory FILE and --maneuver fig10");
   if (!o.format.empty() && o.log.empty()) throw CliError(kExitBadInput, "--format " + o.format + " needs --log FILE");
   const bool mcap_log = !o.log.empty() && is_mcap_output(o.format, o.log);
-  if (!o.map.empty() && !mcap_log)
-    throw CliError(kExitBadInput, "--map is only used by an MCAP log (--log FILE.mcap or --format mcap)");
+  if (!o.map.empty() && !mcap_log && !o.react)
+    throw CliError(kExitBadInput, "--map is only used by an MCAP log (--log FILE.mcap or --format mcap) and by --react");
   maps::LoadedMap map;
   if (!o.map.empty()) {
     maps::MapLoadOptions load;
@@ -376,6 +400,11 @@ void run_execute(const ExecuteOptions& o) {
   p.lockstep = o.lockstep;
   p.realtime_priority = o.rt_priority;
   p.reset_to_start = o.reset;
+  p.react = o.react;
+  p.reaction = o.reaction;
+  p.reaction.latency_s = o.react_latency_ms * 1e-3;
+  // With --react the map is loaded (checked) above; the stop-and-hold reaction does not need it yet
+  // (detours will).
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "execute: " + why);
   p.key = link_key_from(o.key, "execute");
 
@@ -411,9 +440,15 @@ void run_execute(const ExecuteOptions& o) {
     }
   }
   if (o.json) {
-    std::cout << result_json(r, limits).dump(2) << "\n";
+    nlohmann::json j = result_json(r, limits);
+    if (o.react) j["react"] = reaction_json(r);
+    std::cout << j.dump(2) << "\n";
   } else if (drove) {
     std::cout << "execute: " << r.message << "\n";
+    for (const ex::Reaction& x : r.reactions)
+      std::printf("execute: t=%.2f s %s (track %u, stop %.2f m, free %.2f m, %.2f m/s): %s\n", x.t, ex::to_string(x.kind),
+                  x.track_id, x.stop_m, x.free_m, x.speed_mps, x.why.c_str());
+    if (o.react && r.min_separation_m >= 0) std::printf("execute: minimum separation seen %.3f m\n", r.min_separation_m);
   }
   std::cout.flush();
   if (!drove) throw CliError(kExitBadInput, std::string("execute: ") + ex::to_string(r.status) + " before driving: " + r.message);
@@ -442,13 +477,18 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--log", o->log, "Write the executed trajectory here (CSV, or MCAP with --format mcap or a .mcap name)");
     cmd->add_option("--format", o->format, "Format of --log: csv or mcap (the trajectory, the executed log and the footprints for Foxglove)")
         ->check(CLI::IsMember({"csv", "mcap"}));
-    cmd->add_option("--map", o->map, "Map to put into an MCAP log as its grid (the run itself does not use it)");
+    cmd->add_option("--map", o->map, "Map to put into an MCAP log as its grid; with --react the floor the trajectory runs on (checked; detours will use it)");
     cmd->add_option("--resolution", o->resolution, "Metres per cell for a --map that is a .map file or a bare image");
     cmd->add_flag("--json", o->json, "Print one JSON object with the outcome");
     cmd->add_flag("--lockstep", o->lockstep, "Drive a lock-step simulator's clock (sim --lockstep)");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the control loop in SCHED_FIFO at this priority (1..99), if permitted");
     cmd->add_flag("--reset", o->reset, "Put the simulated vehicle at the trajectory's start first (only `holoplan sim` honours it)");
     cmd->add_flag("--no-jerk-limits", o->no_jerk_limits, "Do not hold the trajectory to the vehicle's jerk limits (as timing --no-jerk-limits)");
+    cmd->add_flag("--react", o->react, "React to the vehicle's obstacle tracks: keep the stopping guarantee, brake, hold, resume (docs/executor.md)");
+    cmd->add_option("--react-margin", o->reaction.margin_m, "With --react: required gap between footprint and obstacle, m")->capture_default_str();
+    cmd->add_option("--react-horizon", o->reaction.horizon_s, "With --react: predict obstacles at constant velocity this far ahead, s")->capture_default_str();
+    cmd->add_option("--react-latency-ms", o->react_latency_ms, "With --react: reaction delay added to the stopping distance, ms")->capture_default_str();
+    cmd->add_option("--max-hold", o->reaction.max_hold_s, "With --react: abort (exit 5) after holding this long for an obstacle, s")->capture_default_str();
     add_link_key_options(cmd, o->key);
     cmd->callback([o] { run_execute(*o); });
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 namespace holoplan::executor {
@@ -23,6 +24,8 @@ std::string ExecutorParams::validate() const {
     return "start pose tolerances must be > 0";
   if (!std::isfinite(start_pose_wait_s) || start_pose_wait_s < 0) return "start_pose_wait_s must be >= 0";
   if (realtime_priority < 0 || realtime_priority > 99) return "realtime_priority must be in [0, 99]";
+  if (react)
+    if (std::string why = reaction.validate(); !why.empty()) return "reaction." + why;
   return {};
 }
 
@@ -48,6 +51,7 @@ const char* to_string(StopReason r) {
     case StopReason::ModeMismatch: return "mode_mismatch";
     case StopReason::StartPoseMismatch: return "start_pose_mismatch";
     case StopReason::CommandRejected: return "command_rejected";
+    case StopReason::Blocked: return "blocked";
   }
   return "unknown";
 }
@@ -136,6 +140,15 @@ class Session {
                             : static_cast<double>(monotonic_ns() - last_telemetry_wall_ns_) * 1e-9;
   }
   std::uint64_t timestamp_ns() const { return params_.lockstep ? sim_now_ns_ : monotonic_ns(); }
+  // The vehicle's clock now (obstacle reports carry it): simulated time in lock-step, else the last
+  // telemetry's time plus its age.
+  std::uint64_t vehicle_now_ns() const {
+    return params_.lockstep ? sim_now_ns_ : last_telemetry_sim_ns_ + (monotonic_ns() - last_telemetry_wall_ns_);
+  }
+  void take_obstacle(const ObstaclePayload& p);
+  // Logs the law's reaction and starts or ends the measurement of a brake's stopping distance.
+  void record_reaction(const Reaction& r);
+  void measure_stop(const kin::Pose& now, bool at_rest);
   // One pre-flight round: a Step (lock-step) or a Heartbeat and up to 20 ms of listening; with
   // reset_to_start, a Reset first (repeated, since the link may lose it).
   void preflight_round();
@@ -170,7 +183,46 @@ class Session {
   bool have_reported_pose_ = false;
   kin::Pose reported_pose_;
   double reported_sigma_xy_ = 0, reported_sigma_theta_ = 0;
+  // React: the obstacles known, the speed law, and the brake whose stopping distance is measured.
+  TrackTable tracks_;
+  std::unique_ptr<SpeedLaw> law_;
+  int measuring_ = -1;
+  kin::Pose measure_last_;
+  double measured_m_ = 0;
 };
+
+void Session::take_obstacle(const ObstaclePayload& p) {
+  ++result_.obstacle_reports;
+  if (!params_.react) return;
+  switch (tracks_.update(p)) {
+    case TrackUpdate::Invalid: ++result_.obstacle_invalid; break;
+    case TrackUpdate::OutOfOrder: ++result_.obstacle_out_of_order; break;
+    case TrackUpdate::Full: ++result_.obstacle_overflow; break;
+    default: break;
+  }
+}
+
+void Session::record_reaction(const Reaction& r) {
+  if (result_.reactions.size() >= 1000) return;
+  result_.reactions.push_back(r);
+  if (r.kind == ReactionKind::Brake) {
+    measuring_ = static_cast<int>(result_.reactions.size()) - 1;
+    measure_last_ = have_truth_ ? truth_ : controller_.estimate();
+    measured_m_ = 0;
+  } else if (r.kind == ReactionKind::Resume) {
+    measuring_ = -1;  // it went on before it stood: nothing to compare
+  }
+}
+
+void Session::measure_stop(const kin::Pose& now, bool at_rest) {
+  if (measuring_ < 0) return;
+  measured_m_ += std::hypot(now.x - measure_last_.x, now.y - measure_last_.y);
+  measure_last_ = now;
+  if (at_rest && law_->holding()) {
+    result_.reactions[static_cast<std::size_t>(measuring_)].measured_stop_m = measured_m_;
+    measuring_ = -1;
+  }
+}
 
 void Session::pump() {
   for (;;) {
@@ -210,6 +262,9 @@ void Session::pump() {
         reported_pose_ = {m.pose.x, m.pose.y, m.pose.theta};
         reported_sigma_xy_ = m.pose.sigma_xy;
         reported_sigma_theta_ = m.pose.sigma_theta;
+        break;
+      case MessageType::ObstacleTrack:
+        take_obstacle(m.obstacle);
         break;
       case MessageType::GroundTruth:
         truth_ = {m.pose.x, m.pose.y, m.pose.theta};
@@ -376,9 +431,14 @@ void Session::bring_to_rest(bool link_alive) {
 
 ExecutionResult Session::run() {
   const double duration = trajectory_.duration();
+  const double hold_room = params_.react ? 2 * params_.reaction.max_hold_s : 0.0;
   const std::size_t capacity =
-      static_cast<std::size_t>((duration + params_.settle_time_s + 1.0) * params_.control.rate_hz) + 16;
+      static_cast<std::size_t>((duration + params_.settle_time_s + 1.0 + hold_room) * params_.control.rate_hz) + 16;
   result_.log.reserve(capacity);
+  if (params_.react) {
+    law_ = std::make_unique<SpeedLaw>(trajectory_, vehicle_, params_.reaction, params_.control.rate_hz);
+    result_.reactions.reserve(1000);
+  }
   std::vector<std::uint64_t> wakes;
   if (!params_.lockstep) wakes.reserve(capacity);
   controller_.reset(trajectory_.samples.front().pose);
@@ -420,6 +480,7 @@ ExecutionResult Session::run() {
   std::uint64_t error_samples = 0;
   StopReason reason = StopReason::Completed;
   bool link_alive = true;
+  double end_t = -1;  // when the reference reached the trajectory's end
 
   for (std::uint64_t k = 0;; ++k) {
     if (!params_.lockstep) {
@@ -448,8 +509,31 @@ ExecutionResult Session::run() {
       reason = StopReason::CommandRejected;  // the vehicle's limits are not the ones this run respects
       break;
     }
-    const kin::TrajectorySample ref = trajectory_.at(t0_ + t);
-    const kin::TrajectorySample ahead = trajectory_.at(t0_ + t + lead);
+    // The reference: the trajectory at t, or with react at the speed law's path time tau.
+    double tau = t, sigma = 1;
+    kin::TrajectorySample ref, ahead;
+    if (law_) {
+      const std::uint64_t now_ns = vehicle_now_ns();
+      if (law_->step(t, now_ns, tracks_)) record_reaction(law_->last_reaction());
+      tau = law_->state().tau;
+      sigma = law_->state().sigma;
+      ref = law_->reference();
+      ahead = law_->reference(lead);
+      const kin::Pose here = have_truth_ ? truth_ : controller_.predicted(age);
+      const double sep = min_separation(vehicle_, controller_.predicted(age), tracks_, now_ns, params_.reaction);
+      if (sep < 1e8 && (result_.min_separation_m < 0 || std::max(sep, 0.0) < result_.min_separation_m))
+        result_.min_separation_m = std::max(sep, 0.0);
+      const kin::BodyTwist mv = controller_.measured_twist();
+      measure_stop(here, std::abs(mv.vx) + std::abs(mv.vy) < 1e-3 && std::abs(mv.omega) < 1e-2);
+      if (law_->holding()) result_.held_s += 1.0 / params_.control.rate_hz;
+      if (law_->hold_time_s() > params_.reaction.max_hold_s) {
+        reason = StopReason::Blocked;
+        break;
+      }
+    } else {
+      ref = trajectory_.at(t0_ + t);
+      ahead = trajectory_.at(t0_ + t + lead);
+    }
     const ControlOutput out = controller_.compute(ref, ahead, age);
     send_command(out.motor);
     ++result_.cycles;
@@ -460,7 +544,7 @@ ExecutionResult Session::run() {
     const double estimated_error = std::hypot(out.error.x, out.error.y);
     double error = estimated_error;
     if (have_truth_) {
-      const kin::TrajectorySample then = trajectory_.at(t0_ + t - age);
+      const kin::TrajectorySample then = trajectory_.at(t0_ + tau - age * sigma);
       error = std::hypot(then.pose.x - truth_.x, then.pose.y - truth_.y);
     }
     sum_sq += error * error;
@@ -480,20 +564,27 @@ ExecutionResult Session::run() {
       s.has_truth = have_truth_;
       s.speed_scale = out.speed_scale;
       s.vehicle_status = vehicle_status_;
+      s.path_time = tau;
+      s.path_rate = sigma;
+      if (law_) {
+        s.stop_m = law_->last_stop_m();
+        s.free_m = law_->last_free_m();
+      }
       result_.log.push_back(s);
     }
     if (estimated_error > params_.max_tracking_error_m) {
       reason = StopReason::TrackingError;
       break;
     }
-    if (t >= duration) {
+    if (tau >= duration) {
+      if (end_t < 0) end_t = t;
       const kin::Pose est = controller_.predicted(age);
       const kin::Pose& goal = trajectory_.samples.back().pose;
       const kin::BodyTwist v = controller_.measured_twist();
       const bool close = std::hypot(goal.x - est.x, goal.y - est.y) < params_.settle_position_m &&
                          std::abs(wrap_angle(goal.theta - est.theta)) < params_.settle_heading_rad;
       const bool still = std::abs(v.vx) + std::abs(v.vy) < 1e-3 && std::abs(v.omega) < 1e-2;
-      if ((close && still) || t >= duration + params_.settle_time_s) break;
+      if ((close && still) || t >= end_t + params_.settle_time_s) break;
     }
     if (params_.lockstep && !step(period_ns_)) {
       reason = StopReason::TelemetryStale;
@@ -538,6 +629,16 @@ ExecutionResult Session::run() {
                 result_.final_position_error_m, result_.final_heading_error_rad * 180 / 3.141592653589793,
                 result_.rms_tracking_error_m, result_.max_tracking_error_m);
   result_.message = buf;
+  if (law_) {
+    result_.guarantee_violations = law_->violations();
+    result_.margin_intrusions = law_->margin_intrusions();
+  }
+  if (reason == StopReason::Blocked) {
+    char why[200];
+    std::snprintf(why, sizeof why, "; held %.1f s for an obstacle (track %u) without the way clearing", law_->hold_time_s(),
+                  law_->last_reaction().track_id);
+    result_.message += why;
+  }
   if (reason == StopReason::CommandRejected)
     result_.message += "; the vehicle dropped a Command as invalid (non-finite or over its limits): does its vehicle file match this one?";
   return result_;

@@ -11,3 +11,4 @@ holoplan_add_test(test_executor_simulator SOURCES test_simulator.cpp LIBS holopl
 holoplan_add_test(test_executor_no_allocation SOURCES test_no_allocation.cpp LIBS holoplan::executor)
 holoplan_add_test(test_executor_link_auth SOURCES test_link_auth.cpp LIBS holoplan::executor)
 holoplan_add_test(test_executor_obstacles SOURCES test_obstacles.cpp LIBS holoplan::executor)
+holoplan_add_test(test_executor_reaction SOURCES test_reaction.cpp LIBS holoplan::executor)

@@ -7,6 +7,7 @@
 
 #include "holoplan/executor/controller.hpp"
 #include "holoplan/executor/protocol.hpp"
+#include "holoplan/executor/reaction.hpp"
 #include "holoplan/executor/udp_link.hpp"
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -38,6 +39,10 @@ struct ExecutorParams {
   bool reset_to_start = false;
   int realtime_priority = 0;           ///< > 0: run the loop in SCHED_FIFO at this priority, if permitted
   LinkKey key;                         ///< the link's pre-shared key; default: none (insecure)
+  /// React to the vehicle's ObstacleTrack reports: the stopping guarantee, brake, hold and resume
+  /// along the same path (reaction.hpp, docs/executor.md). Off: obstacle reports are counted only.
+  bool react = false;
+  ReactParams reaction;
   std::string validate() const;        ///< empty when valid
 };
 
@@ -50,6 +55,7 @@ enum class StopReason {
   ModeMismatch,       ///< refused: lock-step on one end of the link and real time on the other
   StartPoseMismatch,  ///< refused: the vehicle does not stand at the trajectory's start
   CommandRejected,    ///< aborted: the vehicle reported a Command it dropped as invalid
+  Blocked,            ///< aborted: held for an obstacle longer than reaction.max_hold_s (stopped, at rest)
 };
 const char* to_string(ExecutionStatus s);
 const char* to_string(StopReason r);
@@ -66,6 +72,9 @@ struct ExecutedSample {
   bool has_truth = false;
   double speed_scale = 1;
   std::uint32_t vehicle_status = 0;
+  double path_time = 0;  ///< tau: where on the trajectory the reference is, s (= t without react)
+  double path_rate = 1;  ///< sigma = dtau/dt: the reaction's speed scaling (1 without react)
+  double stop_m = 0, free_m = 0;  ///< react: predicted stopping distance and free distance this cycle
 };
 
 struct ExecutionResult {
@@ -91,6 +100,16 @@ struct ExecutionResult {
   bool start_pose_checked = false;    ///< the vehicle reported a pose before the first Command
   kinematics::Pose start_pose;        ///< that reported pose
   double start_offset_m = 0, start_offset_rad = 0;  ///< its distance from the trajectory's start
+  // The reaction to obstacles (react): what it did, and what the executor saw.
+  std::vector<Reaction> reactions;    ///< in order (at most 1000 kept)
+  double min_separation_m = -1;       ///< smallest footprint-track gap predicted at the cycles (-1: no track)
+  std::uint64_t obstacle_reports = 0;    ///< ObstacleTrack messages accepted by the link
+  std::uint64_t obstacle_invalid = 0;    ///< ... with a non-finite value, unknown shape or bad size (dropped)
+  std::uint64_t obstacle_out_of_order = 0;  ///< ... older than the track's last report (dropped)
+  std::uint64_t obstacle_overflow = 0;   ///< ... for a new track when the table was full (dropped)
+  std::uint64_t guarantee_violations = 0;  ///< cycles in which even braking would not stop before predicted contact
+  std::uint64_t margin_intrusions = 0;     ///< cycles in which braking would not stop before the margin
+  double held_s = 0;                  ///< total time held at sigma = 0
   std::vector<ExecutedSample> log;    ///< one row per control cycle
   std::string message;                ///< human-readable detail
 };
