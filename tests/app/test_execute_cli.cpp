@@ -384,3 +384,83 @@ TEST(ExecuteCli, RunsTheJsonTrajectoryTimingWrites) {
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
   EXPECT_NE(run.out.find("completed"), std::string::npos) << run.out;
 }
+
+namespace {
+// An obstacles file in a fresh folder.
+std::string write_scene(const std::string& dir, const std::string& text) {
+  const std::string path = dir + "/scene.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+}  // namespace
+
+// Issue 18: the obstacles file's bad input exits 2 naming the file, the line and the field.
+TEST(ExecuteCli, ABadObstaclesFileExitsTwoNamingTheFileAndTheField) {
+  const std::string dir = fresh_dir("bad_scene");
+  ASSERT_FALSE(dir.empty());
+  const std::string agv = source_path("vehicles/factory-agv.yaml"), map = source_path("data/factory/factory.yaml");
+  auto sim_with = [&](const std::string& text, const std::string& extra = "") {
+    return run_cli("sim --listen 127.0.0.1:0 --lockstep --vehicle " + agv + " --obstacles " + write_scene(dir, text) + extra);
+  };
+  auto run = sim_with("people:\n  - radius: -1\n    route: [[1, 1]]\n");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("scene.yaml: line 2: people[0].radius: must be in [0.05, 2] m (got -1)"), std::string::npos) << run.err;
+  run = sim_with("boxes:\n  - pose: [1, 2, .nan]\n");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("boxes[0].pose[2]: must be finite"), std::string::npos) << run.err;
+  run = sim_with("people:\n  - radius: 0.3\n    rout: [[1, 1]]\n");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("unknown key 'rout' in people[0] (did you mean 'route'?)"), std::string::npos) << run.err;
+  run = sim_with("people:\n  - route: [[5, 1], [500, 1]]\n", " --map " + map);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("people[0].route[1]: (500, 1) is outside the map's free space"), std::string::npos) << run.err;
+  run = sim_with("people:\n  - random_crossings: 3\n");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("random_crossings needs --map"), std::string::npos) << run.err;
+  run = run_cli("sim --listen 127.0.0.1:0 --lockstep --vehicle " + agv + " --people 3");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--people needs --map"), std::string::npos) << run.err;
+  run = run_cli("execute --maneuver fig10 --vehicle " + agv + " --link udp://127.0.0.1:9 --map " + map);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--map goes with --react"), std::string::npos) << run.err;
+}
+
+// Issue 18 end to end over UDP: a person crosses the aisle; execute --react brakes for them, goes
+// on and completes; the simulator's ground truth at exit says there was no collision.
+TEST(ExecuteCli, ReactOverUdpBrakesForACrossingPersonAndTheSimulatorSeesNoCollision) {
+  const std::string dir = fresh_dir("react_scene");
+  ASSERT_FALSE(dir.empty());
+  const std::string agv = source_path("vehicles/factory-agv.yaml");
+  const kin::Vehicle v = kin::load_vehicle_file(agv);
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {10, 0, 0}, ex::ManeuverParams{});
+  const std::string traj_path = dir + "/aisle.csv";
+  kin::write_trajectory_csv(traj_path, traj);
+  double meet = 0;
+  for (const kin::TrajectorySample& s : traj.samples)
+    if (meet == 0 && s.pose.x >= 5) meet = s.t;
+  const std::string scene = write_scene(dir, "people:\n  - name: crossing\n    radius: 0.3\n    speed: 1.0\n    start_at: " +
+                                                 std::to_string(meet - 4.0) + "\n    route: [[5, 4], [5, -4]]\n");
+  Process sim({"sim", "--listen", "127.0.0.1:0", "--vehicle", agv, "--lockstep", "--obstacles", scene, "--json"}, "react_sim");
+  const std::string link = start_sim(sim);
+  ASSERT_FALSE(link.empty()) << slurp(sim.err);
+  const auto run = run_cli("execute --trajectory " + traj_path + " --vehicle " + agv + " --link " + link +
+                           " --lockstep --react --json");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["status"], "completed");
+  ASSERT_TRUE(j.contains("react"));
+  const nlohmann::json& r = j["react"];
+  ASSERT_GE(r["reactions"].size(), 2u);
+  EXPECT_EQ(r["reactions"][0]["kind"], "brake");
+  EXPECT_EQ(r["reactions"][0]["track_id"], 1);
+  EXPECT_EQ(r["guarantee_violations"], 0);
+  EXPECT_GT(r["min_separation_m"].get<double>(), 0.0);
+  EXPECT_GT(r["obstacles"]["reports"].get<int>(), 10);
+  sim.signal(SIGINT);
+  ASSERT_EQ(sim.wait(10), 0) << slurp(sim.err);
+  const nlohmann::json truth = nlohmann::json::parse(slurp(sim.out));  // one JSON line at exit
+  EXPECT_EQ(truth["collisions"], 0);
+  EXPECT_GT(truth["min_separation_m"].get<double>(), 0.0);
+  EXPECT_EQ(truth["people"], 1);
+  EXPECT_EQ(truth["people_seen"], 1);
+}
