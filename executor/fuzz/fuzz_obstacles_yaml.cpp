@@ -3,6 +3,7 @@
 // small floor given, every waypoint and box of an accepted scene lies on it.
 #include "holoplan/executor/obstacles.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -16,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ex::FloorSpace floor;
   floor.x_max = 40;
   floor.y_max = 30;
-  for (const ex::FloorSpace* f : {static_cast<const ex::FloorSpace*>(nullptr), &floor}) {
+  const ex::FloorSpace* const floors[2] = {nullptr, &floor};
+  for (const ex::FloorSpace* f : floors) {
     try {
       ex::ObstacleScene scene = ex::parse_obstacles_yaml(text, "fuzz.yaml", f);
       for (const ex::PersonSpec& p : scene.people) {
