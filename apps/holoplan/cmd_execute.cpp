@@ -192,12 +192,14 @@ void run_sim(const SimOptions& o) {
                static_cast<unsigned long long>(st.received.out_of_order), static_cast<unsigned long long>(st.received.stale),
                static_cast<unsigned long long>(st.injected_drops));
   if (st.people + st.boxes > 0)
-    std::fprintf(stderr, "sim: moving floor: %llu people, %llu boxes (%llu and %llu seen by the tracker), %llu collisions, minimum separation %.3f m\n",
+    std::fprintf(stderr, "sim: moving floor: %llu people, %llu boxes (%llu and %llu seen by the tracker), %llu collisions (%llu moving), minimum separation %.3f m\n",
                  static_cast<unsigned long long>(st.people), static_cast<unsigned long long>(st.boxes),
                  static_cast<unsigned long long>(st.people_seen), static_cast<unsigned long long>(st.boxes_seen),
-                 static_cast<unsigned long long>(st.collisions), st.min_separation_m);
+                 static_cast<unsigned long long>(st.collisions), static_cast<unsigned long long>(st.collisions_moving),
+                 st.min_separation_m);
   if (o.json) {
     const nlohmann::json j = {{"collisions", st.collisions},
+                              {"collisions_moving", st.collisions_moving},
                               {"min_separation_m", st.min_separation_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(st.min_separation_m)},
                               {"people", st.people},
                               {"boxes", st.boxes},

@@ -289,7 +289,9 @@ bool SpeedLaw::step(double t, std::uint64_t now_ns, const TrackTable& tracks) {
   const double braked_stop = stop_tau(state_, braked_m);
   std::uint32_t ignored = 0;
   double ignored_m = 0;
-  if (first_conflict(before.tau, braked_stop, 0.0, params_.margin_m, now_ns, tracks, ignored, ignored_m) < kFar) {
+  // Counted in motion only: standing, the stop is already made, and an obstacle that walks into the
+  // vehicle then is not one that braking could avoid.
+  if (before.sigma > 0 && first_conflict(before.tau, braked_stop, 0.0, params_.margin_m, now_ns, tracks, ignored, ignored_m) < kFar) {
     ++margin_intrusions_;
     if (first_conflict(before.tau, braked_stop, 0.0, 0.0, now_ns, tracks, ignored, ignored_m) < kFar) ++violations_;
   }

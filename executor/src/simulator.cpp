@@ -75,6 +75,8 @@ struct Simulator::Impl {
   // The moving floor, its ground truth and the tracker.
   ObstacleWorld world;
   std::vector<bool> in_contact, seen, reported;  // per obstacle: people first, then boxes
+  kin::Pose contact_pose;  // the pose and time of the last contact check, for "moving"
+  double contact_t = 0;
   Random tracker_rng;
   std::uint64_t next_track_ns = 0;
   struct PendingTrack {
@@ -96,6 +98,7 @@ struct Simulator::Impl {
     stats.people = world.people();
     stats.boxes = world.boxes();
     shared_pose = plant.pose();
+    contact_pose = plant.pose();
   }
 
   Rect footprint() const {
@@ -107,6 +110,12 @@ struct Simulator::Impl {
   void check_contacts() {
     const double t = plant.time();
     const Rect fp = footprint();
+    const kin::Pose& now = plant.pose();
+    const double dt = t - contact_t;
+    const bool moving = dt > 0 && (std::hypot(now.x - contact_pose.x, now.y - contact_pose.y) > 0.005 * dt ||
+                                   std::abs(now.theta - contact_pose.theta) > 0.01 * dt);
+    contact_pose = now;
+    contact_t = t;
     for (std::size_t i = 0; i < world.people() + world.boxes(); ++i) {
       double gap;
       if (i < world.people()) {
@@ -121,7 +130,9 @@ struct Simulator::Impl {
       const bool contact = gap <= 0;
       if (contact && !in_contact[i]) {
         ++stats.collisions;
-        emit(PlantEvent::None, i < world.people() ? "collision with a person" : "collision with a box");
+        if (moving) ++stats.collisions_moving;
+        emit(PlantEvent::None, i < world.people() ? (moving ? "collision with a person (moving)" : "collision with a person (at rest)")
+                                                  : (moving ? "collision with a box (moving)" : "collision with a box (at rest)"));
       }
       in_contact[i] = contact;
       const double sep = std::max(gap, 0.0);

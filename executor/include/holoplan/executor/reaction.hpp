@@ -101,10 +101,10 @@ class SpeedLaw {
   kinematics::TrajectorySample reference(double lead_s = 0) const;
   double last_stop_m() const { return last_stop_m_; }
   double last_free_m() const { return last_free_m_; }
-  /// Cycles in which even braking would not stop before contact with a predicted obstacle (no
-  /// margin): the guarantee broken by an obstacle that came faster than the prediction allowed.
+  /// Cycles in motion in which even braking would not stop before contact with a predicted obstacle
+  /// (no margin): the guarantee broken by an obstacle that came faster than the prediction allowed.
   std::uint64_t violations() const { return violations_; }
-  /// Cycles in which braking would not stop before the margin around a predicted obstacle.
+  /// Cycles in motion in which braking would not stop before the margin around a predicted obstacle.
   std::uint64_t margin_intrusions() const { return margin_intrusions_; }
   /// The predicted stopping distance (m along the trajectory, latency included) from a state.
   double stopping_distance(const SpeedState& s) const;

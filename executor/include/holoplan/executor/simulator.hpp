@@ -74,6 +74,9 @@ struct SimulatorStats {
   // Ground truth of the moving floor, checked at every physics step (1 ms): the footprint's exact
   // rectangle against each person's disc and each box present.
   std::uint64_t collisions = 0;         ///< times the footprint came into contact with an obstacle
+  /// ... of which the vehicle was moving (over 5 mm/s or 0.01 rad/s): the others are people walking
+  /// into the standing vehicle (the simulated people do not dodge)
+  std::uint64_t collisions_moving = 0;
   double min_separation_m = -1;         ///< smallest footprint-obstacle gap seen (-1: no obstacle ever present)
   std::uint64_t people = 0, boxes = 0;  ///< in the scene
   std::uint64_t people_seen = 0, boxes_seen = 0;  ///< reported by the tracker at least once
