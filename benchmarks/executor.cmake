@@ -9,3 +9,7 @@ target_compile_definitions(bench_control_loopback PRIVATE HOLOPLAN_SOURCE_DIR="$
 add_executable(soak_link ${CMAKE_CURRENT_LIST_DIR}/soak_link.cpp)
 target_link_libraries(soak_link PRIVATE holoplan::executor Threads::Threads)
 target_compile_definitions(soak_link PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The moving floor's seeded loop (issue 18): collisions, separation, stops; exits 1 on a collision.
+add_executable(bench_react_floor ${CMAKE_CURRENT_LIST_DIR}/bench_react_floor.cpp)
+target_link_libraries(bench_react_floor PRIVATE holoplan::executor)
+target_compile_definitions(bench_react_floor PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
