@@ -149,6 +149,62 @@ void SpeedLaw::sigma_dot_bounds(double tau, double sigma, double& lo, double& hi
   if (lo > hi) lo = hi = 0.5 * (lo + hi);  // the trajectory itself at its limits: follow it as closely as possible
 }
 
+void SpeedLaw::sigma_ddot_bounds(const SpeedState& s, double& lo, double& hi, double& scale) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  lo = -kInf;
+  hi = kInf;
+  scale = kInf;
+  const kin::Limits& l = vehicle_.limits;
+  if (!l.rod_jerk && !l.sprocket_jerk) return;
+  const double h = trajectory_.samples.size() > 1 ? trajectory_.samples[1].t - trajectory_.samples[0].t : 0.01;
+  const double tm = std::max(0.0, s.tau - h), tp = std::min(duration_, s.tau + h);
+  if (!(tp > tm)) return;
+  const kin::ActuatorRates u = trajectory_.at(t0_ + s.tau).actuators, um = trajectory_.at(t0_ + tm).actuators,
+                           up = trajectory_.at(t0_ + tp).actuators;
+  const double rate[3] = {u.phi_dot, u.psi_f_dot, u.psi_r_dot};
+  const double r_m[3] = {um.phi_dot, um.psi_f_dot, um.psi_r_dot}, r_p[3] = {up.phi_dot, up.psi_f_dot, up.psi_r_dot};
+  const double jerk[3] = {l.rod_jerk.value_or(kInf), l.sprocket_jerk.value_or(kInf), l.sprocket_jerk.value_or(kInf)};
+  const double hm = s.tau - tm, hp = tp - s.tau;
+  double plain_lo = -kInf, plain_hi = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(rate[i]) < 1e-9 || !std::isfinite(jerk[i])) continue;
+    const double d1 = (r_p[i] - r_m[i]) / (tp - tm);
+    const double d2 = hm > 0 && hp > 0 ? 2 * ((r_p[i] - rate[i]) / hp - (rate[i] - r_m[i]) / hm) / (hp + hm) : 0.0;
+    // d^3/dt^3 (sigma u(tau)) = sigma_ddot u + 3 sigma sigma_dot u' + sigma^3 u''.
+    const double rest = 3 * s.sigma * s.sigma_dot * d1 + s.sigma * s.sigma * s.sigma * d2;
+    const double j = params_.brake_fraction * jerk[i];
+    double b1 = (-j - rest) / rate[i], b2 = (j - rest) / rate[i];
+    if (b1 > b2) std::swap(b1, b2);
+    lo = std::max(lo, b1);
+    hi = std::min(hi, b2);
+    scale = std::min(scale, j / std::abs(rate[i]));
+    plain_lo = std::max(plain_lo, -j / std::abs(rate[i]));
+    plain_hi = std::min(plain_hi, j / std::abs(rate[i]));
+  }
+  // The trajectory itself at its jerk limits: keep at least the plain bounds, which contain 0.
+  if (lo > hi) {
+    lo = plain_lo;
+    hi = plain_hi;
+  }
+}
+
+double SpeedLaw::next_sigma_dot(const SpeedState& s, bool brake) const {
+  double lo, hi, jlo, jhi, scale;
+  sigma_dot_bounds(s.tau, s.sigma, lo, hi);
+  sigma_ddot_bounds(s, jlo, jhi, scale);
+  // Towards the goal value of sigma, slow enough near it that sigma_dot, changing by at most
+  // scale * dt a period, is back at 0 when sigma gets there: |sd|^2 / (2 scale) + |sd| dt / 2 <= gap.
+  auto reachable = [&](double gap) {
+    if (!std::isfinite(scale)) return std::numeric_limits<double>::infinity();
+    return scale * (-0.5 * dt_ + std::sqrt(0.25 * dt_ * dt_ + 2 * std::max(gap, 0.0) / scale));
+  };
+  double target = brake ? std::max(lo, -reachable(s.sigma)) : std::min(hi, reachable(1 - s.sigma));
+  target = brake ? std::max(target, -s.sigma / dt_) : std::min(target, (1 - s.sigma) / dt_);
+  if (brake && s.sigma > 0) target = std::min(target, -std::min(1e-3, s.sigma / dt_));  // always progress to the stop
+  double sd = std::clamp(target, s.sigma_dot + jlo * dt_, s.sigma_dot + jhi * dt_);
+  return std::clamp(sd, lo, hi);  // the acceleration limits come first
+}
+
 SpeedState SpeedLaw::advanced(const SpeedState& s, double sigma_dot) const {
   SpeedState n;
   n.sigma = std::clamp(s.sigma + sigma_dot * dt_, 0.0, 1.0);
@@ -176,11 +232,7 @@ double SpeedLaw::path_length(double from, double to) const {
 double SpeedLaw::stop_tau(const SpeedState& start, double& distance) const {
   SpeedState s = start;
   s.tau = std::min(duration_, s.tau + s.sigma * params_.latency_s);
-  for (int i = 0; i < 100000 && s.sigma > 0 && s.tau < duration_; ++i) {
-    double lo, hi;
-    sigma_dot_bounds(s.tau, s.sigma, lo, hi);
-    s = advanced(s, std::min(lo, -1e-3));
-  }
+  for (int i = 0; i < 100000 && s.sigma > 0 && s.tau < duration_; ++i) s = advanced(s, next_sigma_dot(s, true));
   distance = path_length(start.tau, s.tau);
   return s.tau;
 }
@@ -235,7 +287,15 @@ double SpeedLaw::first_conflict(double from, double to, double extra_m, double m
     const double tk = s[k].t - t0_;
     const kin::Pose& p = s[k].pose;
     const double step = std::hypot(p.x - last.x, p.y - last.y);
-    if (tk > to && limit_m == kFar) limit_m = travelled + extra_m;
+    if (tk > to && limit_m == kFar) {
+      // The stop itself is checked exactly, not only the 2 cm grid around it.
+      const kin::Pose at_stop = trajectory_.at(t0_ + to).pose;
+      if (conflicts(at_stop, margin_m, now_ns, tracks, track_id)) {
+        free_m = travelled + std::hypot(at_stop.x - last.x, at_stop.y - last.y);
+        return to;
+      }
+      limit_m = travelled + extra_m;
+    }
     if (travelled + step > limit_m) break;
     if (step < kScanStepM && std::abs(p.theta - last.theta) < kScanStepRad && k + 1 < s.size()) continue;
     travelled += step;
@@ -251,9 +311,7 @@ double SpeedLaw::first_conflict(double from, double to, double extra_m, double m
 }
 
 bool SpeedLaw::step(double t, std::uint64_t now_ns, const TrackTable& tracks) {
-  double lo, hi;
-  sigma_dot_bounds(state_.tau, state_.sigma, lo, hi);
-  const SpeedState candidate = advanced(state_, std::min(hi, (1.0 - state_.sigma) / dt_));
+  const SpeedState candidate = advanced(state_, next_sigma_dot(state_, false));
   double stop_m = 0;
   const double stop = stop_tau(candidate, stop_m);
   const double extra = mode_ == Mode::Normal ? 0.0 : params_.resume_clearance_m;
@@ -284,7 +342,7 @@ bool SpeedLaw::step(double t, std::uint64_t now_ns, const TrackTable& tracks) {
   }
   // Brake: as hard as the limits allow, without reversing.
   const SpeedState before = state_;
-  state_ = advanced(state_, std::max(lo, -state_.sigma / dt_));
+  state_ = advanced(state_, next_sigma_dot(state_, true));
   double braked_m = 0;
   const double braked_stop = stop_tau(state_, braked_m);
   std::uint32_t ignored = 0;

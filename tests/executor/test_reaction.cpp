@@ -132,9 +132,9 @@ TEST(SpeedLaw, BrakesWithinTheLimitsAndStopsWhereItPredicted) {
   ex::SpeedLaw law(traj, v, params, 100);
   ex::TrackTable tracks;
   const double front = 0.5 * v.geometry.footprint_length;
-  double brake_tau = -1, predicted = 0, max_ratio = 0;
-  kin::ActuatorRates prev{};
-  bool have_prev = false;
+  double brake_tau = -1, predicted = 0, max_ratio = 0, max_jerk_ratio = 0;
+  kin::ActuatorRates prev{}, prev_accel{};
+  int have_prev = 0;
   for (int k = 0; k < 3000 && !law.holding(); ++k) {
     const std::uint64_t now = static_cast<std::uint64_t>(k) * 10'000'000ull;
     tracks.update(disc(1, 6.0, 0, 0, 0, now));  // the tracker sees them every cycle
@@ -144,21 +144,29 @@ TEST(SpeedLaw, BrakesWithinTheLimitsAndStopsWhereItPredicted) {
       predicted = law.last_reaction().stop_m;
     }
     const kin::ActuatorRates u = law.reference().actuators;
-    if (have_prev) {
-      max_ratio = std::max({max_ratio, std::abs(u.phi_dot - prev.phi_dot) / 0.01 / v.limits.rod_accel,
-                            std::abs(u.psi_f_dot - prev.psi_f_dot) / 0.01 / v.limits.sprocket_accel,
-                            std::abs(u.psi_r_dot - prev.psi_r_dot) / 0.01 / v.limits.sprocket_accel});
+    const kin::ActuatorRates a{(u.phi_dot - prev.phi_dot) / 0.01, (u.psi_f_dot - prev.psi_f_dot) / 0.01,
+                               (u.psi_r_dot - prev.psi_r_dot) / 0.01};
+    if (have_prev >= 1) {
+      max_ratio = std::max({max_ratio, std::abs(a.phi_dot) / v.limits.rod_accel, std::abs(a.psi_f_dot) / v.limits.sprocket_accel,
+                            std::abs(a.psi_r_dot) / v.limits.sprocket_accel});
+    }
+    if (have_prev >= 2) {
+      max_jerk_ratio = std::max({max_jerk_ratio, std::abs(a.phi_dot - prev_accel.phi_dot) / 0.01 / *v.limits.rod_jerk,
+                                 std::abs(a.psi_f_dot - prev_accel.psi_f_dot) / 0.01 / *v.limits.sprocket_jerk,
+                                 std::abs(a.psi_r_dot - prev_accel.psi_r_dot) / 0.01 / *v.limits.sprocket_jerk});
     }
     prev = u;
-    have_prev = true;
+    prev_accel = a;
+    ++have_prev;
   }
   ASSERT_TRUE(law.holding());
   ASSERT_GE(brake_tau, 0);
   const double stood = traj.at(law.state().tau).pose.x;
   const double went = stood - traj.at(brake_tau).pose.x;
-  std::printf("brake at x = %.3f, stood at x = %.3f: went %.3f m, predicted %.3f m; peak accel ratio %.3f\n",
-              traj.at(brake_tau).pose.x, stood, went, predicted, max_ratio);
+  std::printf("brake at x = %.3f, stood at x = %.3f: went %.3f m, predicted %.3f m; peak accel ratio %.3f, jerk ratio %.3f\n",
+              traj.at(brake_tau).pose.x, stood, went, predicted, max_ratio, max_jerk_ratio);
   EXPECT_LE(max_ratio, 1.0 + 1e-6);
+  EXPECT_LE(max_jerk_ratio, 1.0 + 1e-6);  // the vehicle file's jerk limits, through the brake and the stop
   EXPECT_LE(stood + front, 6.0 - 0.3 - params.margin_m + 1e-6);  // the footprint's front, margin kept
   EXPECT_NEAR(went, predicted, 0.05 * predicted);
   EXPECT_EQ(law.violations(), 0u);
@@ -187,12 +195,16 @@ TEST(ReactLockstep, APersonCrossingTheAisleMakesItBrakeHoldAndResumeWithoutColli
                 ex::to_string(x.kind), x.track_id, x.stop_m, x.free_m, x.speed_mps, x.measured_stop_m, x.why.c_str());
   EXPECT_EQ(r.result.status, ex::ExecutionStatus::Completed) << r.result.message;
   EXPECT_EQ(r.sim.collisions, 0u);
-  EXPECT_GT(r.sim.min_separation_m, 0.0);
+  EXPECT_GE(r.sim.min_separation_m, ex::ReactParams{}.margin_m - 0.005);  // the ground truth kept the margin
   EXPECT_EQ(r.sim.people_seen, 1u);
   EXPECT_GT(r.result.obstacle_reports, 10u);
   ASSERT_GE(r.result.reactions.size(), 2u);
   EXPECT_EQ(r.result.reactions.front().kind, ex::ReactionKind::Brake);
   EXPECT_EQ(r.result.reactions.front().track_id, 1u);
+  // The measured stopping distance of that brake against the one predicted when it began.
+  const ex::Reaction& brake = r.result.reactions.front();
+  ASSERT_GE(brake.measured_stop_m, 0.0);
+  EXPECT_NEAR(brake.measured_stop_m, brake.stop_m, 0.05 * brake.stop_m);
   EXPECT_EQ(r.result.reactions.back().kind, ex::ReactionKind::Resume);
   bool held = false;
   for (const ex::Reaction& x : r.result.reactions) held = held || x.kind == ex::ReactionKind::Hold;

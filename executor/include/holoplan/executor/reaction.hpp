@@ -110,6 +110,10 @@ class SpeedLaw {
   double stopping_distance(const SpeedState& s) const;
   /// Most negative and most positive sigma_dot the actuator limits allow at (tau, sigma).
   void sigma_dot_bounds(double tau, double sigma, double& lo, double& hi) const;
+  /// The sigma_dot of the next period towards a stop (brake) or towards full speed, within the
+  /// acceleration limits and, where the vehicle file gives them, the jerk limits: with those the
+  /// change of sigma_dot is bounded and it returns to 0 as sigma reaches 0 or 1.
+  double next_sigma_dot(const SpeedState& s, bool brake) const;
 
  private:
   enum class Mode { Normal, Braking, Holding };
@@ -121,6 +125,9 @@ class SpeedLaw {
   bool conflicts(const kinematics::Pose& pose, double margin_m, std::uint64_t now_ns, const TrackTable& tracks,
                  std::uint32_t& id) const;
   SpeedState advanced(const SpeedState& s, double sigma_dot) const;
+  // Bounds of sigma_ddot from the jerk limits at s, and the plain bound `scale` (jerk limit over the
+  // actuator rate) used to bring sigma_dot back to 0 in time; infinite without jerk limits.
+  void sigma_ddot_bounds(const SpeedState& s, double& lo, double& hi, double& scale) const;
   double path_length(double from, double to) const;
 
   const kinematics::TimedTrajectory& trajectory_;
