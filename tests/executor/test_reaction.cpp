@@ -8,9 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <thread>
 
 namespace ex = holoplan::executor;
 namespace kin = holoplan::kinematics;
@@ -58,8 +60,8 @@ struct SceneRun {
   ex::SimulatorStats sim;
 };
 
-SceneRun run_scene(const kin::Vehicle& v, const kin::TimedTrajectory& traj, const ex::ObstacleScene& scene, bool react) {
-  ex::SimulatorParams sp;
+SceneRun run_scene(const kin::Vehicle& v, const kin::TimedTrajectory& traj, const ex::ObstacleScene& scene, bool react,
+                   ex::SimulatorParams sp = {}) {
   sp.lockstep = true;
   sp.plant.initial_pose = traj.samples.front().pose;
   sp.obstacles = scene;
@@ -214,4 +216,116 @@ TEST(ReactLockstep, APersonCrossingTheAisleMakesItBrakeHoldAndResumeWithoutColli
   EXPECT_LE(r.result.max_reference_ratio, 1.0);
   EXPECT_LE(r.result.final_position_error_m, 0.01);
   EXPECT_GT(r.result.duration_s, traj.duration());  // it waited
+}
+
+// The same crossing with a poor tracker and link: 2 cm position noise, three detections in ten
+// missed, 5 % of the packets lost and up to 10 ms of jitter. The tracks go quiet for a while now
+// and then; the executor keeps them and still keeps the margin's ground truth above zero.
+TEST(ReactLockstep, ANoisyTrackerThatMissesDetectionsOnALossyLinkStillMeansNoCollision) {
+  const kin::Vehicle v = factory_agv();
+  const kin::TimedTrajectory traj = aisle(v);
+  ex::SimulatorParams sp;
+  sp.tracker.noise_m = 0.02;
+  sp.tracker.miss_probability = 0.3;
+  sp.packet_loss = 0.05;
+  sp.jitter_s = 0.01;
+  sp.link_seed = 11;
+  const SceneRun r = run_scene(v, traj, crossing_scene(time_at_x(traj, 5.0) - 4.0), true, sp);
+  std::printf("[noisy] %s; collisions %llu, min separation %.3f m, reactions %zu, drops %llu\n", r.result.message.c_str(),
+              static_cast<unsigned long long>(r.sim.collisions), r.sim.min_separation_m, r.result.reactions.size(),
+              static_cast<unsigned long long>(r.result.drops.dropped()));
+  EXPECT_EQ(r.result.status, ex::ExecutionStatus::Completed) << r.result.message;
+  EXPECT_EQ(r.sim.collisions, 0u);
+  EXPECT_GT(r.sim.min_separation_m, 0.1);
+  ASSERT_FALSE(r.result.reactions.empty());
+  EXPECT_EQ(r.result.reactions.front().kind, ex::ReactionKind::Brake);
+}
+
+namespace {
+// A lock-step vehicle that stands still and, with each step's telemetry, sends obstacle reports of
+// four kinds: a valid one, one with a NaN, one older than the track's last (a tracker bug), and one
+// whose packet is stale on the link (300 ms behind the newest).
+struct FakeTracker {
+  ex::UdpSocket socket{ex::Endpoint{0x7F000001, 0}};
+  std::atomic<bool> done{false};
+  std::thread thread;
+  FakeTracker() {
+    thread = std::thread([this] {
+      ex::VehicleLink link{ex::LinkKey{}};
+      ex::PacketStamper stamper(0);
+      ex::PacketBuffer buf;
+      std::uint64_t now = 0;
+      ex::Endpoint peer;
+      auto send = [&](ex::Message& m, ex::MessageType type, std::uint64_t stamp) {
+        stamper.stamp(m, type, now);
+        m.header.timestamp_ns = stamp;
+        ex::PacketBuffer out;
+        socket.send_to(peer, out.data(), ex::encode(m, out, link.auth()));
+      };
+      while (!done) {
+        if (!socket.wait_readable(10'000'000)) continue;
+        ex::Endpoint from;
+        while (const std::size_t n = socket.receive(buf, from)) {
+          ex::Message in;
+          const ex::LinkVerdict verdict = link.accept(buf.data(), n, in);
+          if (verdict == ex::LinkVerdict::Handshake) {
+            ex::PacketBuffer out;
+            socket.send_to(from, out.data(), link.welcome(out, stamper, now));
+            continue;
+          }
+          if (verdict != ex::LinkVerdict::Accepted || in.header.type != ex::MessageType::Step) continue;
+          stamper.set_session(link.session());
+          peer = from;
+          now += in.step.dt_ns;
+          ex::Message t;
+          t.telemetry.sim_time_ns = now;
+          t.telemetry.status = ex::flag(ex::StatusFlag::LockStep) | ex::flag(ex::StatusFlag::AtRest);
+          send(t, ex::MessageType::Telemetry, now);
+          ex::Message o;
+          o.obstacle = disc(1, 5, 3, 0, 0, now);
+          send(o, ex::MessageType::ObstacleTrack, now);
+          o.obstacle = disc(2, std::nan(""), 3, 0, 0, now);
+          send(o, ex::MessageType::ObstacleTrack, now);
+          if (now > 20'000'000) {
+            o.obstacle = disc(1, 5, 3, 0, 0, now - 20'000'000);
+            send(o, ex::MessageType::ObstacleTrack, now);
+          }
+          if (now > 300'000'000) {
+            o.obstacle = disc(3, 5, 3, 0, 0, now);
+            send(o, ex::MessageType::ObstacleTrack, now - 300'000'000);
+          }
+          ex::Message hb;
+          send(hb, ex::MessageType::Heartbeat, now);
+        }
+      }
+    });
+  }
+  ~FakeTracker() {
+    done = true;
+    thread.join();
+  }
+};
+}  // namespace
+
+TEST(ReactLockstep, MalformedOutOfOrderAndStaleObstacleReportsAreDroppedAndCounted) {
+  FakeTracker vehicle;
+  const kin::Vehicle v = factory_agv();
+  kin::TimedTrajectory dwell;  // one second standing at the origin
+  for (int k = 0; k <= 100; ++k) {
+    kin::TrajectorySample s;
+    s.t = 0.01 * k;
+    dwell.samples.push_back(s);
+  }
+  ex::ExecutorParams ep;
+  ep.lockstep = true;
+  ep.react = true;
+  ep.settle_time_s = 0;
+  const ex::ExecutionResult r = ex::execute(dwell, v, ep, vehicle.socket.local());
+  EXPECT_EQ(r.status, ex::ExecutionStatus::Completed) << r.message;
+  EXPECT_GT(r.obstacle_reports, 100u);
+  EXPECT_GT(r.obstacle_invalid, 50u);       // the NaN, every step
+  EXPECT_GT(r.obstacle_out_of_order, 50u);  // older than track 1's last report
+  EXPECT_GT(r.drops.stale, 20u);            // the link's own age filter
+  // Track 1 at (5, 3), radius 0.3, off the footprint's corner (0.6, 0.4) by (4.4, 2.6).
+  EXPECT_NEAR(r.min_separation_m, std::hypot(4.4, 2.6) - 0.3, 1e-9);
 }
