@@ -449,7 +449,7 @@ void run_execute(const ExecuteOptions& o) {
     std::cout << "execute: " << r.message << "\n";
     for (const ex::Reaction& x : r.reactions)
       std::printf("execute: t=%.2f s %s (track %u, stop %.2f m, free %.2f m, %.2f m/s): %s\n", x.t, ex::to_string(x.kind),
-                  x.track_id, x.stop_m, x.free_m, x.speed_mps, x.why.c_str());
+                  x.track_id, x.stop_m, x.free_m, x.speed_mps, x.why);
     if (o.react && r.min_separation_m >= 0) std::printf("execute: minimum separation seen %.3f m\n", r.min_separation_m);
   }
   std::cout.flush();

@@ -3,6 +3,7 @@
 #include "holoplan/executor/controller.hpp"
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
+#include "holoplan/executor/reaction.hpp"
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 
@@ -91,4 +92,32 @@ TEST(NoAllocation, ARunAllocatesTheSameForAShortAndALongTrajectory) {
   const long b = allocations_of_a_run(v, long_move);
   EXPECT_EQ(a, b) << "allocations grew with the number of control cycles";
   EXPECT_GT(a, 0);  // start-up and the summary do allocate: the counter works
+}
+
+// The reaction's cycle (issue 18): track updates, the speed law through a brake, a hold and a
+// resume, and the separation allocate nothing.
+TEST(NoAllocation, TheReactionCycleNeverAllocates) {
+  const kin::Vehicle v = kin::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml");
+  const kin::TimedTrajectory traj = ex::rest_to_rest_move(v, {0, 0, 0}, {10, 0, 0}, ex::ManeuverParams{});
+  const ex::ReactParams params;
+  ex::SpeedLaw law(traj, v, params, 100);
+  ex::TrackTable tracks;
+  int reactions = 0;
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 2500; ++k) {
+    const std::uint64_t now = static_cast<std::uint64_t>(k) * 10'000'000ull;
+    ex::ObstaclePayload p;  // a person standing on the aisle for 15 s, then gone
+    p.track_id = 1;
+    p.x = 6;
+    p.radius = 0.3;
+    p.sim_time_ns = now;
+    p.flags = k < 1500 ? 0 : ex::kObstacleGone;
+    tracks.update(p);
+    if (law.step(k * 0.01, now, tracks)) ++reactions;
+    ex::min_separation(v, law.reference().pose, tracks, now, params);
+  }
+  g_counting = false;
+  EXPECT_GE(reactions, 3);  // brake, hold, resume
+  EXPECT_EQ(g_allocations, 0);
 }

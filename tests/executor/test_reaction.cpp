@@ -194,7 +194,7 @@ TEST(ReactLockstep, APersonCrossingTheAisleMakesItBrakeHoldAndResumeWithoutColli
               r.result.min_separation_m, r.result.held_s);
   for (const ex::Reaction& x : r.result.reactions)
     std::printf("  t=%.2f %s track %u stop %.3f m free %.3f m speed %.3f m/s measured %.3f m: %s\n", x.t,
-                ex::to_string(x.kind), x.track_id, x.stop_m, x.free_m, x.speed_mps, x.measured_stop_m, x.why.c_str());
+                ex::to_string(x.kind), x.track_id, x.stop_m, x.free_m, x.speed_mps, x.measured_stop_m, x.why);
   EXPECT_EQ(r.result.status, ex::ExecutionStatus::Completed) << r.result.message;
   EXPECT_EQ(r.sim.collisions, 0u);
   EXPECT_GE(r.sim.min_separation_m, ex::ReactParams{}.margin_m - 0.005);  // the ground truth kept the margin

@@ -74,7 +74,7 @@ struct Reaction {
   double free_m = 0;            ///< free distance along the trajectory then
   double speed_mps = 0;         ///< reference speed then
   double measured_stop_m = -1;  ///< Brake: distance the vehicle actually went until it stood (-1: it resumed first)
-  std::string why;
+  const char* why = "";         ///< a fixed sentence (no allocation in the cycle)
 };
 
 /// The state of the speed law after a cycle.
