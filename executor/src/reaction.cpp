@@ -338,6 +338,7 @@ bool SpeedLaw::step(double t, std::uint64_t now_ns, const TrackTable& tracks) {
     state_ = candidate;
     mode_ = Mode::Normal;
     hold_s_ = 0;
+    hold_pending_ = false;
     return was;
   }
   // Brake: as hard as the limits allow, without reversing.
@@ -362,9 +363,15 @@ bool SpeedLaw::step(double t, std::uint64_t now_ns, const TrackTable& tracks) {
     mode_ = Mode::Braking;
     reacted = true;
   }
+  const char* const hold_why = "stopped before the conflict: holding while the way is blocked";
   if (mode_ == Mode::Braking && state_.sigma <= 0) {
-    if (!reacted) react(ReactionKind::Hold, "stopped before the conflict: holding while the way is blocked");
     mode_ = Mode::Holding;
+    hold_pending_ = reacted;  // braked and stood in one cycle: the hold is logged with the next one
+    if (!reacted) react(ReactionKind::Hold, hold_why);
+    reacted = true;
+  } else if (mode_ == Mode::Holding && hold_pending_ && !reacted) {
+    react(ReactionKind::Hold, hold_why);
+    hold_pending_ = false;
     reacted = true;
   }
   if (mode_ == Mode::Holding) hold_s_ += dt_;

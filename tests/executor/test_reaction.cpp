@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <limits>
 #include <thread>
+#include <vector>
 
 namespace ex = holoplan::executor;
 namespace kin = holoplan::kinematics;
@@ -172,6 +173,40 @@ TEST(SpeedLaw, BrakesWithinTheLimitsAndStopsWhereItPredicted) {
   EXPECT_LE(stood + front, 6.0 - 0.3 - params.margin_m + 1e-6);  // the footprint's front, margin kept
   EXPECT_NEAR(went, predicted, 0.05 * predicted);
   EXPECT_EQ(law.violations(), 0u);
+}
+
+// Blocked again right after a resume: the brake and the standstill come in one cycle, and the
+// hold is still logged (with the next cycle), so that every brake that stood is followed by a hold.
+TEST(SpeedLaw, ABrakeThatStandsAtOnceIsStillFollowedByAHold) {
+  kin::Vehicle v = factory_agv();
+  v.limits.rod_jerk.reset();  // without jerk limits the first step after a resume is undone in one cycle
+  v.limits.sprocket_jerk.reset();
+  const kin::TimedTrajectory traj = aisle(v);
+  ex::SpeedLaw law(traj, v, ex::ReactParams{}, 100);
+  ex::TrackTable tracks;
+  std::vector<ex::ReactionKind> kinds;
+  bool blocked = true, resumed = false;
+  for (int k = 0; k < 3000; ++k) {
+    const std::uint64_t now = static_cast<std::uint64_t>(k) * 10'000'000ull;
+    ex::ObstaclePayload p = disc(1, resumed ? 5.7 : 6.0, 0, 0, 0, now);  // back nearer: in the margin at once
+    if (!blocked) p.flags = ex::kObstacleGone;
+    tracks.update(p);
+    if (law.step(k * 0.01, now, tracks)) {
+      kinds.push_back(law.last_reaction().kind);
+      if (kinds.back() == ex::ReactionKind::Hold && !resumed) blocked = false;  // the person steps aside...
+      if (kinds.back() == ex::ReactionKind::Resume) {
+        resumed = true;
+        blocked = true;  // ...and back at once
+      }
+    }
+    if (kinds.size() >= 5) break;
+  }
+  ASSERT_EQ(kinds.size(), 5u);
+  EXPECT_EQ(kinds[0], ex::ReactionKind::Brake);
+  EXPECT_EQ(kinds[1], ex::ReactionKind::Hold);
+  EXPECT_EQ(kinds[2], ex::ReactionKind::Resume);
+  EXPECT_EQ(kinds[3], ex::ReactionKind::Brake);
+  EXPECT_EQ(kinds[4], ex::ReactionKind::Hold);
 }
 
 // The scene of issue 18: a person crosses the aisle in front of the vehicle. Without the reaction

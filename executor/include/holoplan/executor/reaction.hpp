@@ -137,6 +137,7 @@ class SpeedLaw {
   double t0_, duration_;
   SpeedState state_;
   Mode mode_ = Mode::Normal;
+  bool hold_pending_ = false;
   double hold_s_ = 0;
   Reaction reaction_;
   double last_stop_m_ = 0, last_free_m_ = 0;
