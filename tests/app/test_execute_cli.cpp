@@ -464,3 +464,19 @@ TEST(ExecuteCli, ReactOverUdpBrakesForACrossingPersonAndTheSimulatorSeesNoCollis
   EXPECT_EQ(truth["people"], 1);
   EXPECT_EQ(truth["people_seen"], 1);
 }
+
+// sim --people on a map: seeded random walkers, ground truth printed as one JSON line at the end.
+TEST(ExecuteCli, SimWithRandomPeopleOnAMapPrintsItsGroundTruth) {
+  const std::string agv = source_path("vehicles/factory-agv.yaml"), map = source_path("data/factory/factory.yaml");
+  const auto run = run_cli("sim --listen 127.0.0.1:0 --vehicle " + agv + " --map " + map +
+                           " --people 3 --seed 4 --start 7.6,1,-1.5707963 --duration 0.5 --quiet --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["people"], 3);
+  EXPECT_EQ(j["boxes"], 0);
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_GE(j["sim_time_s"].get<double>(), 0.5);
+  // Walkers start at least 3 m from the vehicle's centre and walk 1 m/s for 0.5 s: the gap to the
+  // footprint (half-diagonal 0.72 m) from a 0.25 m disc stays above 3 - 0.72 - 0.25 - 0.5 m.
+  EXPECT_GT(j["min_separation_m"].get<double>(), 1.5);
+}
