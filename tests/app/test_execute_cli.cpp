@@ -422,7 +422,8 @@ TEST(ExecuteCli, ABadObstaclesFileExitsTwoNamingTheFileAndTheField) {
   EXPECT_NE(run.err.find("--people needs --map"), std::string::npos) << run.err;
   run = run_cli("execute --maneuver fig10 --vehicle " + agv + " --link udp://127.0.0.1:9 --map " + map);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("--map goes with --react"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--map is only used by an MCAP log (--log FILE.mcap or --format mcap) and by --react"), std::string::npos)
+      << run.err;
 }
 
 // Issue 18 end to end over UDP: a person crosses the aisle; execute --react brakes for them, goes
