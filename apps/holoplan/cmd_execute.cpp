@@ -2,10 +2,12 @@
 // `holoplan sim` (the vehicle simulator process at the other end of that link).
 #include "cli_common.hpp"
 #include "link_options.hpp"
+#include "map_cli.hpp"
 #include "mcap_export.hpp"
 
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
+#include "holoplan/executor/obstacles.hpp"
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
@@ -15,6 +17,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -46,10 +49,50 @@ kin::Vehicle load_vehicle_or_fail(const std::string& path) {
   }
 }
 
+// A map file loaded for the moving floor (sim) or the reaction (execute): exit 2 naming it when bad.
+maps::LoadedMap load_map_or_fail(const std::string& path, const UnknownSwitch& unknown) {
+  maps::MapLoadOptions load;
+  apply_unknown_options(unknown, load);
+  try {
+    if (const std::string p = load.validate(); !p.empty()) throw CliError(kExitBadInput, p);
+    return maps::load_map(path, load);
+  } catch (const CliError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, "--map: " + std::string(e.what()));
+  }
+}
+
+// The map's free space for the obstacles: its bounding box and a free-cell test (unknown blocks).
+ex::FloorSpace floor_space(const maps::LoadedMap& map) {
+  const maps::OccupancyGrid& g = map.grid;
+  ex::FloorSpace f;
+  const double w = g.width * g.resolution, h = g.height * g.resolution;
+  f.x_min = f.y_min = 1e300;
+  f.x_max = f.y_max = -1e300;
+  for (const auto& c : {g.grid_to_map(0, 0), g.grid_to_map(w, 0), g.grid_to_map(0, h), g.grid_to_map(w, h)}) {
+    f.x_min = std::min(f.x_min, c.x);
+    f.y_min = std::min(f.y_min, c.y);
+    f.x_max = std::max(f.x_max, c.x);
+    f.y_max = std::max(f.y_max, c.y);
+  }
+  const bool unknown_blocks = map.unknown_is_occupied;
+  f.free = [&g, unknown_blocks](double x, double y) {
+    const auto q = g.map_to_grid(x, y);
+    const int col = static_cast<int>(std::floor(q.x / g.resolution)), row = static_cast<int>(std::floor(q.y / g.resolution));
+    return g.inside(col, row) && !g.blocked(col, row, unknown_blocks);
+  };
+  return f;
+}
+
 struct SimOptions {
   std::string listen = "127.0.0.1:47600", vehicle, start = "0,0,0";
+  std::string map, obstacles;
+  UnknownSwitch unknown;
+  int people = 0;
+  double tracker_rate = 20, tracker_latency_ms = 30, sensor_range = 8, tracker_noise = 0, tracker_miss = 0;
   std::uint64_t seed = 1;
-  bool lockstep = false, quiet = false;
+  bool lockstep = false, quiet = false, json = false;
   double friction_variation = 0, pose_rate = 0, pose_noise = 0.002, watchdog_ms = 100, duration = 0;
   double packet_loss = 0, jitter_ms = 0;
   int rt_priority = 0;
@@ -75,6 +118,39 @@ void run_sim(const SimOptions& o) {
   p.realtime_priority = o.rt_priority;
   const auto s = parse_triple(o.start, "--start");
   p.plant.initial_pose = {s[0], s[1], s[2]};
+  p.tracker.rate_hz = o.tracker_rate;
+  p.tracker.latency_s = o.tracker_latency_ms * 1e-3;
+  p.tracker.range_m = o.sensor_range;
+  p.tracker.noise_m = o.tracker_noise;
+  p.tracker.miss_probability = o.tracker_miss;
+  if (o.people < 0 || o.people > 1000) throw CliError(kExitBadInput, "sim: --people must be in [0, 1000]");
+  // The moving floor: the map's free space bounds the file's routes and carries the random crossings.
+  maps::LoadedMap map;
+  ex::FloorSpace floor;
+  if (!o.map.empty()) {
+    map = load_map_or_fail(o.map, o.unknown);
+    floor = floor_space(map);
+  }
+  if (!o.obstacles.empty()) {
+    try {
+      p.obstacles = ex::load_obstacles_file(o.obstacles, o.map.empty() ? nullptr : &floor);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, e.what());
+    }
+  }
+  if (o.people > 0) ex::add_random_people(p.obstacles, o.people, o.seed, {s[0], s[1]}, 3.0);
+  const bool random = std::any_of(p.obstacles.people.begin(), p.obstacles.people.end(),
+                                  [](const ex::PersonSpec& q) { return q.random_crossings > 0; });
+  if (random && o.map.empty())
+    throw CliError(kExitBadInput, std::string("sim: ") + (o.people > 0 ? "--people" : o.obstacles + ": random_crossings") +
+                                      " needs --map (people cross the map's free space)");
+  if (random) {
+    try {
+      ex::resolve_routes(p.obstacles, floor);
+    } catch (const std::exception& e) {
+      throw CliError(kExitBadInput, "sim: " + o.map + ": " + e.what());
+    }
+  }
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "sim: " + why);
   ex::Endpoint listen;
   try {
@@ -115,15 +191,36 @@ void run_sim(const SimOptions& o) {
                static_cast<unsigned long long>(st.received.corrupt), static_cast<unsigned long long>(st.received.duplicate),
                static_cast<unsigned long long>(st.received.out_of_order), static_cast<unsigned long long>(st.received.stale),
                static_cast<unsigned long long>(st.injected_drops));
+  if (st.people + st.boxes > 0)
+    std::fprintf(stderr, "sim: moving floor: %llu people, %llu boxes (%llu and %llu seen by the tracker), %llu collisions (%llu moving), minimum separation %.3f m\n",
+                 static_cast<unsigned long long>(st.people), static_cast<unsigned long long>(st.boxes),
+                 static_cast<unsigned long long>(st.people_seen), static_cast<unsigned long long>(st.boxes_seen),
+                 static_cast<unsigned long long>(st.collisions), static_cast<unsigned long long>(st.collisions_moving),
+                 st.min_separation_m);
+  if (o.json) {
+    const nlohmann::json j = {{"collisions", st.collisions},
+                              {"collisions_moving", st.collisions_moving},
+                              {"min_separation_m", st.min_separation_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(st.min_separation_m)},
+                              {"people", st.people},
+                              {"boxes", st.boxes},
+                              {"people_seen", st.people_seen},
+                              {"boxes_seen", st.boxes_seen},
+                              {"obstacle_reports", st.obstacle_reports},
+                              {"sim_time_s", st.sim_time_s}};
+    std::cout << j.dump() << "\n";
+    std::cout.flush();
+  }
 }
 
 struct ExecuteOptions {
   std::string trajectory, maneuver, part, vehicle, link, log;
   std::string format;  ///< of --log: "csv" or "mcap"; empty: mcap when --log ends in .mcap
-  std::string map;     ///< put into an MCAP log as its grid
+  std::string map;     ///< put into an MCAP log as its grid; with --react, the floor the run is on
   double resolution = 0;
   double rate = 100, gain = 3.0, max_error = 0.10, stale_ms = 100, settle_s = 2.0;
-  bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false;
+  ex::ReactParams reaction;
+  double react_latency_ms = ex::ReactParams{}.latency_s * 1e3;
+  bool pose_sensor = false, json = false, lockstep = false, reset = false, no_jerk_limits = false, react = false;
   int rt_priority = 0;
   LinkKeyOptions key;
 };
@@ -131,6 +228,28 @@ struct ExecuteOptions {
 // A trajectory's limit ratio above this is refused; below it, the rounding of a written file and the
 // finite differences of its velocities are within it.
 constexpr double kLimitTolerance = 1.01;
+
+// The reaction's part of --json: what it did, why, and what the executor saw.
+nlohmann::json reaction_json(const ex::ExecutionResult& r) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const ex::Reaction& x : r.reactions) {
+    nlohmann::json j = {{"kind", ex::to_string(x.kind)}, {"t_s", x.t},          {"path_time_s", x.path_time},
+                        {"track_id", x.track_id},         {"stop_m", x.stop_m}, {"free_m", x.free_m},
+                        {"speed_mps", x.speed_mps},       {"why", x.why}};
+    if (x.kind == ex::ReactionKind::Brake)
+      j["measured_stop_m"] = x.measured_stop_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(x.measured_stop_m);
+    list.push_back(j);
+  }
+  return {{"reactions", list},
+          {"min_separation_m", r.min_separation_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.min_separation_m)},
+          {"held_s", r.held_s},
+          {"guarantee_violations", r.guarantee_violations},
+          {"margin_intrusions", r.margin_intrusions},
+          {"obstacles", {{"reports", r.obstacle_reports},
+                         {"invalid", r.obstacle_invalid},
+                         {"out_of_order", r.obstacle_out_of_order},
+                         {"overflow", r.obstacle_overflow}}}};
+}
 
 nlohmann::json result_json(const ex::ExecutionResult& r, const timing::LimitReport& limits) {
   return {{"status", ex::to_string(r.status)},
@@ -253,8 +372,8 @@ void run_execute(const ExecuteOptions& o) {
     throw CliError(kExitBadInput, "give exactly one of --trajectory FILE and --maneuver fig10");
   if (!o.format.empty() && o.log.empty()) throw CliError(kExitBadInput, "--format " + o.format + " needs --log FILE");
   const bool mcap_log = !o.log.empty() && is_mcap_output(o.format, o.log);
-  if (!o.map.empty() && !mcap_log)
-    throw CliError(kExitBadInput, "--map is only used by an MCAP log (--log FILE.mcap or --format mcap)");
+  if (!o.map.empty() && !mcap_log && !o.react)
+    throw CliError(kExitBadInput, "--map is only used by an MCAP log (--log FILE.mcap or --format mcap) and by --react");
   maps::LoadedMap map;
   if (!o.map.empty()) {
     maps::MapLoadOptions load;
@@ -298,6 +417,11 @@ void run_execute(const ExecuteOptions& o) {
   p.lockstep = o.lockstep;
   p.realtime_priority = o.rt_priority;
   p.reset_to_start = o.reset;
+  p.react = o.react;
+  p.reaction = o.reaction;
+  p.reaction.latency_s = o.react_latency_ms * 1e-3;
+  // With --react the map is loaded (checked) above; the stop-and-hold reaction does not need it yet
+  // (detours will).
   if (const std::string why = p.validate(); !why.empty()) throw CliError(kExitBadInput, "execute: " + why);
   p.key = link_key_from(o.key, "execute");
 
@@ -333,9 +457,15 @@ void run_execute(const ExecuteOptions& o) {
     }
   }
   if (o.json) {
-    std::cout << result_json(r, limits).dump(2) << "\n";
+    nlohmann::json j = result_json(r, limits);
+    if (o.react) j["react"] = reaction_json(r);
+    std::cout << j.dump(2) << "\n";
   } else if (drove) {
     std::cout << "execute: " << r.message << "\n";
+    for (const ex::Reaction& x : r.reactions)
+      std::printf("execute: t=%.2f s %s (track %u, stop %.2f m, free %.2f m, %.2f m/s): %s\n", x.t, ex::to_string(x.kind),
+                  x.track_id, x.stop_m, x.free_m, x.speed_mps, x.why);
+    if (o.react && r.min_separation_m >= 0) std::printf("execute: minimum separation seen %.3f m\n", r.min_separation_m);
   }
   std::cout.flush();
   if (!drove) throw CliError(kExitBadInput, std::string("execute: ") + ex::to_string(r.status) + " before driving: " + r.message);
@@ -364,13 +494,18 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--log", o->log, "Write the executed trajectory here (CSV, or MCAP with --format mcap or a .mcap name)");
     cmd->add_option("--format", o->format, "Format of --log: csv or mcap (the trajectory, the executed log and the footprints for Foxglove)")
         ->check(CLI::IsMember({"csv", "mcap"}));
-    cmd->add_option("--map", o->map, "Map to put into an MCAP log as its grid (the run itself does not use it)");
+    cmd->add_option("--map", o->map, "Map to put into an MCAP log as its grid; with --react the floor the trajectory runs on (checked; detours will use it)");
     cmd->add_option("--resolution", o->resolution, "Metres per cell for a --map that is a .map file or a bare image");
     cmd->add_flag("--json", o->json, "Print one JSON object with the outcome");
     cmd->add_flag("--lockstep", o->lockstep, "Drive a lock-step simulator's clock (sim --lockstep)");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the control loop in SCHED_FIFO at this priority (1..99), if permitted");
     cmd->add_flag("--reset", o->reset, "Put the simulated vehicle at the trajectory's start first (only `holoplan sim` honours it)");
     cmd->add_flag("--no-jerk-limits", o->no_jerk_limits, "Do not hold the trajectory to the vehicle's jerk limits (as timing --no-jerk-limits)");
+    cmd->add_flag("--react", o->react, "React to the vehicle's obstacle tracks: keep the stopping guarantee, brake, hold, resume (docs/executor.md)");
+    cmd->add_option("--react-margin", o->reaction.margin_m, "With --react: required gap between footprint and obstacle, m")->capture_default_str();
+    cmd->add_option("--react-horizon", o->reaction.horizon_s, "With --react: predict obstacles at constant velocity this far ahead, s")->capture_default_str();
+    cmd->add_option("--react-latency-ms", o->react_latency_ms, "With --react: reaction delay added to the stopping distance, ms")->capture_default_str();
+    cmd->add_option("--max-hold", o->reaction.max_hold_s, "With --react: abort (exit 5) after holding this long for an obstacle, s")->capture_default_str();
     add_link_key_options(cmd, o->key);
     cmd->callback([o] { run_execute(*o); });
   }
@@ -391,6 +526,16 @@ void add_execute_commands(CLI::App& app) {
     cmd->add_option("--start", o->start, "Initial pose x,y,theta (m, m, rad)")->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "No event lines on stderr");
     cmd->add_option("--rt-priority", o->rt_priority, "Run the physics loop in SCHED_FIFO at this priority (1..99), if permitted");
+    cmd->add_option("--map", o->map, "Map of the floor: bounds the obstacles' routes, and people's random crossings walk its free space");
+    add_unknown_options(*cmd, o->unknown);
+    cmd->add_option("--people", o->people, "Add this many people walking seeded random crossings (needs --map)")->capture_default_str();
+    cmd->add_option("--obstacles", o->obstacles, "Obstacles file: people and boxes (docs/obstacles.md)");
+    cmd->add_option("--tracker-rate", o->tracker_rate, "Obstacle tracker frames per second")->capture_default_str();
+    cmd->add_option("--tracker-latency-ms", o->tracker_latency_ms, "From detection to the ObstacleTrack message, ms")->capture_default_str();
+    cmd->add_option("--sensor-range", o->sensor_range, "Obstacles within this distance of the vehicle are reported, m")->capture_default_str();
+    cmd->add_option("--tracker-noise", o->tracker_noise, "1-sigma noise on reported obstacle positions, m")->capture_default_str();
+    cmd->add_option("--tracker-miss", o->tracker_miss, "Probability that a detection is missed in a frame")->capture_default_str();
+    cmd->add_flag("--json", o->json, "At exit print one JSON line of ground truth: collisions, min_separation_m, people and boxes seen");
     add_link_key_options(cmd, o->key);
     cmd->callback([o] { run_sim(*o); });
   }
