@@ -47,6 +47,7 @@ add_subdirectory(timing)
 add_subdirectory(planner)
 add_subdirectory(executor)
 add_subdirectory(mcap)
+add_subdirectory(fleet)
 # The runner behind `holoplan bench` is part of the tool, so it builds even without the microbenchmarks.
 add_subdirectory(benchmarks/runner)
 add_subdirectory(apps/holoplan)

@@ -57,8 +57,8 @@ build() {  # build DIR [cmake args...]
 run_fuzzers() {  # short libFuzzer runs of every parser (clang): file readers and the link's decoder
   local targets=(maps/image maps/map_server_yaml maps/movingai maps/movingai_scen maps/octomap maps/stations_yaml
                  kinematics/path_csv kinematics/trajectory_csv kinematics/trajectory_json kinematics/vehicle_yaml executor/protocol
-                 mcap/mcap_reader executor/obstacles_yaml)
-  echo "== libFuzzer: ${#targets[@]} parsers (map, scenario, stations, path, trajectory, vehicle, MCAP, obstacles files; the link protocol), ${HOLOPLAN_FUZZ_SECONDS:-15} s each"
+                 mcap/mcap_reader executor/obstacles_yaml fleet/fleet_problem)
+  echo "== libFuzzer: ${#targets[@]} parsers (map, scenario, stations, path, trajectory, vehicle, MCAP, obstacles, fleet problem files; the link protocol), ${HOLOPLAN_FUZZ_SECONDS:-15} s each"
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHOLOPLAN_BUILD_FUZZERS=ON -DHOLOPLAN_BUILD_TESTS=OFF -DHOLOPLAN_BUILD_BENCHMARKS=OFF -DHOLOPLAN_SANITIZE=OFF
   cmake --build build-fuzz -j "$jobs" --target "${targets[@]/#*\//fuzz_}"

@@ -6,6 +6,7 @@ add_subdirectory(timing)
 add_subdirectory(planner)
 add_subdirectory(executor)
 add_subdirectory(mcap)
+add_subdirectory(fleet)
 add_subdirectory(app)
 add_subdirectory(architecture)
 # The Python bindings' pytest suites, when the bindings are built.
