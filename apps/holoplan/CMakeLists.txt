@@ -38,10 +38,11 @@ add_executable(holoplan
   cmd_bench.cpp
   cmd_render.cpp
   cmd_view.cpp
+  cmd_fleet.cpp
   output_folder.cpp
   map_cli.cpp
   mcap_export.cpp)
-target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::timing holoplan::planner holoplan::executor holoplan::mcap
+target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::timing holoplan::planner holoplan::executor holoplan::mcap holoplan::fleet
   CLI11::CLI11 nlohmann_json::nlohmann_json
   holoplan_render holoplan_bench PNG::PNG)
 target_include_directories(holoplan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -62,5 +62,6 @@ void add_demo_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_view_command(CLI::App& app);
+void add_fleet_commands(CLI::App& app);
 
 }  // namespace holoplan::cli

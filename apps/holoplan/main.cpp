@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
   add_bench_command(app);
   add_render_command(app);
   add_view_command(app);
+  add_fleet_commands(app);
   if (const std::string unknown = unknown_subcommand(app, argc, argv); !unknown.empty()) {
     std::cerr << unknown << "\n";
     return kExitBadInput;

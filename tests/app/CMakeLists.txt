@@ -66,3 +66,6 @@ if(HOLOPLAN_CHROMIUM AND HOLOPLAN_CHROMEDRIVER)
 else()
   message(STATUS "holoplan: the view_browser test is off (no chromium or chromedriver; apt-get install chromium chromium-driver)")
 endif()
+# holoplan fleet (issue 19).
+holoplan_add_test(test_fleet_cli SOURCES test_fleet_cli.cpp LIBS holoplan::kinematics nlohmann_json::nlohmann_json)
+add_dependencies(test_fleet_cli holoplan)
