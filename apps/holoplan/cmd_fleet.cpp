@@ -31,7 +31,8 @@ struct FleetOptions {
   double resolution = 0.0;
   std::size_t agents = 0;
   double disc = 0.0;
-  double margin = -1.0;  ///< < 0: the problem file's (Moving AI: 0)
+  double margin = 0.0;
+  bool disc_given = false, margin_given = false;  ///< --disc, --margin on the command line
   double time_limit = 30.0;
   std::string solver = "reachability";
   double hold_spacing = 4.0;
@@ -48,25 +49,25 @@ std::string bundled(const std::string& path) {
 
 fleet::FleetScene load_scene(const FleetOptions& o) {
   const bool by_problem = !o.problem.empty();
-  const bool by_scen = !o.map.empty() || !o.scen.empty() || o.agents > 0 || o.disc > 0.0;
+  const bool by_scen = !o.map.empty() || !o.scen.empty() || o.agents > 0 || o.disc_given;
   if (by_problem == by_scen) throw CliError(kExitBadInput, "give either --problem, or --map, --scen and --agents");
   try {
     if (by_problem) {
       if (!o.vehicle.empty() || o.resolution > 0.0)
         throw CliError(kExitBadInput, "--vehicle and --resolution go with --scen (the problem file names its own)");
       fleet::FleetScene scene = fleet::load_fleet_scene(fleet::load_fleet_problem(o.problem));
-      if (o.margin >= 0.0) scene.margin = o.margin;
+      if (o.margin_given) scene.margin = o.margin;
       return scene;
     }
     if (o.map.empty() || o.scen.empty() || o.agents == 0) throw CliError(kExitBadInput, "--map, --scen and --agents go together");
-    if (!(o.disc >= 0.0 && o.disc <= 100.0)) throw CliError(kExitBadInput, "--disc must be in (0, 100] m");
-    if (o.disc == 0.0 && o.vehicle.empty()) throw CliError(kExitBadInput, "give --vehicle V or --disc R for the agents");
+    if (o.disc_given && !(o.disc > 0.0 && o.disc <= 100.0)) throw CliError(kExitBadInput, "--disc must be in (0, 100] m");
+    if (!o.disc_given && o.vehicle.empty()) throw CliError(kExitBadInput, "give --vehicle V or --disc R for the agents");
     fleet::MovingAiAgents agents;
     agents.count = o.agents;
     agents.vehicle_file = o.vehicle.empty() ? bundled(kDiscVehicle) : o.vehicle;
     agents.vehicle = kinematics::load_vehicle_file(agents.vehicle_file);
-    if (o.disc > 0.0) agents.disc_radius = o.disc;
-    agents.margin = o.margin >= 0.0 ? o.margin : 0.0;
+    if (o.disc_given) agents.disc_radius = o.disc;
+    agents.margin = o.margin_given ? o.margin : 0.0;
     if (!(o.resolution > 0.0)) throw CliError(kExitBadInput, "--resolution must be > 0 m per cell for a .map");
     return fleet::movingai_scene(o.map, o.scen, o.resolution, agents);
   } catch (const CliError&) {
@@ -126,7 +127,8 @@ nlohmann::json plan_json(const fleet::FleetScene& scene, const fleet::FleetPlanR
 void run_fleet_plan(const FleetOptions& o) {
   if (!(o.time_limit > 0.0 && o.time_limit <= kMaxTimeLimit)) throw CliError(kExitBadInput, "--time-limit must be in (0, 86400] s");
   if (!(o.hold_spacing >= 0.0 && o.hold_spacing <= 1e3)) throw CliError(kExitBadInput, "--hold-spacing must be in [0, 1000] m");
-  if (!(o.margin < 0.0 || o.margin <= fleet::kMaxMargin)) throw CliError(kExitBadInput, "--margin must be in [0, 100] m");
+  if (o.margin_given && !(o.margin >= 0.0 && o.margin <= fleet::kMaxMargin))
+    throw CliError(kExitBadInput, "--margin must be in [0, 100] m");
   fleet::FleetPlanOptions options;
   options.time_limit = o.time_limit;
   options.hold_spacing = o.hold_spacing;
@@ -141,9 +143,6 @@ void run_fleet_plan(const FleetOptions& o) {
   // The output folder is checked before any work; it is written only for a plan that passed the check.
   OutputFolder out(o.out, "fleet plan", "--out");
   const fleet::FleetScene scene = load_scene(o);
-  for (const fleet::FleetVehicle& v : scene.vehicles)
-    if (v.name.find_first_of("/\\") != std::string::npos || v.name == "." || v.name == ".." || v.name == "plan")
-      throw CliError(kExitBadInput, "vehicle '" + v.name + "': the name must be usable as a file name (and not 'plan')");
   fleet::FleetPlanResult plan;
   try {
     plan = fleet::plan_fleet(scene, options);
@@ -216,7 +215,11 @@ void add_fleet_commands(CLI::App& app) {
   cmd->add_option("--hold-spacing", o->hold_spacing, "Metres between the extra rest points a vehicle may wait at (default 4; 0: stations only)");
   cmd->add_option("--seed", o->seed, "Random seed of the single-vehicle planner");
   cmd->add_flag("--json", o->json, "Print one JSON object (plan.json's content)");
-  cmd->callback([o] { with_json_errors(o->json, [&] { run_fleet_plan(*o); }); });
+  cmd->callback([o, cmd] {
+    o->disc_given = cmd->count("--disc") > 0;
+    o->margin_given = cmd->count("--margin") > 0;
+    with_json_errors(o->json, [&] { run_fleet_plan(*o); });
+  });
 }
 
 }  // namespace holoplan::cli

@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +24,14 @@ std::vector<core::KeyAt> keys_of(const YAML::Node& mapping) {
   std::vector<core::KeyAt> keys;
   for (const auto& kv : mapping) keys.push_back({kv.first.IsScalar() ? kv.first.Scalar() : "?", kv.first.Mark().line + 1});
   return keys;
+}
+
+// A vehicle's name is its trajectory file's name: no folder separators, no spaces, not "." or "..".
+bool plain_name(const std::string& s) {
+  if (s.empty() || s == "." || s == "..") return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
 }
 
 int line_of(const YAML::Node& node) { return node.Mark().line + 1; }
@@ -87,6 +96,9 @@ VehicleSpec vehicle_of(const YAML::Node& node, const std::string& file, std::siz
   for (const char* key : {"name", "vehicle", "start"})
     if (!node[key]) throw ProblemFileError(file, at_line(node) + field + ": missing key '" + key + "'");
   v.name = text_of(node["name"], file, field + ".name");
+  if (!plain_name(v.name))
+    throw ProblemFileError(file, at_line(node["name"]) + field + ".name '" + v.name +
+                                     "' must be letters, digits, '_', '-' and '.' (it names the vehicle's output file)");
   field = "vehicle '" + v.name + "'";
   v.vehicle_file = text_of(node["vehicle"], file, field + ": vehicle");
   const YAML::Node start = node["start"];

@@ -126,6 +126,22 @@ TEST(FleetPlanner, SwapInTheOpenWhenTheGoalsAreFree) {
   EXPECT_GE(r.check.min_distance, 0.2);
 }
 
+TEST(FleetPlanner, HeadingsStayContinuousAcrossStations) {
+  // Headings 3.0 then -3.0: the turn between them crosses +-pi. Each leg starts at the heading the
+  // one before ended with (the planner ends a path at its goal's heading), so the trajectory never
+  // spins while it rests at the station.
+  FleetScene scene;
+  scene.grid = floor_grid(12, 6);
+  scene.margin = 0.2;
+  scene.vehicles = {vehicle("turner", {1, 3, 0}, {{6, 3, 3.0}, {11, 3, -3.0}})};
+  const FleetPlanResult r = plan_fleet(scene, options());
+  ASSERT_TRUE(r.solved()) << r.message;
+  const auto& samples = r.vehicles[0].trajectory.samples;
+  double jump = 0.0;
+  for (std::size_t i = 1; i < samples.size(); ++i) jump = std::max(jump, std::abs(samples[i].pose.theta - samples[i - 1].pose.theta));
+  EXPECT_LT(jump, 0.05) << "largest heading step between 10 ms samples, rad";
+}
+
 TEST(FleetPlanner, RejectsInvalidOptions) {
   FleetScene scene;
   scene.grid = floor_grid(4, 4);

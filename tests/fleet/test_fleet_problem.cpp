@@ -70,6 +70,8 @@ TEST(FleetProblem, DuplicateKeysAndNames) {
   EXPECT_EQ(error_of(replaced(kGood, "margin: 0.25\n", "margin: 0.25\nmargin: 0.3\n")),
             "fleet.yaml: line 4: duplicate key 'margin' (first on line 3)");
   EXPECT_EQ(error_of(replaced(kGood, "name: b", "name: a")), "fleet.yaml: line 12: vehicle 'a': duplicate name");
+  EXPECT_EQ(error_of(replaced(kGood, "name: b", "name: ../b")),
+            "fleet.yaml: line 12: vehicles[1].name '../b' must be letters, digits, '_', '-' and '.' (it names the vehicle's output file)");
 }
 
 TEST(FleetProblem, BadValuesNameTheField) {

@@ -71,7 +71,7 @@ struct FleetProblem {
 
 /// Parses problem YAML text; `file` names it in errors. Rejects unknown or repeated keys (with the
 /// line and the nearest known key), missing keys, wrong types, non-finite or out-of-range numbers,
-/// repeated vehicle names and a vehicle with both or neither of a start station and a start pose.
+/// vehicle names that are not plain file names (letters, digits, _ - .), repeated vehicle names and a vehicle with both or neither of a start station and a start pose.
 /// Throws ProblemFileError.
 FleetProblem parse_fleet_problem_yaml(const std::string& text, const std::string& file);
 /// Reads and parses `path`. Throws ProblemFileError.
