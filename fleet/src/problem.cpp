@@ -15,7 +15,6 @@
 #include "holoplan/maps/map_loader.hpp"
 #include "holoplan/maps/movingai.hpp"
 #include "holoplan/maps/stations.hpp"
-#include "holoplan/planner/plan.hpp"
 
 namespace holoplan::fleet {
 namespace {
@@ -132,6 +131,12 @@ const maps::Station& station_named(const std::vector<maps::Station>& stations, c
   throw ProblemFileError(problem.file, message);
 }
 
+// The vehicle file's footprint, unpadded (as planner::vehicle_footprint; the parser stays free of the
+// planner so that its fuzzer builds without it).
+maps::Footprint footprint_of(const kinematics::Vehicle& v) {
+  return {v.geometry.footprint_length, v.geometry.footprint_width, 0.0};
+}
+
 kinematics::Pose pose_of(const maps::Station& s) { return {s.pose.x, s.pose.y, s.pose.theta}; }
 
 }  // namespace
@@ -221,7 +226,7 @@ FleetScene load_fleet_scene(const FleetProblem& problem) {
       throw ProblemFileError(problem.file, "line " + std::to_string(spec.line) + ": " + field + ": " + e.what());
     }
     v.shape = Shape::rectangle(v.vehicle.geometry.footprint_length, v.vehicle.geometry.footprint_width);
-    v.footprint = planner::vehicle_footprint(v.vehicle);
+    v.footprint = footprint_of(v.vehicle);
     v.start = spec.start_pose ? *spec.start_pose
                               : pose_of(station_named(stations, spec.start_station, problem, spec.line, field + ": start"));
     for (std::size_t i = 0; i < spec.tasks.size(); ++i) {
@@ -267,7 +272,7 @@ FleetScene movingai_scene(const std::string& map_path, const std::string& scen_p
       v.footprint = maps::Footprint{2.0 * *agents.disc_radius, 2.0 * *agents.disc_radius, 0.0};
     } else {
       v.shape = Shape::rectangle(v.vehicle.geometry.footprint_length, v.vehicle.geometry.footprint_width);
-      v.footprint = planner::vehicle_footprint(v.vehicle);
+      v.footprint = footprint_of(v.vehicle);
     }
     v.start = {q.start.x, q.start.y, 0.0};
     v.tasks.push_back({"goal", {q.goal.x, q.goal.y, 0.0}, 0.0});
