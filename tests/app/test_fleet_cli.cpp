@@ -26,7 +26,7 @@ std::set<std::string> csv_files(const std::string& dir) {
 TEST(FleetCli, BundledProblemWritesOneTrajectoryPerVehicleAndThePlan) {
   const std::string dir = make_temp_dir("fleet_cli_bundled");
   const std::string out = dir + "/plan";
-  const CliRun r = run_cli("fleet plan --problem " + source_path("data/factory/fleet-3.yaml") + " --out " + out + " --json");
+  const CliRun r = run_cli("fleet plan --problem " + source_path("data/fleet/fleet-3.yaml") + " --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "solved");
@@ -43,6 +43,16 @@ TEST(FleetCli, BundledProblemWritesOneTrajectoryPerVehicleAndThePlan) {
     EXPECT_GT(v["alone_duration_s"].get<double>(), 0.0);
   }
   fs::remove_all(dir);
+}
+
+TEST(FleetCli, TheExampleStaysOutOfTheGeneratedFactoryFolder) {
+  // data/factory is map generate's output: a file its manifest does not list would make
+  // data/README.md's command refuse to rewrite the folder.
+  const auto manifest = nlohmann::json::parse(std::ifstream(source_path("data/factory/.holoplan-output")));
+  std::set<std::string> listed{".holoplan-output"}, present;
+  for (const auto& f : manifest["files"]) listed.insert(f.get<std::string>());
+  for (const auto& e : fs::directory_iterator(source_path("data/factory"))) present.insert(e.path().filename().string());
+  EXPECT_EQ(present, listed);
 }
 
 TEST(FleetCli, BadProblemFileExits2NamingFileAndLine) {

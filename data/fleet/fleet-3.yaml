@@ -1,7 +1,7 @@
 # Three factory AGVs on the bundled floor (docs/fleet.md): their routes cross in the main aisles.
-#   holoplan fleet plan --problem data/factory/fleet-3.yaml --out fleet-out
-map: factory.yaml
-stations: stations.yaml
+#   holoplan fleet plan --problem data/fleet/fleet-3.yaml --out fleet-out
+map: ../factory/factory.yaml
+stations: ../factory/stations.yaml
 margin: 0.2            # m between any two footprints, at all times
 vehicles:
   - name: agv_1
