@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -252,7 +253,6 @@ bool FleetPlanner::schedule(const FleetVehicle& v, const std::vector<Move>& move
     return true;
   };
   const std::size_t step = std::max<std::size_t>(1, samples_of(options_.hold_step, options_.dt));
-  const std::size_t max_wait = samples_of(options_.max_wait, options_.dt);
   std::vector<std::size_t> depart(moves.size());
   std::set<std::pair<std::size_t, std::size_t>> failed;  // (move, arrival index) that lead nowhere
   std::size_t move_checks = 0;
@@ -268,7 +268,10 @@ bool FleetPlanner::schedule(const FleetVehicle& v, const std::vector<Move>& move
     const std::pair<std::size_t, std::size_t> state{k, std::min(arrive, horizon)};
     if (failed.count(state)) return false;
     const std::size_t dwell = samples_of(moves[k].dwell_before, options_.dt);
-    for (std::size_t w = 0; w <= dwell + max_wait; ++w) {
+    // Waiting until every other vehicle is at rest for good is always tried: then only the parked
+    // vehicles remain, which the path avoids where they could be burnt into the map.
+    const std::size_t last_wait = dwell + (horizon > arrive ? horizon - arrive : 0);
+    for (std::size_t w = 0; w <= last_wait; ++w) {
       if (!free_at(rest, arrive + w)) break;  // the rest point is taken from here on: wait no longer
       if (w < dwell || (w - dwell) % step != 0) continue;
       if (++move_checks > kMaxMoveChecks || deadline_.should_stop()) return false;
@@ -393,10 +396,10 @@ bool FleetPlanner::plan_vehicle(std::size_t index, const std::vector<std::size_t
         out.status = VehicleStatus::Timeout, out.message = "the time limit ran out while scheduling its waits";
         return false;
       }
-      failure = {VehicleStatus::Blocked, "no waiting schedule (rest points every " +
-                                             (spacing > 0 ? std::to_string(spacing) + " m" : std::string("station")) +
-                                             ", waits up to " + std::to_string(options_.max_wait) +
-                                             " s) keeps the margin to the higher-priority vehicles and the parked ones"};
+      char where[64];
+      std::snprintf(where, sizeof where, spacing > 0 ? "at its stations and every %g m" : "at its stations", spacing);
+      failure = {VehicleStatus::Blocked, std::string("no schedule of waits ") + where +
+                                             " keeps the margin to the higher-priority vehicles and the parked ones"};
     }
   }
   out.status = failure.status;
@@ -516,7 +519,6 @@ std::string FleetPlanOptions::validate() const {
   if (!positive(leg_time_limit)) return "leg_time_limit must be > 0 s";
   if (!positive(dt) || dt > 1.0) return "dt must be in (0, 1] s";
   if (!positive(hold_step) || hold_step < dt) return "hold_step must be >= dt";
-  if (!(std::isfinite(max_wait) && max_wait >= 0.0 && max_wait <= 1e5)) return "max_wait must be in [0, 1e5] s";
   if (!(std::isfinite(planning_buffer) && planning_buffer >= 0.0 && planning_buffer <= 10.0)) return "planning_buffer must be in [0, 10] m";
   if (!(std::isfinite(hold_spacing) && hold_spacing >= 0.0)) return "hold_spacing must be >= 0 m";
   if (max_reorders < 0) return "max_reorders must be >= 0";

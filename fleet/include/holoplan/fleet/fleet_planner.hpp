@@ -48,7 +48,6 @@ struct FleetPlanOptions {
   timing::Solver solver = timing::Solver::Reachability;
   double dt = 0.01;               ///< s, the trajectories' sample period; waits are multiples of it
   double hold_step = 0.2;         ///< s between the waits tried at a rest point
-  double max_wait = 300.0;        ///< s, the longest single wait
   double planning_buffer = 0.05;  ///< m added to the margin while scheduling (the final check uses the margin)
   double hold_spacing = 4.0;      ///< m between the extra rest points of a second attempt (0: none)
   int max_reorders = 8;           ///< re-orderings of the priorities after a failure
