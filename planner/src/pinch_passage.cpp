@@ -47,7 +47,8 @@ std::optional<Gap> gap_at(const maps::DistanceField& field, const maps::Point2& 
     return std::make_pair(best, at);
   };
   const auto [d1, c1] = nearest([](const auto&) { return true; });
-  const auto [d2, c2] = nearest([&](const auto& c) { return (c.first - gx) * (c1.first - gx) + (c.second - gy) * (c1.second - gy) < 0.0; });
+  const std::pair<int, int> first = c1;  // a lambda may not capture a structured binding (C++17)
+  const auto [d2, c2] = nearest([&](const auto& c) { return (c.first - gx) * (first.first - gx) + (c.second - gy) * (first.second - gy) < 0.0; });
   if (!std::isfinite(d2)) return std::nullopt;
   const double res = field.resolution();
   const maps::Pose2& o = field.origin();  // grid frame -> map frame
