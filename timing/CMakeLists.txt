@@ -12,6 +12,7 @@ holoplan_add_module(timing SOURCES
   src/reachability.cpp
   src/profile.cpp
   src/trapezoid.cpp
+  src/s_curve.cpp
   src/ipopt_solver.cpp
   src/time_path.cpp
 )

@@ -1,7 +1,8 @@
 // Golden tests against closed-form time-optimal motions: bang-coast-bang along body x (rods), along
 // body y (sprockets), a spin in place (slip or sprocket limited), a current-limited start, and the
-// jerk-limited S-curve along body x. The jerk-free cases run with enforce_jerk off.
+// jerk-limited S-curve (issue 24) along body x, body y, the diagonals and in a spin. The jerk-free cases run with enforce_jerk off.
 #include "holoplan/kinematics/feasible_twist.hpp"
+#include "holoplan/kinematics/jacobian.hpp"
 #include "holoplan/timing/timing.hpp"
 
 #include "timing_paths_for_tests.hpp"
@@ -31,16 +32,42 @@ TimingResult run(const kin::Path& path, const kin::Vehicle& v, Solver s, bool mo
 }
 
 // Time-optimal rest-to-rest motion over distance d under speed v, acceleration a and jerk j limits
-// (v j >= a^2). The speed rises in an S: jerk j for a/j, acceleration a, jerk -j for a/j.
-//  - v reached: each S takes v/a + a/j and covers v (v/a + a/j) / 2; cruise for the rest:
-//    T = d / v + v / a + a / j  when d >= v (v/a + a/j).
+// (the standard S-curve formulas). The speed rises in an S: jerk j, then acceleration a if it is reached
+// (v j >= a^2 and the distance allows), then jerk -j.
+//  - v reached: each S takes v/a + a/j (or 2 sqrt(v/j) when v j < a^2: a is never reached) and covers
+//    v times half that; cruise for the rest: T = d / v + that time.
 //  - a reached, v not: with x = (time at a) + a/j, the S reaches a x and covers a x (x + a/j) / 2, so
 //    a x (x + a/j) = d and T = 2 (x + a/j) = a/j + sqrt((a/j)^2 + 4 d / a)  when d >= 2 a^3 / j^2.
 //  - neither: T = 4 (d / (2 j))^(1/3).
 double s_curve_time(double d, double v, double a, double j) {
-  if (d >= v * (v / a + a / j)) return d / v + v / a + a / j;
+  const double speed_up = v * j >= a * a ? v / a + a / j : 2.0 * std::sqrt(v / j);
+  if (d >= v * speed_up) return d / v + speed_up;
   if (d >= 2.0 * a * a * a / (j * j)) return a / j + std::sqrt((a / j) * (a / j) + 4.0 * d / a);
   return 4.0 * std::cbrt(d / (2.0 * j));
+}
+
+// Path speed, acceleration and jerk limits of a straight line at a fixed heading whose body-frame
+// direction is `body_direction`: each actuator turns at u_j per path metre/s (the kinematics' Jacobian),
+// so each of its limits divides by |u_j|.
+struct Scalar {
+  double v, a, j;
+};
+Scalar line_limits(const kin::Vehicle& veh, double body_direction) {
+  const kin::ActuatorRates u =
+      kin::actuator_rates(veh.geometry, kin::BodyTwist{std::cos(body_direction), std::sin(body_direction), 0.0});
+  const double rate[3] = {std::abs(u.phi_dot), std::abs(u.psi_f_dot), std::abs(u.psi_r_dot)};
+  const kin::Limits& l = veh.limits;
+  const double speed[3] = {l.rod_speed, l.sprocket_speed, l.sprocket_speed};
+  const double accel[3] = {l.rod_accel, l.sprocket_accel, l.sprocket_accel};
+  const double jerk[3] = {*l.rod_jerk, *l.sprocket_jerk, *l.sprocket_jerk};
+  Scalar out{1e300, 1e300, 1e300};
+  for (int k = 0; k < 3; ++k) {
+    if (rate[k] < 1e-12) continue;
+    out.v = std::min(out.v, speed[k] / rate[k]);
+    out.a = std::min(out.a, accel[k] / rate[k]);
+    out.j = std::min(out.j, jerk[k] / rate[k]);
+  }
+  return out;
 }
 
 class ClosedForm : public ::testing::TestWithParam<Solver> {
@@ -142,36 +169,66 @@ TEST_P(ClosedForm, SupplyVoltageCapsTheCruiseSpeed) {
   EXPECT_NEAR(r.limits.voltage, 1.0, 2e-3);
 }
 
-TEST_P(ClosedForm, JerkLimitedSCurveAlongBodyX) {
-  // factory-agv along body x: rods only, 1.2 m/s, 0.5 m/s^2, 2.5 m/s^3 (rod_accel / rod_jerk = 0.2 s is
-  // also the larger of the two accel / jerk ratios). The speed is reached: the smoothing window of
-  // accel / jerk gives exactly the time-optimal S-curve.
+// Issue 24: with jerk limits a straight line at a fixed heading and a spin in place are timed by the
+// exact S-curve, in every case of the profile. The moving-average smoothing was up to 26 % slower, e.g.
+// along body x with factory-agv (1.2 m/s, 0.5 m/s^2, 2.5 m/s^3; the issue's table): 0.05 m 1.0325 s
+// against the optimum 0.8633 s, 0.3 m 1.9492 s (1.7620 s), 1.0 m 3.2284 s (3.0355 s), 2.0 m 4.4000 s
+// (4.2050 s); only a line that cruises long enough, 6.0 m, matched (7.6000 s).
+void expect_s_curve(const TimingResult& t, const kin::Vehicle& v, double expected) {
+  ASSERT_TRUE(t.ok()) << t.message;
+  EXPECT_EQ(t.solver, "s-curve");
+  EXPECT_EQ(t.fallback, TimingFallback::None);
+  EXPECT_TRUE(t.limits.jerk_enforced);
+  EXPECT_NEAR(t.duration / expected, 1.0, 1e-3) << t.message;
+  EXPECT_LE(t.max_limit_ratio, 1.0 + 1e-6);
+  EXPECT_LE(sample_jerk_ratio(t.trajectory, v), 1.0 + 1e-6);
+  EXPECT_NE(t.message.find("S-curve"), std::string::npos) << t.message;
+}
+
+TEST_P(ClosedForm, JerkLimitedSCurveMatchesTheIssuesTableAlongBodyX) {
   const kin::Vehicle v = factory_agv();
-  const double r = v.geometry.rod_radius;
-  const double speed = r * v.limits.rod_speed, accel = r * v.limits.rod_accel, jerk = r * *v.limits.rod_jerk;
-  for (double d : {4.0, 6.0}) {
+  const std::pair<double, double> table[] = {{0.05, 0.8633}, {0.3, 1.7620}, {1.0, 3.0355}, {2.0, 4.2050}, {6.0, 7.6000}};
+  for (const auto& [d, seconds] : table) {
     SCOPED_TRACE("d = " + std::to_string(d));
-    const TimingResult t = run(straight(d), v, GetParam(), false, true);
-    ASSERT_TRUE(t.ok()) << t.message;
-    expect_solved_by_the_parameter(t);
-    EXPECT_TRUE(t.limits.jerk_enforced);
-    EXPECT_NEAR(t.duration / s_curve_time(d, speed, accel, jerk), 1.0, 1e-3) << t.message;
-    EXPECT_NEAR(t.optimum_duration / bang_coast_bang(d, speed, accel), 1.0, 1e-3);
-    EXPECT_LE(t.max_limit_ratio, 1.0 + 1e-6);
-    EXPECT_LE(sample_jerk_ratio(t.trajectory, v), 1.0 + 1e-6);
-    EXPECT_GT(sample_jerk_ratio(t.trajectory, v), 0.95);  // the jerk limit binds
+    const TimingResult t = run(straight(d), v, GetParam(), true, true);  // as `holoplan timing` does
+    expect_s_curve(t, v, seconds);
+    EXPECT_NEAR(t.duration, seconds, 1e-4);
   }
-  // Short moves switch from accelerating to braking: slower than the S-curve optimum, never faster,
-  // and still within every limit.
-  for (double d : {0.02, 1.0}) {
-    SCOPED_TRACE("d = " + std::to_string(d));
-    const TimingResult t = run(straight(d), v, GetParam(), false, true);
-    ASSERT_TRUE(t.ok()) << t.message;
-    expect_solved_by_the_parameter(t);
-    EXPECT_GE(t.duration, s_curve_time(d, speed, accel, jerk) * (1.0 - 1e-3));
-    EXPECT_LE(t.duration, 1.5 * s_curve_time(d, speed, accel, jerk));
-    EXPECT_LE(t.max_limit_ratio, 1.0 + 1e-6);
-    EXPECT_LE(sample_jerk_ratio(t.trajectory, v), 1.0 + 1e-6);
+}
+
+TEST_P(ClosedForm, JerkLimitedSCurveAlongBodyXBodyYAndDiagonals) {
+  const double pi = 3.14159265358979323846;
+  // With these speeds v j < a^2 on every actuator: the speed is reached before the acceleration.
+  kin::Vehicle slow = factory_agv();
+  slow.limits.rod_speed = 2.0;
+  slow.limits.sprocket_speed = 0.3;
+  for (const kin::Vehicle& v : {factory_agv(), slow}) {
+    for (double body : {0.0, pi / 2.0, pi / 4.0, -3.0 * pi / 4.0}) {
+      for (double heading : {0.0, 0.7}) {
+        const Scalar l = line_limits(v, body);
+        // Every case: neither limit reached, a only, a and v (or v only), with and without cruise.
+        for (double d : {0.01, 2.0 * l.a * l.a * l.a / (l.j * l.j), 0.05, 0.3, 1.0, 2.0, 6.0}) {
+          SCOPED_TRACE(v.name + " body direction " + std::to_string(body) + " heading " + std::to_string(heading) +
+                       " d = " + std::to_string(d) + (&v == &slow ? " (slow)" : ""));
+          const TimingResult t = run(straight(d, heading, heading + body), v, GetParam(), false, true);
+          expect_s_curve(t, v, s_curve_time(d, l.v, l.a, l.j));
+        }
+      }
+    }
+  }
+}
+
+TEST_P(ClosedForm, JerkLimitedSCurveOfASpinInPlace) {
+  // A spin turns the sprockets against each other (2 k / l_w rad of turn per sprocket radian) and
+  // slips at l_t / 2 per radian; the rods stand still.
+  const kin::Vehicle v = factory_agv();
+  const double per_sprocket = 2.0 * v.geometry.sprocket_gain() / v.geometry.wheelbase;
+  const double omega = kin::max_rotation_rate(v);
+  const double alpha = v.limits.sprocket_accel * per_sprocket, jerk = *v.limits.sprocket_jerk * per_sprocket;
+  for (double angle : {0.01, 0.3, 3.0, -2.0}) {
+    SCOPED_TRACE("angle = " + std::to_string(angle));
+    const TimingResult t = run(spin(angle), v, GetParam(), false, true);
+    expect_s_curve(t, v, s_curve_time(std::abs(angle), omega, alpha, jerk));
   }
 }
 

@@ -445,7 +445,11 @@ TEST(TimePath, JerkLimitedTrajectoriesKeepEveryLimitIncludingJerk) {
       const TimingResult r = run(c.path, v, solver, true, true);
       ASSERT_TRUE(r.ok()) << r.message;
       EXPECT_TRUE(r.limits.jerk_enforced);
-      EXPECT_GT(r.jerk_window, 0.0);
+      // A spin in place has a constant actuator map: the S-curve, no smoothing window.
+      if (std::string(c.name) == "spin")
+        EXPECT_EQ(r.solver, "s-curve");
+      else
+        EXPECT_GT(r.jerk_window, 0.0);
       EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
       EXPECT_LE(r.limits.jerk, 1.0 + 1e-6);
       EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
@@ -505,16 +509,114 @@ TEST(TimePath, JerkLimitsThatCannotBeMetFailAndReturnNothing) {
   EXPECT_EQ(r.status, TimingStatus::LimitCheckFailed);
   EXPECT_TRUE(r.trajectory.samples.empty());
   EXPECT_NE(r.message.find("sprocket_jerk"), std::string::npos) << r.message;
-  // Boundary speeds are not supported with jerk limits: a clear message, not a wrong trajectory.
+  // Boundary speeds with jerk limits need a constant actuator map (the S-curve): on an arc a clear
+  // message, not a wrong trajectory.
   TimingRequest req;
-  req.path = straight(2.0);
+  req.path = arc(1.0, 1.5, 60);
   req.vehicle = factory_agv();
   req.start_speed = 0.2;
   const TimingResult moving = time_path(req);
   EXPECT_EQ(moving.status, TimingStatus::InvalidRequest);
   EXPECT_NE(moving.message.find("rest-to-rest"), std::string::npos) << moving.message;
+  req.start_speed = 0.0;
+  req.start_accel = 0.1;
+  EXPECT_EQ(time_path(req).status, TimingStatus::InvalidRequest);
+  req.start_speed = 0.2;
   req.enforce_jerk = false;
   EXPECT_TRUE(time_path(req).ok());
+}
+
+// Path speed (m/s) at a sample of a straight line at heading 0, and the path acceleration between
+// two samples.
+double line_speed(const kin::TrajectorySample& s) { return std::hypot(s.velocity.x_dot, s.velocity.y_dot); }
+double line_accel(const kin::TrajectorySample& a, const kin::TrajectorySample& b) {
+  return (line_speed(b) - line_speed(a)) / (b.t - a.t);
+}
+
+TimingRequest moving_request(const kin::Path& path, double start_speed, double start_accel, double end_speed,
+                             double end_accel) {
+  TimingRequest req;
+  req.path = path;
+  req.vehicle = factory_agv();
+  req.start_speed = start_speed;
+  req.start_accel = start_accel;
+  req.end_speed = end_speed;
+  req.end_accel = end_accel;
+  return req;
+}
+
+// Issue 24, item 3: with jerk limits a straight line starts and ends in the requested state (path speed
+// and acceleration). Before, any boundary speed with jerk limits was refused.
+TEST(TimePath, JerkLimitedMotionStartsAndEndsInTheGivenState) {
+  const kin::Vehicle v = factory_agv();
+  const double jerk = v.geometry.rod_radius * *v.limits.rod_jerk;  // 2.5 m/s^3 along body x
+  // An accelerating start, a braking one, and an end that is still accelerating or braking.
+  const double states[][4] = {{0.4, 0.3, 0.0, 0.0}, {1.0, -0.2, 0.0, 0.0}, {0.0, 0.0, 0.6, 0.2}, {0.3, 0.1, 0.8, -0.4}};
+  for (const auto& st : states) {
+    SCOPED_TRACE("start " + std::to_string(st[0]) + " m/s " + std::to_string(st[1]) + " m/s^2, end " +
+                 std::to_string(st[2]) + " m/s " + std::to_string(st[3]) + " m/s^2");
+    const TimingResult r = time_path(moving_request(straight(2.0), st[0], st[1], st[2], st[3]));
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.solver, "s-curve");
+    EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+    EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
+    const auto& t = r.trajectory.samples;
+    ASSERT_GT(t.size(), 3u);
+    EXPECT_NEAR(line_speed(t.front()), st[0], 1e-9);
+    EXPECT_NEAR(line_speed(t.back()), st[2], 1e-6);
+    EXPECT_NEAR(t.back().pose.x, 2.0, 1e-9);
+    // A first difference over dt is the acceleration half a step in: within jerk dt / 2.
+    const double h0 = t[1].t - t[0].t, h1 = t[t.size() - 1].t - t[t.size() - 2].t;
+    EXPECT_NEAR(line_accel(t[0], t[1]), st[1], jerk * h0 / 2.0 + 1e-9);
+    EXPECT_NEAR(line_accel(t[t.size() - 2], t[t.size() - 1]), st[3], jerk * h1 / 2.0 + 1e-9);
+  }
+}
+
+// The executor retimes from the state the vehicle is in: a timing that ends moving, spliced to one that
+// starts in that state, is continuous in path speed and acceleration, so the jerk across the splice is
+// within the limit too (an acceleration step of 0.25 m/s^2 would show as 25 m/s^3 at dt = 0.01 s).
+TEST(TimePath, ASpliceOfTwoJerkLimitedTimingsIsContinuous) {
+  const kin::Vehicle v = factory_agv();
+  const TimingResult first = time_path(moving_request(straight(1.0), 0.0, 0.0, 0.8, 0.25));
+  kin::Path rest;
+  for (const kin::Pose& p : straight(1.5)) rest.push_back({p.x + 1.0, p.y, p.theta});
+  const TimingResult second = time_path(moving_request(rest, 0.8, 0.25, 0.0, 0.0));
+  ASSERT_TRUE(first.ok()) << first.message;
+  ASSERT_TRUE(second.ok()) << second.message;
+  kin::TimedTrajectory spliced = first.trajectory;
+  const double t0 = spliced.samples.back().t;
+  EXPECT_NEAR(line_speed(spliced.samples.back()), line_speed(second.trajectory.samples.front()), 1e-6);
+  for (size_t k = 1; k < second.trajectory.samples.size(); ++k) {
+    kin::TrajectorySample s = second.trajectory.samples[k];
+    s.t += t0;
+    spliced.samples.push_back(s);
+  }
+  EXPECT_LE(sample_jerk_ratio(spliced, v), 1.0 + 1e-6);
+  // Against the same splice with the second timing starting at zero acceleration.
+  const TimingResult jump = time_path(moving_request(rest, 0.8, 0.0, 0.0, 0.0));
+  ASSERT_TRUE(jump.ok()) << jump.message;
+  kin::TimedTrajectory jumped = first.trajectory;
+  for (size_t k = 1; k < jump.trajectory.samples.size(); ++k) {
+    kin::TrajectorySample s = jump.trajectory.samples[k];
+    s.t += t0;
+    jumped.samples.push_back(s);
+  }
+  EXPECT_GT(sample_jerk_ratio(jumped, v), 2.0);
+}
+
+TEST(TimePath, AJerkLimitedStartThatCannotStopInTimeIsInfeasible) {
+  // Braking from 0.3 m/s at 0.5 m/s^2 takes 0.09 m, with the jerk ramps 0.12 m.
+  const TimingResult r = time_path(moving_request(straight(0.1), 0.3, 0.0, 0.0, 0.0));
+  EXPECT_EQ(r.status, TimingStatus::Infeasible);
+  EXPECT_NE(r.message.find("cannot be reached"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.trajectory.samples.empty());
+  // At rest the vehicle can only start forwards and stop from forwards.
+  const TimingResult backwards = time_path(moving_request(straight(1.0), 0.0, -0.1, 0.0, 0.0));
+  EXPECT_EQ(backwards.status, TimingStatus::InvalidRequest);
+  EXPECT_NE(backwards.message.find("start_accel"), std::string::npos) << backwards.message;
+  const TimingResult end_backwards = time_path(moving_request(straight(1.0), 0.0, 0.0, 0.0, 0.1));
+  EXPECT_EQ(end_backwards.status, TimingStatus::InvalidRequest);
+  EXPECT_NE(end_backwards.message.find("end_accel"), std::string::npos) << end_backwards.message;
 }
 
 TEST(TimePath, BadRequestsSayWhatIsWrong) {

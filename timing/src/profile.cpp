@@ -100,13 +100,11 @@ double profile_duration(const std::vector<PieceProfile>& pieces) {
   return t;
 }
 
-namespace {
-
 // One output sample at path position s with path speed sdot and acceleration sddot (unscaled
 // time; k stretches it), and its world acceleration when asked for. `inverse_jacobian` is
 // kin::inverse_jacobian(geometry), computed once per resampling: world_to_actuator(geometry, theta) is
 // inverse_jacobian * world_to_body(theta).
-void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration, const PathSpline& path,
+void append_path_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration, const PathSpline& path,
                    const Eigen::Matrix3d& inverse_jacobian, double t, double s, double sdot, double sddot, double k) {
   Eigen::Vector3d q, dq, ddq;
   path.evaluate(s, q, dq, ddq);
@@ -123,7 +121,7 @@ void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* wor
 
 // Number of whole dt steps in `total` (s); room in `traj` and `world_acceleration` for their samples.
 // Throws std::length_error above kMaxTrajectorySamples, before allocating.
-size_t sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration) {
+size_t reserve_sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration) {
   const double count = std::ceil(total / dt - 1e-9);
   if (!(count < static_cast<double>(kMaxTrajectorySamples)))
     throw std::length_error("dt = " + std::to_string(dt) + " s would give more than " +
@@ -137,6 +135,8 @@ size_t sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::ve
   }
   return steps;
 }
+
+namespace {
 
 // resample() with the jerk window W: piece j occupies [start_j, start_j + T_j + W] (unscaled time).
 kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, const kin::Geometry& geometry,
@@ -152,7 +152,7 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
   }
   const double total = start.back() * k;
   kin::TimedTrajectory traj;
-  const size_t steps = sample_steps(total, dt, traj, world_acceleration);
+  const size_t steps = reserve_sample_steps(total, dt, traj, world_acceleration);
   const Eigen::Matrix3d inverse_jacobian = kin::inverse_jacobian(geometry);
   size_t piece = 0;
   auto emit = [&](double t_out) {
@@ -166,7 +166,7 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
     const PieceProfile& p = pieces[piece];
     const double s = std::clamp((i1 - i0) / w, 0.0, p.s.back());
     const double sdot = std::max((s1 - s0) / w, 0.0), sddot = (v1 - v0) / w;
-    append_sample(traj, world_acceleration, *p.path, inverse_jacobian, t_out, s, sdot, sddot, k);
+    append_path_sample(traj, world_acceleration, *p.path, inverse_jacobian, t_out, s, sdot, sddot, k);
     if (origins) origins->push_back(SampleOrigin{static_cast<int>(piece), s0, s1});
   };
   for (size_t sample = 0; sample < steps; ++sample) emit(sample * dt);
@@ -187,10 +187,10 @@ kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin
   const double total = profile_duration(pieces) * k;
   if (!std::isfinite(total)) throw std::invalid_argument("resample: the profile has an interval at rest at both ends");
   kin::TimedTrajectory traj;
-  const size_t steps = sample_steps(total, dt, traj, world_acceleration);
+  const size_t steps = reserve_sample_steps(total, dt, traj, world_acceleration);
   const Eigen::Matrix3d inverse_jacobian = kin::inverse_jacobian(geometry);
   auto emit = [&](double t, const PathSpline& path, double s, double sdot, double sddot) {
-    append_sample(traj, world_acceleration, path, inverse_jacobian, t, s, sdot, sddot, k);
+    append_path_sample(traj, world_acceleration, path, inverse_jacobian, t, s, sdot, sddot, k);
   };
 
   size_t sample = 0;

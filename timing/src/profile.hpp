@@ -53,6 +53,17 @@ kinematics::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, co
                                      std::vector<Eigen::Vector3d>* world_acceleration = nullptr,
                                      double jerk_window = 0.0, std::vector<SampleOrigin>* origins = nullptr);
 
+/// One output sample at path position s with path speed sdot and acceleration sddot (unscaled time; the
+/// time scale k divides speeds by k and accelerations by k^2), appended to `traj`, and its world
+/// acceleration to `world_acceleration` when given. `inverse_jacobian`: kin::inverse_jacobian(geometry).
+void append_path_sample(kinematics::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration,
+                        const PathSpline& path, const Eigen::Matrix3d& inverse_jacobian, double t, double s,
+                        double sdot, double sddot, double k);
+/// Number of whole dt steps in `total` (s), with room reserved for their samples (and accelerations).
+/// Throws std::length_error above kMaxTrajectorySamples, before allocating.
+size_t reserve_sample_steps(double total, double dt, kinematics::TimedTrajectory& traj,
+                            std::vector<Eigen::Vector3d>* world_acceleration);
+
 /// Duration of the profile resampled with `jerk_window` W at time scale 1: profile_duration + W per piece.
 double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window);
 

@@ -4,6 +4,7 @@
 #include "path_spline.hpp"
 #include "profile.hpp"
 #include "reachability.hpp"
+#include "s_curve.hpp"
 #include "ipopt_solver.hpp"
 #include "trapezoid.hpp"
 
@@ -50,6 +51,7 @@ const char* to_string(TimingFallback f) {
     case TimingFallback::None: return "none";
     case TimingFallback::IpoptFailed: return "ipopt failed";
     case TimingFallback::IpoptGridTooCoarse: return "ipopt grid too coarse";
+    case TimingFallback::JerkSmoothing: return "jerk smoothing";
   }
   return "unknown";
 }
@@ -59,6 +61,10 @@ std::string TimingRequest::validate() const {
   if (!(dt > 0.0) || !std::isfinite(dt)) return "dt must be positive and finite";
   if (!(start_speed >= 0.0) || !std::isfinite(start_speed)) return "start_speed must be >= 0 and finite";
   if (!(end_speed >= 0.0) || !std::isfinite(end_speed)) return "end_speed must be >= 0 and finite";
+  if (!std::isfinite(start_accel)) return "start_accel must be finite";
+  if (!std::isfinite(end_accel)) return "end_accel must be finite";
+  if (start_speed == 0.0 && start_accel < 0.0) return "start_accel must be >= 0 when starting at rest (start_speed 0)";
+  if (end_speed == 0.0 && end_accel > 0.0) return "end_accel must be <= 0 when stopping at rest (end_speed 0)";
   if (grid_points != 0 && grid_points < 3) return "grid_points must be 0 (automatic) or >= 3";
   if (!(corner_angle > 0.0 && corner_angle <= 3.14159265358979323846)) return "corner_angle must be in (0, pi]";
   if (!(ipopt_max_time > 0.0)) return "ipopt_max_time must be positive";
@@ -236,6 +242,14 @@ struct Pipeline {
   /// The fine reachability grids and profiles, which the jerk stage re-solves (not for the baselines).
   Pieces fine;
   bool resolvable = false;
+  /// The time-optimal S-curve of every piece when all have a constant actuator map (s_curve_stage);
+  /// empty otherwise. When set, it is the trajectory, not `profiles`.
+  std::vector<JerkProfile> s_curves;
+
+  bool moving_boundary() const {
+    return request.start_speed > 0.0 || request.end_speed > 0.0 || request.start_accel != 0.0 ||
+           request.end_accel != 0.0;
+  }
 
   void set_profiles(const Pieces& pieces) {
     for (size_t k = 0; k < splines.size(); ++k) profiles[k] = PieceProfile{splines[k], pieces.grids[k].s, pieces.b[k]};
@@ -509,17 +523,75 @@ StageOutcome check_sample_count(const Pipeline& p) {
   return std::nullopt;
 }
 
-// Stage 4a: whether the jerk limits can be met by smoothing at all, and the first smoothing window W.
+// The S-curve of every piece, or nothing when some piece's actuator map is not constant (its rows
+// differ along it or depend on sdot^2). Boundary states apply to the first and last piece; the pieces
+// meet at rest.
+std::optional<std::vector<JerkProfile>> s_curve_profiles(const Pipeline& p, std::string& why) {
+  const TimingRequest& request = p.request;
+  std::vector<ScalarLimits> limits;
+  for (const TimingGrid& g : p.fine.grids) {
+    std::optional<ScalarLimits> l = uniform_piece_limits(g, request.vehicle);
+    if (!l) return std::nullopt;
+    limits.push_back(*l);
+  }
+  std::vector<JerkProfile> out;
+  const size_t n = p.splines.size();
+  for (size_t k = 0; k < n; ++k) {
+    const PathState start = k == 0 ? PathState{request.start_speed, request.start_accel} : PathState{};
+    const PathState end = k + 1 == n ? PathState{request.end_speed, request.end_accel} : PathState{};
+    std::optional<std::vector<JerkSegment>> segments = s_curve_segments(p.splines[k]->length(), start, end, limits[k], why);
+    if (!segments) {
+      if (n > 1) why += " (path piece " + std::to_string(k + 1) + ")";
+      return std::vector<JerkProfile>{};
+    }
+    out.push_back(JerkProfile{p.splines[k], start, std::move(*segments)});
+  }
+  return out;
+}
+
+// Stage 4a (jerk): where every piece has a constant actuator map (a straight line at a fixed heading, a
+// spin in place) the jerk-limited optimum is the S-curve in closed form (s_curve.hpp). It is checked like
+// every trajectory; if it breaks a limit (the back-EMF while accelerating near top speed), the smoothing
+// below takes over and `fallback` says so. `checked` as for jerk_slow_downs.
+StageOutcome s_curve_stage(Pipeline& p, std::vector<Eigen::Vector3d>& acceleration, bool& checked) {
+  TimingResult& result = p.result;
+  const kin::Vehicle& vehicle = p.request.vehicle;
+  std::string why;
+  std::optional<std::vector<JerkProfile>> curves = s_curve_profiles(p, why);
+  if (!curves) return std::nullopt;
+  if (curves->empty()) return Failure{TimingStatus::Infeasible, "infeasible: " + why};
+  try {
+    result.trajectory = resample_jerk_profiles(*curves, vehicle.geometry, p.request.dt, 1.0, &acceleration);
+  } catch (const std::length_error& e) {
+    return Failure{TimingStatus::InvalidRequest, e.what()};
+  }
+  result.limits = check_limits(result.trajectory, acceleration, p.constraints, vehicle, true);
+  if (result.limits.max_ratio > 1.0 + kCheckTolerance) {
+    std::ostringstream reason;
+    reason << "the S-curve broke " << result.limits.worst_limit << " (" << result.limits.max_ratio
+           << " times its limit)";
+    result.fallback = TimingFallback::JerkSmoothing;
+    result.fallback_reason = reason.str();
+    return std::nullopt;
+  }
+  p.s_curves = std::move(*curves);
+  checked = true;
+  result.solver = "s-curve";
+  return std::nullopt;
+}
+
+// Stage 4b: whether the jerk limits can be met by smoothing at all, and the first smoothing window W.
 // W = accel / jerk turns a start or stop into the time-optimal S-curve, but a switch from full
 // acceleration to full braking (or back) needs twice that: the window doubles (in jerk_slow_downs)
 // unless the solver's own profile passes with the short one.
 StageOutcome jerk_window_stage(Pipeline& p, bool jerk, double& window) {
   const TimingRequest& request = p.request;
   const TimingResult& result = p.result;
-  if (jerk && (request.start_speed > 0.0 || request.end_speed > 0.0))
+  if (jerk && p.moving_boundary())
     return Failure{TimingStatus::InvalidRequest,
-                   "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only: start_speed and end_speed must "
-                   "be 0 (or do not enforce the jerk limits)"};
+                   "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only on this path: start and end "
+                   "speed and acceleration must be 0 unless every piece is a straight line at a fixed heading or a "
+                   "spin in place (or do not enforce the jerk limits)"};
   window = jerk ? jerk_window(request.vehicle) : 0.0;
   if (jerk && smoothed_duration(p.profiles, window) > request.max_slow_down * result.optimum_duration) {
     std::ostringstream m;
@@ -612,7 +684,7 @@ bool apply_jerk_caps(Pipeline& p, const JerkCaps& caps) {
   return changed;
 }
 
-// Stage 4b, jerk: the profile smoothed over `window` (profile.hpp); if that breaks a limit, the window
+// Stage 4c, jerk: the profile smoothed over `window` (profile.hpp); if that breaks a limit, the window
 // doubles and local slow-downs follow where the smoothed trajectory still breaks one: new speed caps on
 // the fine grid points that the failing samples average over, and reachability solves the piece again
 // there. `checked`: whether the stage ended right after a check: then result.trajectory and
@@ -667,7 +739,9 @@ StageOutcome enforce_limits(Pipeline& p, bool checked, bool jerk, double window,
   for (int attempt = 0;; ++attempt) {
     if (attempt > 0 || !checked) {
       try {
-        result.trajectory = resample(p.profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
+        result.trajectory = p.s_curves.empty()
+                                ? resample(p.profiles, vehicle.geometry, request.dt, scale, &acceleration, window)
+                                : resample_jerk_profiles(p.s_curves, vehicle.geometry, request.dt, scale, &acceleration);
       } catch (const std::length_error& e) {
         return Failure{TimingStatus::InvalidRequest, e.what()};
       } catch (const std::exception& e) {
@@ -707,7 +781,11 @@ void finish(Pipeline& p, bool jerk) {
   if (jerk) {
     std::ostringstream m;
     if (!result.message.empty()) m << result.message << "; ";
-    m << "jerk-limited: smoothed over " << window << " s";
+    if (!p.s_curves.empty())
+      m << "jerk-limited: the time-optimal S-curve (closed form)";
+    else
+      m << "jerk-limited: smoothed over " << window << " s";
+    if (result.fallback == TimingFallback::JerkSmoothing) m << " (" << result.fallback_reason << ")";
     if (result.jerk_slowdowns > 0) m << ", " << result.jerk_slowdowns << " rounds of local slow-down";
     m << ", " << (result.trajectory.duration() / result.optimum_duration - 1.0) * 100.0
       << "% longer than the jerk-free optimum";
@@ -740,11 +818,15 @@ TimingResult time_path(const TimingRequest& request) {
   if (StageOutcome f = check_sample_count(p)) return fail(*f);
   const bool jerk = request.enforce_jerk && has_jerk_limits(request.vehicle);
   double window = 0.0;
-  if (StageOutcome f = jerk_window_stage(p, jerk, window)) return fail(*f);
   std::vector<Eigen::Vector3d> acceleration;
   bool checked = false;
   if (jerk && p.resolvable)
-    if (StageOutcome f = jerk_slow_downs(p, window, acceleration, checked)) return fail(*f);
+    if (StageOutcome f = s_curve_stage(p, acceleration, checked)) return fail(*f);
+  if (p.s_curves.empty()) {
+    if (StageOutcome f = jerk_window_stage(p, jerk, window)) return fail(*f);
+    if (jerk && p.resolvable)
+      if (StageOutcome f = jerk_slow_downs(p, window, acceleration, checked)) return fail(*f);
+  }
   if (StageOutcome f = enforce_limits(p, checked, jerk, window, acceleration)) return fail(*f);
   finish(p, jerk);
   p.result.total_time_s = seconds_since(t_start);

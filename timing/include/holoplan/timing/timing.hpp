@@ -13,10 +13,13 @@
 /// Every returned trajectory has passed the final check of all enforced limits on its samples
 /// (ratio <= 1 + 1e-6); if the grid solution overshoots a limit between grid points, the whole
 /// trajectory is slowed uniformly by the factor `time_scale` (>= 1) until it passes.
-/// Jerk limits (rod_jerk, sprocket_jerk), when the vehicle file gives them and `enforce_jerk`: the
-/// solver's profile is smoothed by a moving average over a window of accel / jerk seconds per
-/// rest-to-rest piece (the time-optimal S-curve on a straight line), widened and followed by local
-/// slow-downs where that still breaks a limit; the final check then includes the jerk.
+/// Jerk limits (rod_jerk, sprocket_jerk), when the vehicle file gives them and `enforce_jerk`: where
+/// every piece has a constant actuator map (a straight line at a fixed heading, a spin in place) the
+/// trajectory is the exact time-optimal S-curve under the limits reduced to path speed, acceleration
+/// and jerk (solver "s-curve"), from the start state to the end state (speed and acceleration);
+/// elsewhere the solver's profile is smoothed by a moving average over a window of accel / jerk
+/// seconds per rest-to-rest piece, widened and followed by local slow-downs where that still breaks a
+/// limit. The final check then includes the jerk.
 ///
 /// Solvers: reachability on a fine grid (TOPP-RA style, no dependency); Ipopt on a coarser grid placed
 /// where the reachability profile bends and warm-started from it, falling back to the fine grid's
@@ -61,8 +64,9 @@ enum class TimingFallback {
   None,
   IpoptFailed,         ///< Ipopt failed or had no warm start: the fine grid's reachability profile is used
   IpoptGridTooCoarse,  ///< Ipopt's largest grid was too coarse to get near the fine grid's optimum: ditto
+  JerkSmoothing,       ///< the S-curve broke a limit (e.g. the supply voltage): the jerk smoothing is used
 };
-/// "none", "ipopt failed", "ipopt grid too coarse".
+/// "none", "ipopt failed", "ipopt grid too coarse", "jerk smoothing".
 const char* to_string(TimingFallback f);
 
 struct TimingRequest {
@@ -72,6 +76,14 @@ struct TimingRequest {
   Solver solver = Solver::Ipopt;
   double start_speed = 0.0;  ///< sdot at the first pose, path metres/s (0: start at rest)
   double end_speed = 0.0;    ///< sdot at the last pose, path metres/s (0: stop at rest)
+  /// sddot at the first and the last pose, path metres/s^2, for a motion that starts or ends moving
+  /// (e.g. retiming from the state the vehicle is in): with jerk limits the trajectory starts and ends
+  /// with exactly these accelerations, so a splice of two timings is continuous in path speed and
+  /// acceleration. Without jerk limits the acceleration may jump and these are ignored. At rest the
+  /// start acceleration must be >= 0 and the end acceleration <= 0. With jerk limits a moving start or
+  /// end needs every piece to have a constant actuator map (the S-curve); elsewhere it is refused.
+  double start_accel = 0.0;
+  double end_accel = 0.0;
   int grid_points = 0;       ///< total grid points; 0 = automatic (Ipopt 200, reachability 1000)
   double corner_angle = 0.7853981633974483;  ///< rad: a sharper turn at a pose is a rest stop
   /// Indices of path poses where the vehicle also comes to rest, ascending (the ends are ignored).
@@ -79,7 +91,7 @@ struct TimingRequest {
   bool use_motor_model = true;      ///< use vehicle.motor and vehicle.inertia when present
   double ipopt_max_time = 5.0;      ///< s, Ipopt's max_cpu_time per solve (a safety net)
   int ipopt_max_iterations = 200;   ///< Ipopt's max_iter per solve
-  /// Enforce rod_jerk / sprocket_jerk when the vehicle file gives them (rest-to-rest motions only).
+  /// Enforce rod_jerk / sprocket_jerk when the vehicle file gives them.
   bool enforce_jerk = true;
   /// The trajectory may take at most this many times the jerk-free optimum's duration (smoothing for
   /// jerk, local and uniform slow-downs); beyond that the timing fails (LimitCheckFailed), e.g. when jerk
@@ -94,7 +106,7 @@ struct TimingResult {
   TimingStatus status = TimingStatus::InvalidRequest;
   kinematics::TimedTrajectory trajectory;  ///< empty unless ok()
   double duration = 0.0;                   ///< s
-  std::string solver;              ///< what produced the trajectory, e.g. "ipopt", "reachability (ipopt failed: ...)"
+  std::string solver;              ///< what produced the trajectory, e.g. "ipopt", "reachability (ipopt failed: ...)", "s-curve"
   TimingFallback fallback = TimingFallback::None;  ///< set when `solver` is not the requested one
   std::string fallback_reason;     ///< why, e.g. Ipopt's status name; empty without a fallback
   int grid_points = 0;             ///< grid points of the solver that produced it

@@ -1,0 +1,227 @@
+#include "s_curve.hpp"
+
+#include "profile.hpp"
+
+#include "holoplan/kinematics/jacobian.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace holoplan::timing {
+namespace kin = holoplan::kinematics;
+
+namespace {
+
+constexpr double kUniformTolerance = 1e-9;  // relative: rows this close count as the same
+constexpr double kRowTolerance = 1e-6;      // relative: a sdot^2 term this small is round-off
+constexpr int kBisections = 200;            // the peak speed's bisection runs to round-off
+
+bool same(double x, double y) { return std::abs(x - y) <= kUniformTolerance * std::max({std::abs(x), std::abs(y), 1e-300}); }
+
+// u = A(theta) q' (actuator rates per path metre/s) at a point.
+Eigen::Vector3d actuator_map(const PathPoint& p, const kin::Vehicle& v) {
+  return kin::world_to_actuator(v.geometry, p.q.z()) * p.dq;
+}
+
+// Every point has the first point's q', u and speed bound, and q'' = 0: then every row is the first
+// point's, without a sdot^2 term (compared as vectors: a component that should be zero is round-off).
+bool map_uniform(const TimingGrid& g, const kin::Vehicle& v) {
+  const double length = g.s.back() - g.s.front();
+  const Eigen::Vector3d u0 = actuator_map(g.points[0], v), dq0 = g.points[0].dq;
+  for (int i = 0; i < g.size(); ++i) {
+    const PathPoint& p = g.points[i];
+    if (!same(g.max_b[i], g.max_b[0]) || (p.dq - dq0).norm() > kUniformTolerance * dq0.norm() ||
+        (actuator_map(p, v) - u0).norm() > kUniformTolerance * u0.norm() ||
+        p.ddq.norm() * length > kUniformTolerance * dq0.norm())
+      return false;
+  }
+  return true;
+}
+
+// The smallest jerk_limit_j / |u_j| over the jerk-limited actuators that move on the piece.
+double path_jerk_limit(const PathPoint& p, const kin::Vehicle& v) {
+  const Eigen::Vector3d u = actuator_map(p, v);
+  const std::optional<double> limit[3] = {v.limits.rod_jerk, v.limits.sprocket_jerk, v.limits.sprocket_jerk};
+  double jerk = std::numeric_limits<double>::infinity();
+  const double scale = u.cwiseAbs().maxCoeff();
+  for (int j = 0; j < 3; ++j)
+    if (limit[j] && std::abs(u[j]) > kUniformTolerance * scale) jerk = std::min(jerk, *limit[j] / std::abs(u[j]));
+  return jerk;
+}
+
+// State after a segment.
+void advance(double& s, double& v, double& a, const JerkSegment& g) {
+  const double h = g.duration;
+  s += v * h + a * h * h / 2.0 + g.jerk * h * h * h / 6.0;
+  v += a * h + g.jerk * h * h / 2.0;
+  a += g.jerk * h;
+}
+
+// Length covered by `segments` from speed v and acceleration a.
+double covered(double v, double a, const std::vector<JerkSegment>& segments) {
+  double s = 0.0;
+  for (const JerkSegment& g : segments) advance(s, v, a, g);
+  return s;
+}
+
+// The least speed over `segments` from (v, a): at the segment ends and where a crosses zero inside one.
+double least_speed(double v, double a, const std::vector<JerkSegment>& segments) {
+  double least = v, s = 0.0;
+  for (const JerkSegment& g : segments) {
+    if (g.jerk != 0.0) {
+      const double t0 = -a / g.jerk;
+      if (t0 > 0.0 && t0 < g.duration) least = std::min(least, v + a * t0 + g.jerk * t0 * t0 / 2.0);
+    }
+    advance(s, v, a, g);
+    least = std::min(least, v);
+  }
+  return least;
+}
+
+// The fastest change from speed v0 with acceleration a0 to speed v1 with zero acceleration: the
+// acceleration ramps at full jerk towards a peak (capped at the limit, held there), then back to zero.
+// The direction is set by the speed reached when a0 is ramped to zero at once.
+std::vector<JerkSegment> velocity_change(double v0, double a0, double v1, const ScalarLimits& l) {
+  const double j = l.jerk, amax = l.accel;
+  const double at_zero = v0 + a0 * std::abs(a0) / (2.0 * j);
+  const double sign = v1 >= at_zero ? 1.0 : -1.0;
+  const double dv = sign * (v1 - v0), a = sign * a0;  // mirrored: a speed rise
+  double peak = std::sqrt(std::max(j * dv + a * a / 2.0, 0.0));
+  double hold = 0.0;
+  if (peak > amax) {
+    peak = amax;
+    hold = std::max((dv - (2.0 * amax * amax - a * a) / (2.0 * j)) / amax, 0.0);
+  }
+  return {{std::max((peak - a) / j, 0.0), sign * j}, {hold, 0.0}, {peak / j, -sign * j}};
+}
+
+// Time reversal of a change from (v1, -a1) to (vp, 0): from (vp, 0) to (v1, a1). Speeds run backwards,
+// accelerations change sign, jerks keep theirs.
+std::vector<JerkSegment> reversed(std::vector<JerkSegment> segments) {
+  std::reverse(segments.begin(), segments.end());
+  return segments;
+}
+
+struct TwoPhases {
+  std::vector<JerkSegment> up, down;
+  double length = 0.0;
+};
+
+TwoPhases phases_through(double peak, PathState start, PathState end, const ScalarLimits& l) {
+  TwoPhases p;
+  p.up = velocity_change(start.speed, start.accel, peak, l);
+  p.down = reversed(velocity_change(end.speed, -end.accel, peak, l));
+  p.length = covered(start.speed, start.accel, p.up) + covered(peak, 0.0, p.down);
+  return p;
+}
+
+}  // namespace
+
+double JerkProfile::duration() const {
+  double t = 0.0;
+  for (const JerkSegment& g : segments) t += g.duration;
+  return t;
+}
+
+void JerkProfile::at(double t, double& s, double& sdot, double& sddot) const {
+  s = 0.0;
+  sdot = start.speed;
+  sddot = start.accel;
+  double left = std::max(t, 0.0);
+  for (const JerkSegment& g : segments) {
+    const JerkSegment part{std::min(left, g.duration), g.jerk};
+    advance(s, sdot, sddot, part);
+    left -= part.duration;
+    if (left <= 0.0) break;
+  }
+  s = std::clamp(s, 0.0, path->length());
+  sdot = std::max(sdot, 0.0);
+}
+
+std::optional<ScalarLimits> uniform_piece_limits(const TimingGrid& grid, const kin::Vehicle& vehicle) {
+  if (grid.size() < 2 || !map_uniform(grid, vehicle)) return std::nullopt;
+  ScalarLimits l;
+  l.speed = std::sqrt(grid.max_b[0]);
+  l.accel = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < grid.rows_per_point; ++r) {
+    const ConstraintRow& row = grid.rows_at(0)[r];
+    const double bound = std::min(std::abs(row.lo), std::abs(row.hi));
+    if (std::abs(row.cb) * grid.max_b[0] > kRowTolerance * bound) return std::nullopt;
+    if (row.cv != 0.0) l.speed = std::min(l.speed, bound / std::abs(row.cv));  // back-EMF at zero acceleration
+    else if (row.ca != 0.0) l.accel = std::min(l.accel, bound / std::abs(row.ca));
+  }
+  l.jerk = path_jerk_limit(grid.points[0], vehicle);
+  if (!(l.speed > 0.0 && std::isfinite(l.speed) && l.accel > 0.0 && std::isfinite(l.accel) && l.jerk > 0.0 &&
+        std::isfinite(l.jerk)))
+    return std::nullopt;
+  return l;
+}
+
+std::optional<std::vector<JerkSegment>> s_curve_segments(double length, PathState start, PathState end,
+                                                         const ScalarLimits& l, std::string& why) {
+  const double tolerance = 1e-9;
+  if (start.speed > l.speed * (1.0 + tolerance) || end.speed > l.speed * (1.0 + tolerance) ||
+      std::abs(start.accel) > l.accel * (1.0 + tolerance) || std::abs(end.accel) > l.accel * (1.0 + tolerance)) {
+    std::ostringstream m;
+    m << "a boundary state is above the path's limits (path speed " << l.speed << " m/s, acceleration " << l.accel
+      << " m/s^2)";
+    why = m.str();
+    return std::nullopt;
+  }
+  start.speed = std::min(start.speed, l.speed);
+  end.speed = std::min(end.speed, l.speed);
+  TwoPhases best = phases_through(l.speed, start, end, l);
+  double cruise = 0.0;
+  if (best.length <= length) {
+    cruise = (length - best.length) / l.speed;
+  } else {
+    double lo = 0.0, hi = l.speed;
+    TwoPhases low = phases_through(lo, start, end, l);
+    if (low.length > length) {
+      why = "the end state cannot be reached within the path's length without reversing";
+      return std::nullopt;
+    }
+    for (int i = 0; i < kBisections && hi - lo > 0.0; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi) break;
+      (phases_through(mid, start, end, l).length <= length ? lo : hi) = mid;
+    }
+    best = phases_through(lo, start, end, l);
+  }
+  std::vector<JerkSegment> out;
+  for (const JerkSegment& g : best.up)
+    if (g.duration > 0.0) out.push_back(g);
+  if (cruise > 0.0) out.push_back({cruise, 0.0});
+  for (const JerkSegment& g : best.down)
+    if (g.duration > 0.0) out.push_back(g);
+  if (least_speed(start.speed, start.accel, out) < -tolerance * l.speed) {
+    why = "the start state would have to reverse along the path";
+    return std::nullopt;
+  }
+  return out;
+}
+
+kin::TimedTrajectory resample_jerk_profiles(const std::vector<JerkProfile>& pieces, const kin::Geometry& geometry,
+                                            double dt, double k, std::vector<Eigen::Vector3d>* world_acceleration) {
+  std::vector<double> start{0.0};
+  for (const JerkProfile& p : pieces) start.push_back(start.back() + p.duration());
+  const double total = start.back() * k;
+  kin::TimedTrajectory traj;
+  const size_t steps = reserve_sample_steps(total, dt, traj, world_acceleration);
+  const Eigen::Matrix3d inverse_jacobian = kin::inverse_jacobian(geometry);
+  size_t piece = 0;
+  auto emit = [&](double t_out) {
+    const double t = t_out / k;
+    while (piece + 1 < pieces.size() && t > start[piece + 1]) ++piece;
+    double s, sdot, sddot;
+    pieces[piece].at(t - start[piece], s, sdot, sddot);
+    append_path_sample(traj, world_acceleration, *pieces[piece].path, inverse_jacobian, t_out, s, sdot, sddot, k);
+  };
+  for (size_t sample = 0; sample < steps; ++sample) emit(sample * dt);
+  emit(std::max(total, traj.samples.empty() ? 0.0 : traj.samples.back().t));
+  return traj;
+}
+
+}  // namespace holoplan::timing
