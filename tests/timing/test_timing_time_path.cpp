@@ -604,6 +604,22 @@ TEST(TimePath, ASpliceOfTwoJerkLimitedTimingsIsContinuous) {
   EXPECT_GT(sample_jerk_ratio(jumped, v), 2.0);
 }
 
+// The S-curve bounds the back-EMF at zero acceleration only: where the supply voltage caps the cruise
+// speed, the end of the speed-up breaks it slightly (current and back-EMF add up), and the smoothing,
+// which the final check passes, is used instead; `fallback` says so.
+TEST(TimePath, AnSCurveThatBreaksTheSupplyVoltageFallsBackToTheSmoothing) {
+  kin::Vehicle v = factory_agv();
+  v.motor->supply_voltage = 20.0;  // cruise at 20 V / (K_e N / r) = 0.69 m/s along body x, below 1.2 m/s
+  const TimingResult r = run(straight(3.0), v, Solver::Reachability, true, true);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.fallback, TimingFallback::JerkSmoothing);
+  EXPECT_NE(r.fallback_reason.find("supply_voltage"), std::string::npos) << r.fallback_reason;
+  EXPECT_NE(r.solver, "s-curve");
+  EXPECT_GT(r.jerk_window, 0.0);
+  EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
+  EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
+}
+
 TEST(TimePath, AJerkLimitedStartThatCannotStopInTimeIsInfeasible) {
   // Braking from 0.3 m/s at 0.5 m/s^2 takes 0.09 m, with the jerk ramps 0.12 m.
   const TimingResult r = time_path(moving_request(straight(0.1), 0.3, 0.0, 0.0, 0.0));
