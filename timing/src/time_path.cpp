@@ -820,7 +820,7 @@ TimingResult time_path(const TimingRequest& request) {
   double window = 0.0;
   std::vector<Eigen::Vector3d> acceleration;
   bool checked = false;
-  if (jerk && p.resolvable)
+  if (jerk && p.resolvable && request.exact_s_curve)
     if (StageOutcome f = s_curve_stage(p, acceleration, checked)) return fail(*f);
   if (p.s_curves.empty()) {
     if (StageOutcome f = jerk_window_stage(p, jerk, window)) return fail(*f);

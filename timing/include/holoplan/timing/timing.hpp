@@ -93,6 +93,9 @@ struct TimingRequest {
   int ipopt_max_iterations = 200;   ///< Ipopt's max_iter per solve
   /// Enforce rod_jerk / sprocket_jerk when the vehicle file gives them.
   bool enforce_jerk = true;
+  /// With jerk limits: the exact S-curve where every piece has a constant actuator map (false: the
+  /// smoothing there too, e.g. to compare the two).
+  bool exact_s_curve = true;
   /// The trajectory may take at most this many times the jerk-free optimum's duration (smoothing for
   /// jerk, local and uniform slow-downs); beyond that the timing fails (LimitCheckFailed), e.g. when jerk
   /// limits are far too small for the acceleration limits (or the move is very short).
