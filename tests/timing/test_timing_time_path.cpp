@@ -446,10 +446,11 @@ TEST(TimePath, JerkLimitedTrajectoriesKeepEveryLimitIncludingJerk) {
       ASSERT_TRUE(r.ok()) << r.message;
       EXPECT_TRUE(r.limits.jerk_enforced);
       // A spin in place has a constant actuator map: the S-curve, no smoothing window.
-      if (std::string(c.name) == "spin")
+      if (std::string(c.name) == "spin") {
         EXPECT_EQ(r.solver, "s-curve");
-      else
+      } else {
         EXPECT_GT(r.jerk_window, 0.0);
+      }
       EXPECT_LE(r.max_limit_ratio, 1.0 + 1e-6);
       EXPECT_LE(r.limits.jerk, 1.0 + 1e-6);
       EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace holoplan::timing {
 namespace kin = holoplan::kinematics;
@@ -66,18 +67,24 @@ double covered(double v, double a, const std::vector<JerkSegment>& segments) {
   return s;
 }
 
-// The least speed over `segments` from (v, a): at the segment ends and where a crosses zero inside one.
-double least_speed(double v, double a, const std::vector<JerkSegment>& segments) {
-  double least = v, s = 0.0;
+// The least and the largest speed over `segments` from (v, a): at the segment ends and where a crosses
+// zero inside one.
+std::pair<double, double> speed_range(double v, double a, const std::vector<JerkSegment>& segments) {
+  double least = v, most = v, s = 0.0;
   for (const JerkSegment& g : segments) {
     if (g.jerk != 0.0) {
       const double t0 = -a / g.jerk;
-      if (t0 > 0.0 && t0 < g.duration) least = std::min(least, v + a * t0 + g.jerk * t0 * t0 / 2.0);
+      if (t0 > 0.0 && t0 < g.duration) {
+        const double extreme = v + a * t0 + g.jerk * t0 * t0 / 2.0;
+        least = std::min(least, extreme);
+        most = std::max(most, extreme);
+      }
     }
     advance(s, v, a, g);
     least = std::min(least, v);
+    most = std::max(most, v);
   }
-  return least;
+  return {least, most};
 }
 
 // The fastest change from speed v0 with acceleration a0 to speed v1 with zero acceleration: the
@@ -115,6 +122,38 @@ TwoPhases phases_through(double peak, PathState start, PathState end, const Scal
   p.down = reversed(velocity_change(end.speed, -end.accel, peak, l));
   p.length = covered(start.speed, start.accel, p.up) + covered(peak, 0.0, p.down);
   return p;
+}
+
+// The peak speed in [0, limits.speed] with the shortest two phases (golden-section search; the covered
+// length is unimodal in the peak speed).
+double shortest_peak(PathState start, PathState end, const ScalarLimits& l) {
+  const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
+  double a = 0.0, b = l.speed;
+  double c = b - ratio * (b - a), d = a + ratio * (b - a);
+  double fc = phases_through(c, start, end, l).length, fd = phases_through(d, start, end, l).length;
+  for (int i = 0; i < kBisections && b - a > 1e-15 * l.speed; ++i) {
+    if (fc <= fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - ratio * (b - a);
+      fc = phases_through(c, start, end, l).length;
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + ratio * (b - a);
+      fd = phases_through(d, start, end, l).length;
+    }
+  }
+  // The ends of the interval may be better than its interior (a monotonic length).
+  double best = 0.5 * (a + b), best_length = phases_through(best, start, end, l).length;
+  for (double x : {0.0, l.speed})
+    if (const double len = phases_through(x, start, end, l).length; len < best_length) {
+      best = x;
+      best_length = len;
+    }
+  return best;
 }
 
 }  // namespace
@@ -177,9 +216,11 @@ std::optional<std::vector<JerkSegment>> s_curve_segments(double length, PathStat
   if (best.length <= length) {
     cruise = (length - best.length) / l.speed;
   } else {
-    double lo = 0.0, hi = l.speed;
-    TwoPhases low = phases_through(lo, start, end, l);
-    if (low.length > length) {
+    // The covered length falls and then rises with the peak speed (a low peak brakes and speeds up
+    // again): the shortest motion is at its minimum, and the fastest that fits the path is where the
+    // rising branch meets the length.
+    double lo = shortest_peak(start, end, l), hi = l.speed;
+    if (phases_through(lo, start, end, l).length > length * (1.0 + tolerance)) {
       why = "the end state cannot be reached within the path's length without reversing";
       return std::nullopt;
     }
@@ -196,8 +237,15 @@ std::optional<std::vector<JerkSegment>> s_curve_segments(double length, PathStat
   if (cruise > 0.0) out.push_back({cruise, 0.0});
   for (const JerkSegment& g : best.down)
     if (g.duration > 0.0) out.push_back(g);
-  if (least_speed(start.speed, start.accel, out) < -tolerance * l.speed) {
-    why = "the start state would have to reverse along the path";
+  // A start that accelerates (or an end reached braking) too close to the top speed overshoots it while
+  // the acceleration ramps to zero; one that brakes too close to rest would reverse.
+  const auto [least, most] = speed_range(start.speed, start.accel, out);
+  if (least < -tolerance * l.speed) {
+    why = "the start or end state would have to reverse along the path";
+    return std::nullopt;
+  }
+  if (most > l.speed * (1.0 + tolerance)) {
+    why = "the start or end state overshoots the path's speed limit while its acceleration ramps to zero";
     return std::nullopt;
   }
   return out;
