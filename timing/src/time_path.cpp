@@ -591,7 +591,8 @@ StageOutcome jerk_window_stage(Pipeline& p, bool jerk, double& window) {
     return Failure{TimingStatus::InvalidRequest,
                    "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only on this path: start and end "
                    "speed and acceleration must be 0 unless every piece is a straight line at a fixed heading or a "
-                   "spin in place (or do not enforce the jerk limits)"};
+                   "spin in place (or do not enforce the jerk limits)" +
+                       (result.fallback == TimingFallback::JerkSmoothing ? "; " + result.fallback_reason : std::string())};
   window = jerk ? jerk_window(request.vehicle) : 0.0;
   if (jerk && smoothed_duration(p.profiles, window) > request.max_slow_down * result.optimum_duration) {
     std::ostringstream m;
