@@ -621,6 +621,48 @@ TEST(TimePath, AnSCurveThatBreaksTheSupplyVoltageFallsBackToTheSmoothing) {
   EXPECT_LE(sample_jerk_ratio(r.trajectory, v), 1.0 + 1e-6);
 }
 
+// A planner path's docking piece (split off at a sharp corner) is straight up to the poses' rounding:
+// it gets the S-curve and the turning piece the smoothing. rack_1 -> cnc_1 was 29.99 s with the
+// smoothing on both pieces.
+TEST(TimePath, AStraightPieceOfAPlannerPathGetsTheSCurveAndTheOthersTheSmoothing) {
+  const kin::Vehicle v = factory_agv();
+  for (const char* name : {"planner_rack_1_cnc_1.csv", "planner_dock_1_dock_2.csv"}) {
+    SCOPED_TRACE(name);
+    TimingRequest req;
+    req.path = planner_path(name);
+    req.vehicle = v;
+    const TimingResult mixed = time_path(req);
+    req.exact_s_curve = false;
+    const TimingResult smoothed = time_path(req);
+    ASSERT_TRUE(mixed.ok()) << mixed.message;
+    ASSERT_TRUE(smoothed.ok()) << smoothed.message;
+    EXPECT_NE(mixed.message.find("S-curve on 1 straight piece(s) of 2"), std::string::npos) << mixed.message;
+    EXPECT_LT(mixed.duration, smoothed.duration - 0.1);
+    EXPECT_LE(mixed.max_limit_ratio, 1.0 + 1e-6);
+    EXPECT_LE(sample_jerk_ratio(mixed.trajectory, v), 1.0 + 1e-6);
+    expect_samples_within_limits(mixed.trajectory, v, true);
+  }
+  // dock_1 -> dock_2 starts with its straight piece: it may start moving, and the smoothed piece after
+  // the rest stop is not affected.
+  TimingRequest req;
+  req.path = planner_path("planner_dock_1_dock_2.csv");
+  req.vehicle = v;
+  req.start_speed = 0.3;
+  req.start_accel = 0.1;
+  const TimingResult moving = time_path(req);
+  ASSERT_TRUE(moving.ok()) << moving.message;
+  // Up to the final check's uniform slow-down (time_scale, here below 1 + 1e-6), which scales it alike.
+  EXPECT_NEAR(std::hypot(moving.trajectory.samples.front().velocity.x_dot, moving.trajectory.samples.front().velocity.y_dot),
+              0.3 / moving.time_scale, 1e-9);
+  EXPECT_LT(moving.time_scale, 1.0 + 1e-5);
+  EXPECT_LE(moving.max_limit_ratio, 1.0 + 1e-6);
+  req.start_speed = req.start_accel = 0.0;
+  req.end_speed = 0.1;  // its last piece turns: refused
+  const TimingResult end_moving = time_path(req);
+  EXPECT_EQ(end_moving.status, TimingStatus::InvalidRequest);
+  EXPECT_NE(end_moving.message.find("rest-to-rest"), std::string::npos) << end_moving.message;
+}
+
 TEST(TimePath, AJerkLimitedStartThatCannotStopInTimeIsInfeasible) {
   // Braking from 0.3 m/s at 0.5 m/s^2 takes 0.09 m, with the jerk ramps 0.12 m.
   const TimingResult r = time_path(moving_request(straight(0.1), 0.3, 0.0, 0.0, 0.0));

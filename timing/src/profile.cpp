@@ -80,8 +80,17 @@ class PieceTimeline {
 
 }  // namespace
 
-double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window) {
-  return profile_duration(pieces) + jerk_window * static_cast<double>(pieces.size());
+namespace {
+// Whether `exact` gives piece k an S-curve.
+bool has_exact(const std::vector<JerkProfile>* exact, size_t k) { return exact && k < exact->size() && (*exact)[k].path; }
+}  // namespace
+
+double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window,
+                         const std::vector<JerkProfile>* exact) {
+  double t = 0.0;
+  for (size_t k = 0; k < pieces.size(); ++k)
+    t += has_exact(exact, k) ? (*exact)[k].duration() : profile_duration({pieces[k]}) + jerk_window;
+  return t;
 }
 
 bool has_jerk_limits(const kin::Vehicle& v) { return v.limits.rod_jerk.has_value() || v.limits.sprocket_jerk.has_value(); }
@@ -141,13 +150,19 @@ namespace {
 // resample() with the jerk window W: piece j occupies [start_j, start_j + T_j + W] (unscaled time).
 kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, const kin::Geometry& geometry,
                                        double dt, double k, std::vector<Eigen::Vector3d>* world_acceleration,
-                                       double w, std::vector<SampleOrigin>* origins) {
+                                       double w, std::vector<SampleOrigin>* origins,
+                                       const std::vector<JerkProfile>* exact) {
   std::vector<PieceTimeline> timelines;
   std::vector<double> start{0.0};
-  for (const PieceProfile& p : pieces) {
+  for (size_t j = 0; j < pieces.size(); ++j) {
+    const PieceProfile& p = pieces[j];
+    timelines.emplace_back(p);
+    if (has_exact(exact, j)) {
+      start.push_back(start.back() + (*exact)[j].duration());
+      continue;
+    }
     if (p.b.front() > 0.0 || p.b.back() > 0.0)
       throw std::invalid_argument("resample: the jerk window needs pieces that start and end at rest");
-    timelines.emplace_back(p);
     start.push_back(start.back() + timelines.back().duration() + w);
   }
   const double total = start.back() * k;
@@ -158,6 +173,13 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
   auto emit = [&](double t_out) {
     const double t = t_out / k;
     while (piece + 1 < pieces.size() && t > start[piece + 1]) ++piece;
+    if (has_exact(exact, piece)) {
+      double s, sdot, sddot;
+      (*exact)[piece].at(t - start[piece], s, sdot, sddot);
+      append_path_sample(traj, world_acceleration, *pieces[piece].path, inverse_jacobian, t_out, s, sdot, sddot, k);
+      if (origins) origins->push_back(SampleOrigin{static_cast<int>(piece), s, s});
+      return;
+    }
     const PieceTimeline& line = timelines[piece];
     const double tau = std::min(t - start[piece], line.duration() + w);
     double s1, v1, a1, i1, s0, v0, a0, i0;
@@ -178,11 +200,13 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
 
 kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin::Geometry& geometry, double dt,
                               double time_scale, std::vector<Eigen::Vector3d>* world_acceleration,
-                              double jerk_window, std::vector<SampleOrigin>* origins) {
+                              double jerk_window, std::vector<SampleOrigin>* origins,
+                              const std::vector<JerkProfile>* exact) {
   if (!(dt > 0.0)) throw std::invalid_argument("resample: dt must be positive");
   if (pieces.empty()) throw std::invalid_argument("resample: no pieces");
   if (origins) origins->clear();
-  if (jerk_window > 0.0) return resample_smoothed(pieces, geometry, dt, time_scale, world_acceleration, jerk_window, origins);
+  if (jerk_window > 0.0)
+    return resample_smoothed(pieces, geometry, dt, time_scale, world_acceleration, jerk_window, origins, exact);
   const double k = time_scale;
   const double total = profile_duration(pieces) * k;
   if (!std::isfinite(total)) throw std::invalid_argument("resample: the profile has an interval at rest at both ends");

@@ -17,6 +17,7 @@
 
 #include "constraint.hpp"
 #include "path_spline.hpp"
+#include "s_curve.hpp"
 
 #include <Eigen/Core>
 #include <memory>
@@ -48,10 +49,14 @@ struct SampleOrigin {
 /// jerks / k^3. `world_acceleration` (optional) receives (x_ddot, y_ddot, theta_ddot) per sample.
 /// `jerk_window` W > 0 (s) smooths every piece as in the file comment; it needs pieces that start and end
 /// at rest (throws std::invalid_argument otherwise). `origins` (optional) receives one entry per sample.
+/// `exact` (optional, with the jerk window, one per piece): a piece whose entry has a path is sampled from
+/// that S-curve instead of its smoothed profile (and takes the S-curve's duration; it may start or end
+/// moving when it is the first or last piece).
 kinematics::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kinematics::Geometry& geometry,
                                      double dt, double time_scale = 1.0,
                                      std::vector<Eigen::Vector3d>* world_acceleration = nullptr,
-                                     double jerk_window = 0.0, std::vector<SampleOrigin>* origins = nullptr);
+                                     double jerk_window = 0.0, std::vector<SampleOrigin>* origins = nullptr,
+                                     const std::vector<JerkProfile>* exact = nullptr);
 
 /// One output sample at path position s with path speed sdot and acceleration sddot (unscaled time; the
 /// time scale k divides speeds by k and accelerations by k^2), appended to `traj`, and its world
@@ -64,8 +69,10 @@ void append_path_sample(kinematics::TimedTrajectory& traj, std::vector<Eigen::Ve
 size_t reserve_sample_steps(double total, double dt, kinematics::TimedTrajectory& traj,
                             std::vector<Eigen::Vector3d>* world_acceleration);
 
-/// Duration of the profile resampled with `jerk_window` W at time scale 1: profile_duration + W per piece.
-double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window);
+/// Duration of the profile resampled with `jerk_window` W at time scale 1: profile_duration + W per piece
+/// (an S-curve's duration for the pieces that `exact` gives one).
+double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window,
+                         const std::vector<JerkProfile>* exact = nullptr);
 
 /// Checks every limit on the samples: each constraint's check() and check_step() (the same objects
 /// that bound the solver; vehicle_constraints(vehicle, use_motor_model)), and the jerk limits, which

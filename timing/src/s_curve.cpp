@@ -15,28 +15,47 @@ namespace kin = holoplan::kinematics;
 
 namespace {
 
-constexpr double kUniformTolerance = 1e-9;  // relative: rows this close count as the same
-constexpr double kRowTolerance = 1e-6;      // relative: a sdot^2 term this small is round-off
+constexpr double kUniformTolerance = 1e-9;  // relative: values this close count as the same
+// A piece counts as straight when u varies by at most this (relative) and |q''| L is at most this: the
+// planner's poses carry 1e-8 m of rounding, which bends a spline through 3 cm poses by |q''| ~ 1e-5.
+// The small sdot^2 terms left are bounded conservatively, and the S-curve is checked before use.
+constexpr double kStraightTolerance = 1e-3;
+// A row whose sdot^2 term takes more than this share of its bound at the largest b is not straight enough.
+constexpr double kBendTolerance = 1e-2;
 constexpr int kBisections = 200;            // the peak speed's bisection runs to round-off
 
-bool same(double x, double y) { return std::abs(x - y) <= kUniformTolerance * std::max({std::abs(x), std::abs(y), 1e-300}); }
 
 // u = A(theta) q' (actuator rates per path metre/s) at a point.
 Eigen::Vector3d actuator_map(const PathPoint& p, const kin::Vehicle& v) {
   return kin::world_to_actuator(v.geometry, p.q.z()) * p.dq;
 }
 
-// Every point has the first point's q', u and speed bound, and q'' = 0: then every row is the first
-// point's, without a sdot^2 term (compared as vectors: a component that should be zero is round-off).
+// Every point has nearly the first point's q' and u, and q'' nearly 0 (compared as vectors: a
+// component that should be zero is round-off).
 bool map_uniform(const TimingGrid& g, const kin::Vehicle& v) {
   const double length = g.s.back() - g.s.front();
   const Eigen::Vector3d u0 = actuator_map(g.points[0], v), dq0 = g.points[0].dq;
   for (int i = 0; i < g.size(); ++i) {
     const PathPoint& p = g.points[i];
-    if (!same(g.max_b[i], g.max_b[0]) || (p.dq - dq0).norm() > kUniformTolerance * dq0.norm() ||
-        (actuator_map(p, v) - u0).norm() > kUniformTolerance * u0.norm() ||
-        p.ddq.norm() * length > kUniformTolerance * dq0.norm())
+    if ((p.dq - dq0).norm() > kStraightTolerance * dq0.norm() ||
+        (actuator_map(p, v) - u0).norm() > kStraightTolerance * u0.norm() ||
+        p.ddq.norm() * length > kStraightTolerance * dq0.norm())
       return false;
+  }
+  return true;
+}
+
+// The point's scalar limits folded into `l` (the tightest over the points). A row's sdot^2 term, round-off
+// or the slight bend of a nearly straight piece, is taken from its bound at the largest b.
+bool fold_point_limits(const TimingGrid& grid, int i, ScalarLimits& l) {
+  l.speed = std::min(l.speed, std::sqrt(grid.max_b[i]));
+  for (int r = 0; r < grid.rows_per_point; ++r) {
+    const ConstraintRow& row = grid.rows_at(i)[r];
+    const double bound = std::min(std::abs(row.lo), std::abs(row.hi));
+    const double left = bound - std::abs(row.cb) * grid.max_b[i];
+    if (left < (1.0 - kBendTolerance) * bound) return false;
+    if (row.cv != 0.0) l.speed = std::min(l.speed, left / std::abs(row.cv));  // back-EMF at zero acceleration
+    else if (row.ca != 0.0) l.accel = std::min(l.accel, left / std::abs(row.ca));
   }
   return true;
 }
@@ -181,17 +200,12 @@ void JerkProfile::at(double t, double& s, double& sdot, double& sddot) const {
 
 std::optional<ScalarLimits> uniform_piece_limits(const TimingGrid& grid, const kin::Vehicle& vehicle) {
   if (grid.size() < 2 || !map_uniform(grid, vehicle)) return std::nullopt;
-  ScalarLimits l;
-  l.speed = std::sqrt(grid.max_b[0]);
-  l.accel = std::numeric_limits<double>::infinity();
-  for (int r = 0; r < grid.rows_per_point; ++r) {
-    const ConstraintRow& row = grid.rows_at(0)[r];
-    const double bound = std::min(std::abs(row.lo), std::abs(row.hi));
-    if (std::abs(row.cb) * grid.max_b[0] > kRowTolerance * bound) return std::nullopt;
-    if (row.cv != 0.0) l.speed = std::min(l.speed, bound / std::abs(row.cv));  // back-EMF at zero acceleration
-    else if (row.ca != 0.0) l.accel = std::min(l.accel, bound / std::abs(row.ca));
+  const double inf = std::numeric_limits<double>::infinity();
+  ScalarLimits l{inf, inf, inf};
+  for (int i = 0; i < grid.size(); ++i) {
+    if (!fold_point_limits(grid, i, l)) return std::nullopt;
+    l.jerk = std::min(l.jerk, path_jerk_limit(grid.points[i], vehicle));
   }
-  l.jerk = path_jerk_limit(grid.points[0], vehicle);
   if (!(l.speed > 0.0 && std::isfinite(l.speed) && l.accel > 0.0 && std::isfinite(l.accel) && l.jerk > 0.0 &&
         std::isfinite(l.jerk)))
     return std::nullopt;

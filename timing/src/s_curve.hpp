@@ -54,9 +54,11 @@ struct JerkProfile {
   void at(double t, double& s, double& sdot, double& sddot) const;
 };
 
-/// The scalar limits of `grid`'s piece when u = A(theta) q', q' and the speed bound are the same at
-/// every grid point and q'' = 0 (then so are the rows, and none depends on sdot^2); nullopt otherwise. Jerk: the smallest
-/// jerk_limit_j / |u_j| over the actuators with a jerk limit (u at the first grid point).
+/// The scalar limits of `grid`'s piece when u = A(theta) q' and q' are the same at every grid point and
+/// q'' = 0, to 1e-3 (a straight line through rounded poses); nullopt otherwise. The limits are the
+/// tightest over the grid points, a row's small sdot^2 term taken at the largest b; jerk: the smallest
+/// jerk_limit_j / |u_j| over the actuators with a jerk limit. The remaining error (u'' sdot^3 in the
+/// jerk of a nearly straight piece) is for the caller's check of the result.
 std::optional<ScalarLimits> uniform_piece_limits(const TimingGrid& grid, const kinematics::Vehicle& vehicle);
 
 /// The time-optimal profile over `length` from `start` to `end` (speeds >= 0, |accels| <= limits.accel):

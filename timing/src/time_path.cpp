@@ -242,14 +242,23 @@ struct Pipeline {
   /// The fine reachability grids and profiles, which the jerk stage re-solves (not for the baselines).
   Pieces fine;
   bool resolvable = false;
-  /// The time-optimal S-curve of every piece when all have a constant actuator map (s_curve_stage);
-  /// empty otherwise. When set, it is the trajectory, not `profiles`.
+  /// Per piece, its time-optimal S-curve when it has a constant actuator map (s_curve_stage; no path
+  /// otherwise); empty when no piece has one. A piece's S-curve replaces its profile in the trajectory.
   std::vector<JerkProfile> s_curves;
 
-  bool moving_boundary() const {
-    return request.start_speed > 0.0 || request.end_speed > 0.0 || request.start_accel != 0.0 ||
-           request.end_accel != 0.0;
+  bool exact(size_t k) const { return k < s_curves.size() && s_curves[k].path; }
+  bool all_exact() const {
+    for (size_t k = 0; k < splines.size(); ++k)
+      if (!exact(k)) return false;
+    return !splines.empty();
   }
+  /// A moving start or end on a piece without an S-curve (which the smoothing cannot honour).
+  bool moving_boundary() const {
+    const bool start = request.start_speed > 0.0 || request.start_accel != 0.0;
+    const bool end = request.end_speed > 0.0 || request.end_accel != 0.0;
+    return (start && !exact(0)) || (end && !exact(splines.size() - 1));
+  }
+  const std::vector<JerkProfile>* exact_pieces() const { return s_curves.empty() ? nullptr : &s_curves; }
 
   void set_profiles(const Pieces& pieces) {
     for (size_t k = 0; k < splines.size(); ++k) profiles[k] = PieceProfile{splines[k], pieces.grids[k].s, pieces.b[k]};
@@ -523,59 +532,89 @@ StageOutcome check_sample_count(const Pipeline& p) {
   return std::nullopt;
 }
 
-// The S-curve of every piece, or nothing when some piece's actuator map is not constant (its rows
-// differ along it or depend on sdot^2). Boundary states apply to the first and last piece; the pieces
-// meet at rest.
-std::optional<std::vector<JerkProfile>> s_curve_profiles(const Pipeline& p, std::string& why) {
-  const TimingRequest& request = p.request;
-  std::vector<ScalarLimits> limits;
-  for (const TimingGrid& g : p.fine.grids) {
-    std::optional<ScalarLimits> l = uniform_piece_limits(g, request.vehicle);
-    if (!l) return std::nullopt;
-    limits.push_back(*l);
-  }
-  std::vector<JerkProfile> out;
-  const size_t n = p.splines.size();
-  for (size_t k = 0; k < n; ++k) {
-    const PathState start = k == 0 ? PathState{request.start_speed, request.start_accel} : PathState{};
-    const PathState end = k + 1 == n ? PathState{request.end_speed, request.end_accel} : PathState{};
-    std::optional<std::vector<JerkSegment>> segments = s_curve_segments(p.splines[k]->length(), start, end, limits[k], why);
-    if (!segments) {
-      if (n > 1) why += " (path piece " + std::to_string(k + 1) + ")";
-      return std::vector<JerkProfile>{};
-    }
-    out.push_back(JerkProfile{p.splines[k], start, std::move(*segments)});
-  }
-  return out;
+constexpr int kSCurveShrinks = 3;  // rounds of tighter scalar limits for a nearly straight piece
+
+// Tightens `l` by the families of `r` that the piece broke: acceleration-type by the ratio, jerk by it.
+// False when a speed-type limit broke (the back-EMF while accelerating: no scalar bound to tighten).
+bool shrink_limits(const LimitReport& r, ScalarLimits& l) {
+  if (std::max({r.speed, r.slip, r.voltage}) > 1.0 + kCheckTolerance) return false;
+  l.accel /= std::max({r.acceleration, r.current, 1.0}) * (1.0 + 1e-9);
+  l.jerk /= std::max(r.jerk, 1.0) * (1.0 + 1e-9);
+  return true;
 }
 
-// Stage 4a (jerk): where every piece has a constant actuator map (a straight line at a fixed heading, a
-// spin in place) the jerk-limited optimum is the S-curve in closed form (s_curve.hpp). It is checked like
-// every trajectory; if it breaks a limit (the back-EMF while accelerating near top speed), the smoothing
-// below takes over and `fallback` says so. `checked` as for jerk_slow_downs.
+// Piece k's S-curve checked on its own samples like every trajectory, or an empty profile (no path)
+// when the piece is not straight or its S-curve keeps breaking a limit (then it is smoothed). On a nearly
+// straight piece the S-curve may break an acceleration or the jerk limit by the slight bend's terms; the
+// limits are tightened by that ratio and it is tried again. `report`: the last check.
+StageOutcome piece_s_curve(const Pipeline& p, size_t k, JerkProfile& out, LimitReport& report) {
+  const TimingRequest& request = p.request;
+  std::optional<ScalarLimits> l = uniform_piece_limits(p.fine.grids[k], request.vehicle);
+  if (!l) return std::nullopt;
+  const size_t n = p.splines.size();
+  const PathState start = k == 0 ? PathState{request.start_speed, request.start_accel} : PathState{};
+  const PathState end = k + 1 == n ? PathState{request.end_speed, request.end_accel} : PathState{};
+  for (int round = 0; round <= kSCurveShrinks; ++round) {
+    std::string why;
+    std::optional<std::vector<JerkSegment>> segments = s_curve_segments(p.splines[k]->length(), start, end, *l, why);
+    if (!segments)
+      return Failure{TimingStatus::Infeasible, "infeasible: " + why + (n > 1 ? " (path piece " + std::to_string(k + 1) + ")" : "")};
+    const JerkProfile curve{p.splines[k], start, std::move(*segments)};
+    std::vector<Eigen::Vector3d> acceleration;
+    kin::TimedTrajectory samples;
+    try {
+      samples = resample_jerk_profiles({curve}, request.vehicle.geometry, request.dt, 1.0, &acceleration);
+    } catch (const std::length_error& e) {
+      return Failure{TimingStatus::InvalidRequest, e.what()};
+    }
+    report = check_limits(samples, acceleration, p.constraints, request.vehicle, true);
+    if (report.max_ratio <= 1.0 + kCheckTolerance) {
+      out = curve;
+      return std::nullopt;
+    }
+    if (!shrink_limits(report, *l)) break;
+  }
+  return std::nullopt;
+}
+
+// Stage 4a (jerk): a piece with a constant actuator map (a straight line at a fixed heading, a spin in
+// place) gets the jerk-limited optimum, the S-curve in closed form (s_curve.hpp), checked on its own.
+// When every piece has one, that is the trajectory (`checked` as for jerk_slow_downs); when only some
+// have one, the others are smoothed (jerk_slow_downs) and the S-curves are sampled in between. When
+// every piece is straight but an S-curve breaks a limit (the back-EMF while accelerating near top speed),
+// the smoothing takes over and `fallback` says so.
 StageOutcome s_curve_stage(Pipeline& p, std::vector<Eigen::Vector3d>& acceleration, bool& checked) {
   TimingResult& result = p.result;
   const kin::Vehicle& vehicle = p.request.vehicle;
-  std::string why;
-  std::optional<std::vector<JerkProfile>> curves = s_curve_profiles(p, why);
-  if (!curves) return std::nullopt;
-  if (curves->empty()) return Failure{TimingStatus::Infeasible, "infeasible: " + why};
-  try {
-    result.trajectory = resample_jerk_profiles(*curves, vehicle.geometry, p.request.dt, 1.0, &acceleration);
-  } catch (const std::length_error& e) {
-    return Failure{TimingStatus::InvalidRequest, e.what()};
+  const size_t n = p.splines.size();
+  std::vector<JerkProfile> curves(n);
+  size_t exact = 0, straight = 0;
+  LimitReport broken;
+  for (size_t k = 0; k < n; ++k) {
+    LimitReport report;
+    if (StageOutcome f = piece_s_curve(p, k, curves[k], report)) return f;
+    if (report.max_ratio > 0.0) ++straight;
+    if (curves[k].path) ++exact;
+    else if (report.max_ratio > 0.0) broken = report;
   }
-  result.limits = check_limits(result.trajectory, acceleration, p.constraints, vehicle, true);
-  if (result.limits.max_ratio > 1.0 + kCheckTolerance) {
+  if (exact == 0 && straight == 0) return std::nullopt;
+  if (straight == n && exact < n) {
     std::ostringstream reason;
-    reason << "the S-curve broke " << result.limits.worst_limit << " (" << result.limits.max_ratio
-           << " times its limit)";
+    reason << "the S-curve broke " << broken.worst_limit << " (" << broken.max_ratio << " times its limit)";
     result.fallback = TimingFallback::JerkSmoothing;
     result.fallback_reason = reason.str();
     return std::nullopt;
   }
-  p.s_curves = std::move(*curves);
-  checked = true;
+  if (exact == 0) return std::nullopt;
+  p.s_curves = std::move(curves);
+  if (exact < n) return std::nullopt;
+  try {
+    result.trajectory = resample_jerk_profiles(p.s_curves, vehicle.geometry, p.request.dt, 1.0, &acceleration);
+  } catch (const std::length_error& e) {
+    return Failure{TimingStatus::InvalidRequest, e.what()};
+  }
+  result.limits = check_limits(result.trajectory, acceleration, p.constraints, vehicle, true);
+  checked = result.limits.max_ratio <= 1.0 + kCheckTolerance;
   result.solver = "s-curve";
   return std::nullopt;
 }
@@ -594,7 +633,7 @@ StageOutcome jerk_window_stage(Pipeline& p, bool jerk, double& window) {
                    "spin in place (or do not enforce the jerk limits)" +
                        (result.fallback == TimingFallback::JerkSmoothing ? "; " + result.fallback_reason : std::string())};
   window = jerk ? jerk_window(request.vehicle) : 0.0;
-  if (jerk && smoothed_duration(p.profiles, window) > request.max_slow_down * result.optimum_duration) {
+  if (jerk && smoothed_duration(p.profiles, window, p.exact_pieces()) > request.max_slow_down * result.optimum_duration) {
     std::ostringstream m;
     m << "limit check failed: the jerk limits need a smoothing window of " << window
       << " s per rest-to-rest piece, more than " << request.max_slow_down << " times the optimum's duration of "
@@ -702,7 +741,8 @@ StageOutcome jerk_slow_downs(Pipeline& p, double& window, std::vector<Eigen::Vec
     std::vector<SampleOrigin> origins;
     std::vector<double> slow;
     try {
-      result.trajectory = resample(p.profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
+      result.trajectory =
+          resample(p.profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins, p.exact_pieces());
     } catch (const std::length_error& e) {
       return Failure{TimingStatus::InvalidRequest, e.what()};
     }
@@ -740,9 +780,9 @@ StageOutcome enforce_limits(Pipeline& p, bool checked, bool jerk, double window,
   for (int attempt = 0;; ++attempt) {
     if (attempt > 0 || !checked) {
       try {
-        result.trajectory = p.s_curves.empty()
-                                ? resample(p.profiles, vehicle.geometry, request.dt, scale, &acceleration, window)
-                                : resample_jerk_profiles(p.s_curves, vehicle.geometry, request.dt, scale, &acceleration);
+        result.trajectory = p.all_exact() ? resample_jerk_profiles(p.s_curves, vehicle.geometry, request.dt, scale, &acceleration)
+                                          : resample(p.profiles, vehicle.geometry, request.dt, scale, &acceleration,
+                                                     window, nullptr, p.exact_pieces());
       } catch (const std::length_error& e) {
         return Failure{TimingStatus::InvalidRequest, e.what()};
       } catch (const std::exception& e) {
@@ -782,8 +822,13 @@ void finish(Pipeline& p, bool jerk) {
   if (jerk) {
     std::ostringstream m;
     if (!result.message.empty()) m << result.message << "; ";
-    if (!p.s_curves.empty())
+    size_t exact = 0;
+    for (size_t k = 0; k < p.splines.size(); ++k) exact += p.exact(k) ? 1 : 0;
+    if (p.all_exact())
       m << "jerk-limited: the time-optimal S-curve (closed form)";
+    else if (exact > 0)
+      m << "jerk-limited: the time-optimal S-curve on " << exact << " straight piece(s) of " << p.splines.size()
+        << ", smoothed over " << window << " s elsewhere";
     else
       m << "jerk-limited: smoothed over " << window << " s";
     if (result.fallback == TimingFallback::JerkSmoothing) m << " (" << result.fallback_reason << ")";
@@ -823,7 +868,7 @@ TimingResult time_path(const TimingRequest& request) {
   bool checked = false;
   if (jerk && p.resolvable && request.exact_s_curve)
     if (StageOutcome f = s_curve_stage(p, acceleration, checked)) return fail(*f);
-  if (p.s_curves.empty()) {
+  if (!p.all_exact()) {
     if (StageOutcome f = jerk_window_stage(p, jerk, window)) return fail(*f);
     if (jerk && p.resolvable)
       if (StageOutcome f = jerk_slow_downs(p, window, acceleration, checked)) return fail(*f);

@@ -13,13 +13,13 @@
 /// Every returned trajectory has passed the final check of all enforced limits on its samples
 /// (ratio <= 1 + 1e-6); if the grid solution overshoots a limit between grid points, the whole
 /// trajectory is slowed uniformly by the factor `time_scale` (>= 1) until it passes.
-/// Jerk limits (rod_jerk, sprocket_jerk), when the vehicle file gives them and `enforce_jerk`: where
-/// every piece has a constant actuator map (a straight line at a fixed heading, a spin in place) the
-/// trajectory is the exact time-optimal S-curve under the limits reduced to path speed, acceleration
-/// and jerk (solver "s-curve"), from the start state to the end state (speed and acceleration);
-/// elsewhere the solver's profile is smoothed by a moving average over a window of accel / jerk
-/// seconds per rest-to-rest piece, widened and followed by local slow-downs where that still breaks a
-/// limit. The final check then includes the jerk.
+/// Jerk limits (rod_jerk, sprocket_jerk), when the vehicle file gives them and `enforce_jerk`: a piece
+/// with a constant actuator map (a straight line at a fixed heading, up to the poses' rounding; a spin
+/// in place) gets the exact time-optimal S-curve under the limits reduced to path speed, acceleration
+/// and jerk, from the start state to the end state (speed and acceleration; solver "s-curve" when every
+/// piece has one); the other pieces' profile is smoothed by a moving average over a window of
+/// accel / jerk seconds per rest-to-rest piece, widened and followed by local slow-downs where that
+/// still breaks a limit. The final check then includes the jerk.
 ///
 /// Solvers: reachability on a fine grid (TOPP-RA style, no dependency); Ipopt on a coarser grid placed
 /// where the reachability profile bends and warm-started from it, falling back to the fine grid's
@@ -79,9 +79,11 @@ struct TimingRequest {
   /// sddot at the first and the last pose, path metres/s^2, for a motion that starts or ends moving
   /// (e.g. retiming from the state the vehicle is in): with jerk limits the trajectory starts and ends
   /// with exactly these accelerations, so a splice of two timings is continuous in path speed and
-  /// acceleration. Without jerk limits the acceleration may jump and these are ignored. At rest the
-  /// start acceleration must be >= 0 and the end acceleration <= 0. With jerk limits a moving start or
-  /// end needs every piece to have a constant actuator map (the S-curve); elsewhere it is refused.
+  /// acceleration -- unless the final check slowed the whole trajectory down uniformly (time_scale k > 1,
+  /// typically below 1 + 1e-6), which scales them alike (speed / k, acceleration / k^2). Without jerk
+  /// limits the acceleration may jump and these are ignored. At rest the start acceleration must be
+  /// >= 0 and the end acceleration <= 0. With jerk limits a moving start (end) needs the first (last)
+  /// piece to be straight at a fixed heading or a spin in place (the S-curve); otherwise it is refused.
   double start_accel = 0.0;
   double end_accel = 0.0;
   int grid_points = 0;       ///< total grid points; 0 = automatic (Ipopt 200, reachability 1000)
