@@ -3,7 +3,8 @@
 factory map, planned once each with `holoplan plan`, then timed with `holoplan timing --json`
 (best of --repeat runs, since the wall time of one run drifts with the machine's load).
 
-    benchmarks/timing_station_pairs.py [--build build] [--pairs 60] [--seed 1] [--repeat 3] [-- TIMING ARGS]
+    benchmarks/timing_station_pairs.py [--build build] [--pairs 60] [--seed 1] [--repeat 3]
+                                       [--compare-build OTHER_BUILD] [-- TIMING ARGS]
 
 e.g. `-- --no-jerk-limits`. Prints one line per pair and a summary: the end-to-end time
 (`timing_time_s`: grid, reachability, Ipopt, resampling, final check), Ipopt's share, Ipopt's
@@ -11,7 +12,8 @@ duration over the fine-grid reachability optimum, the duration over the jerk-fre
 (`optimum_duration`, a lower bound when jerk limits are enforced), and an independent check of the
 written trajectory (JSON, full precision): every actuator speed, every first difference of the actuator
 rates against the acceleration limits and, when the vehicle file has jerk limits and they are
-enforced, every second divided difference against the jerk limits (issue 24)."""
+enforced, every second divided difference against the jerk limits (issue 24). With --compare-build, the
+same path is also timed once by that build's `holoplan` (e.g. main's), and the durations compared."""
 import argparse
 import json
 import os
@@ -81,6 +83,7 @@ def main():
     parser.add_argument("--pairs", type=int, default=60)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--compare-build", help="another build folder whose holoplan times the same paths")
     parser.add_argument("timing_args", nargs="*")
     args = parser.parse_args()
 
@@ -121,6 +124,11 @@ def main():
                     best["sample_ratio"] = sample_ratio(traj_csv, limits, d["jerk_enforced"])
             if best is None:
                 continue
+            if args.compare_build:
+                other = subprocess.run([os.path.join(args.compare_build, "apps", "holoplan", "holoplan"), "timing",
+                                        "--path", path_csv, "--vehicle", vehicle, "--out", traj_csv, "--json"] +
+                                       args.timing_args, capture_output=True, text=True)
+                best["compare_duration"] = json.loads(other.stdout)["duration"] if other.returncode == 0 else None
             gap = best["optimum_duration"] / best["reachability_duration"] - 1.0
             rows.append((a, b, length, best, gap))
             print(f"{a} -> {b}: {length:.1f} m, {1e3 * best['timing_time_s']:.1f} ms (Ipopt part "
@@ -129,7 +137,10 @@ def main():
                   f"+{100 * gap:.3f}% over reachability, "
                   f"+{100 * (best['duration'] / best['optimum_duration'] - 1):.1f}% over the jerk-free optimum "
                   f"{best['optimum_duration']:.2f} s, sample ratio {best['sample_ratio']:.6f}, "
-                  f"solver {best['solver']}", flush=True)
+                  f"solver {best['solver']}" +
+                  (f", compared build {best['compare_duration']:.4f} s "
+                   f"({100 * (best['duration'] / best['compare_duration'] - 1):+.2f}%)"
+                   if best.get("compare_duration") else ""), flush=True)
 
     if not rows:
         sys.exit("no pair timed")
@@ -143,6 +154,11 @@ def main():
     ratios = [r[3]["sample_ratio"] for r in rows]
     print(f"duration over the jerk-free optimum: median {statistics.median(over):.1f}%, min {min(over):.1f}%, "
           f"max {max(over):.1f}%; largest sample ratio (independent check) {max(ratios):.6f}")
+    compared = [100 * (r[3]["duration"] / r[3]["compare_duration"] - 1) for r in rows if r[3].get("compare_duration")]
+    if compared:
+        print(f"against the compared build: {sum(c < -1e-6 for c in compared)} of {len(compared)} pairs shorter, "
+              f"{sum(c > 1e-6 for c in compared)} longer; change median {statistics.median(compared):+.2f}%, "
+              f"min {min(compared):+.2f}%, max {max(compared):+.2f}%")
     if max(ratios) > 1.0 + 1e-6:
         sys.exit("a sample is over a limit")
 
