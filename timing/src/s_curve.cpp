@@ -22,8 +22,7 @@ constexpr double kUniformTolerance = 1e-9;  // relative: values this close count
 constexpr double kStraightTolerance = 1e-3;
 // A row whose sdot^2 term takes more than this share of its bound at the largest b is not straight enough.
 constexpr double kBendTolerance = 1e-2;
-constexpr int kBisections = 200;            // the peak speed's bisection runs to round-off
-
+constexpr int kBisections = 200;  // the peak speed's bisection runs to round-off
 
 // u = A(theta) q' (actuator rates per path metre/s) at a point.
 Eigen::Vector3d actuator_map(const PathPoint& p, const kin::Vehicle& v) {

@@ -2,14 +2,14 @@
 /// \file s_curve.hpp
 /// The exact time-optimal jerk-limited motion along a path piece whose actuator map is constant.
 ///
-/// On a piece where u(s) = A(theta(s)) q'(s) and q''(s) do not change (a straight line at a fixed
+/// On a piece where u(s) = A(theta(s)) q'(s) does not change and q''(s) = 0 (a straight line at a fixed
 /// heading, a spin in place), every actuator rate is u sdot, every actuator acceleration u sddot and
 /// every actuator jerk u sdddot; the slip speed and the motor current are proportional to sdot and sddot
 /// alike. The limits then reduce to scalar bounds |sdot| <= v, |sddot| <= a, |sdddot| <= j, and the
 /// time-optimal motion is bang-bang in the jerk (the S-curve): a velocity change to a peak speed with
 /// zero acceleration, an optional cruise at v, a velocity change to the end state. The motor voltage
 /// (back-EMF) bounds sdot at zero acceleration only; where it would also bind while accelerating the
-/// final check sees it and time_path() falls back to the smoothing.
+/// piece's own check sees it and time_path() smooths the piece instead.
 
 #include "grid.hpp"
 #include "path_spline.hpp"
