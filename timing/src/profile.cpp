@@ -80,8 +80,17 @@ class PieceTimeline {
 
 }  // namespace
 
-double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window) {
-  return profile_duration(pieces) + jerk_window * static_cast<double>(pieces.size());
+namespace {
+// Whether `exact` gives piece k an S-curve.
+bool has_exact(const std::vector<JerkProfile>* exact, size_t k) { return exact && k < exact->size() && (*exact)[k].path; }
+}  // namespace
+
+double smoothed_duration(const std::vector<PieceProfile>& pieces, double jerk_window,
+                         const std::vector<JerkProfile>* exact) {
+  double t = 0.0;
+  for (size_t k = 0; k < pieces.size(); ++k)
+    t += has_exact(exact, k) ? (*exact)[k].duration() : profile_duration({pieces[k]}) + jerk_window;
+  return t;
 }
 
 bool has_jerk_limits(const kin::Vehicle& v) { return v.limits.rod_jerk.has_value() || v.limits.sprocket_jerk.has_value(); }
@@ -100,13 +109,11 @@ double profile_duration(const std::vector<PieceProfile>& pieces) {
   return t;
 }
 
-namespace {
-
 // One output sample at path position s with path speed sdot and acceleration sddot (unscaled
 // time; k stretches it), and its world acceleration when asked for. `inverse_jacobian` is
 // kin::inverse_jacobian(geometry), computed once per resampling: world_to_actuator(geometry, theta) is
 // inverse_jacobian * world_to_body(theta).
-void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration, const PathSpline& path,
+void append_path_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration, const PathSpline& path,
                    const Eigen::Matrix3d& inverse_jacobian, double t, double s, double sdot, double sddot, double k) {
   Eigen::Vector3d q, dq, ddq;
   path.evaluate(s, q, dq, ddq);
@@ -123,7 +130,7 @@ void append_sample(kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* wor
 
 // Number of whole dt steps in `total` (s); room in `traj` and `world_acceleration` for their samples.
 // Throws std::length_error above kMaxTrajectorySamples, before allocating.
-size_t sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration) {
+size_t reserve_sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::vector<Eigen::Vector3d>* world_acceleration) {
   const double count = std::ceil(total / dt - 1e-9);
   if (!(count < static_cast<double>(kMaxTrajectorySamples)))
     throw std::length_error("dt = " + std::to_string(dt) + " s would give more than " +
@@ -138,26 +145,41 @@ size_t sample_steps(double total, double dt, kin::TimedTrajectory& traj, std::ve
   return steps;
 }
 
+namespace {
+
 // resample() with the jerk window W: piece j occupies [start_j, start_j + T_j + W] (unscaled time).
 kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, const kin::Geometry& geometry,
                                        double dt, double k, std::vector<Eigen::Vector3d>* world_acceleration,
-                                       double w, std::vector<SampleOrigin>* origins) {
+                                       double w, std::vector<SampleOrigin>* origins,
+                                       const std::vector<JerkProfile>* exact) {
   std::vector<PieceTimeline> timelines;
   std::vector<double> start{0.0};
-  for (const PieceProfile& p : pieces) {
+  for (size_t j = 0; j < pieces.size(); ++j) {
+    const PieceProfile& p = pieces[j];
+    timelines.emplace_back(p);
+    if (has_exact(exact, j)) {
+      start.push_back(start.back() + (*exact)[j].duration());
+      continue;
+    }
     if (p.b.front() > 0.0 || p.b.back() > 0.0)
       throw std::invalid_argument("resample: the jerk window needs pieces that start and end at rest");
-    timelines.emplace_back(p);
     start.push_back(start.back() + timelines.back().duration() + w);
   }
   const double total = start.back() * k;
   kin::TimedTrajectory traj;
-  const size_t steps = sample_steps(total, dt, traj, world_acceleration);
+  const size_t steps = reserve_sample_steps(total, dt, traj, world_acceleration);
   const Eigen::Matrix3d inverse_jacobian = kin::inverse_jacobian(geometry);
   size_t piece = 0;
   auto emit = [&](double t_out) {
     const double t = t_out / k;
     while (piece + 1 < pieces.size() && t > start[piece + 1]) ++piece;
+    if (has_exact(exact, piece)) {
+      double s, sdot, sddot;
+      (*exact)[piece].at(t - start[piece], s, sdot, sddot);
+      append_path_sample(traj, world_acceleration, *pieces[piece].path, inverse_jacobian, t_out, s, sdot, sddot, k);
+      if (origins) origins->push_back(SampleOrigin{static_cast<int>(piece), s, s});
+      return;
+    }
     const PieceTimeline& line = timelines[piece];
     const double tau = std::min(t - start[piece], line.duration() + w);
     double s1, v1, a1, i1, s0, v0, a0, i0;
@@ -166,7 +188,7 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
     const PieceProfile& p = pieces[piece];
     const double s = std::clamp((i1 - i0) / w, 0.0, p.s.back());
     const double sdot = std::max((s1 - s0) / w, 0.0), sddot = (v1 - v0) / w;
-    append_sample(traj, world_acceleration, *p.path, inverse_jacobian, t_out, s, sdot, sddot, k);
+    append_path_sample(traj, world_acceleration, *p.path, inverse_jacobian, t_out, s, sdot, sddot, k);
     if (origins) origins->push_back(SampleOrigin{static_cast<int>(piece), s0, s1});
   };
   for (size_t sample = 0; sample < steps; ++sample) emit(sample * dt);
@@ -178,19 +200,21 @@ kin::TimedTrajectory resample_smoothed(const std::vector<PieceProfile>& pieces, 
 
 kin::TimedTrajectory resample(const std::vector<PieceProfile>& pieces, const kin::Geometry& geometry, double dt,
                               double time_scale, std::vector<Eigen::Vector3d>* world_acceleration,
-                              double jerk_window, std::vector<SampleOrigin>* origins) {
+                              double jerk_window, std::vector<SampleOrigin>* origins,
+                              const std::vector<JerkProfile>* exact) {
   if (!(dt > 0.0)) throw std::invalid_argument("resample: dt must be positive");
   if (pieces.empty()) throw std::invalid_argument("resample: no pieces");
   if (origins) origins->clear();
-  if (jerk_window > 0.0) return resample_smoothed(pieces, geometry, dt, time_scale, world_acceleration, jerk_window, origins);
+  if (jerk_window > 0.0)
+    return resample_smoothed(pieces, geometry, dt, time_scale, world_acceleration, jerk_window, origins, exact);
   const double k = time_scale;
   const double total = profile_duration(pieces) * k;
   if (!std::isfinite(total)) throw std::invalid_argument("resample: the profile has an interval at rest at both ends");
   kin::TimedTrajectory traj;
-  const size_t steps = sample_steps(total, dt, traj, world_acceleration);
+  const size_t steps = reserve_sample_steps(total, dt, traj, world_acceleration);
   const Eigen::Matrix3d inverse_jacobian = kin::inverse_jacobian(geometry);
   auto emit = [&](double t, const PathSpline& path, double s, double sdot, double sddot) {
-    append_sample(traj, world_acceleration, path, inverse_jacobian, t, s, sdot, sddot, k);
+    append_path_sample(traj, world_acceleration, path, inverse_jacobian, t, s, sdot, sddot, k);
   };
 
   size_t sample = 0;

@@ -4,6 +4,7 @@
 #include "path_spline.hpp"
 #include "profile.hpp"
 #include "reachability.hpp"
+#include "s_curve.hpp"
 #include "ipopt_solver.hpp"
 #include "trapezoid.hpp"
 
@@ -50,6 +51,7 @@ const char* to_string(TimingFallback f) {
     case TimingFallback::None: return "none";
     case TimingFallback::IpoptFailed: return "ipopt failed";
     case TimingFallback::IpoptGridTooCoarse: return "ipopt grid too coarse";
+    case TimingFallback::JerkSmoothing: return "jerk smoothing";
   }
   return "unknown";
 }
@@ -59,6 +61,10 @@ std::string TimingRequest::validate() const {
   if (!(dt > 0.0) || !std::isfinite(dt)) return "dt must be positive and finite";
   if (!(start_speed >= 0.0) || !std::isfinite(start_speed)) return "start_speed must be >= 0 and finite";
   if (!(end_speed >= 0.0) || !std::isfinite(end_speed)) return "end_speed must be >= 0 and finite";
+  if (!std::isfinite(start_accel)) return "start_accel must be finite";
+  if (!std::isfinite(end_accel)) return "end_accel must be finite";
+  if (start_speed == 0.0 && start_accel < 0.0) return "start_accel must be >= 0 when starting at rest (start_speed 0)";
+  if (end_speed == 0.0 && end_accel > 0.0) return "end_accel must be <= 0 when stopping at rest (end_speed 0)";
   if (grid_points != 0 && grid_points < 3) return "grid_points must be 0 (automatic) or >= 3";
   if (!(corner_angle > 0.0 && corner_angle <= 3.14159265358979323846)) return "corner_angle must be in (0, pi]";
   if (!(ipopt_max_time > 0.0)) return "ipopt_max_time must be positive";
@@ -236,6 +242,23 @@ struct Pipeline {
   /// The fine reachability grids and profiles, which the jerk stage re-solves (not for the baselines).
   Pieces fine;
   bool resolvable = false;
+  /// Per piece, its time-optimal S-curve when it has a constant actuator map (s_curve_stage; no path
+  /// otherwise); empty when no piece has one. A piece's S-curve replaces its profile in the trajectory.
+  std::vector<JerkProfile> s_curves;
+
+  bool exact(size_t k) const { return k < s_curves.size() && s_curves[k].path; }
+  bool all_exact() const {
+    for (size_t k = 0; k < splines.size(); ++k)
+      if (!exact(k)) return false;
+    return !splines.empty();
+  }
+  /// A moving start or end on a piece without an S-curve (which the smoothing cannot honour).
+  bool moving_boundary() const {
+    const bool start = request.start_speed > 0.0 || request.start_accel != 0.0;
+    const bool end = request.end_speed > 0.0 || request.end_accel != 0.0;
+    return (start && !exact(0)) || (end && !exact(splines.size() - 1));
+  }
+  const std::vector<JerkProfile>* exact_pieces() const { return s_curves.empty() ? nullptr : &s_curves; }
 
   void set_profiles(const Pieces& pieces) {
     for (size_t k = 0; k < splines.size(); ++k) profiles[k] = PieceProfile{splines[k], pieces.grids[k].s, pieces.b[k]};
@@ -509,19 +532,108 @@ StageOutcome check_sample_count(const Pipeline& p) {
   return std::nullopt;
 }
 
-// Stage 4a: whether the jerk limits can be met by smoothing at all, and the first smoothing window W.
+constexpr int kSCurveShrinks = 3;  // rounds of tighter scalar limits for a nearly straight piece
+
+// Tightens `l` by the families of `r` that the piece broke: acceleration-type by the ratio, jerk by it.
+// False when a speed-type limit broke (the back-EMF while accelerating: no scalar bound to tighten).
+bool shrink_limits(const LimitReport& r, ScalarLimits& l) {
+  if (std::max({r.speed, r.slip, r.voltage}) > 1.0 + kCheckTolerance) return false;
+  l.accel /= std::max({r.acceleration, r.current, 1.0}) * (1.0 + 1e-9);
+  l.jerk /= std::max(r.jerk, 1.0) * (1.0 + 1e-9);
+  return true;
+}
+
+// Piece k's S-curve checked on its own samples like every trajectory, or an empty profile (no path)
+// when the piece is not straight or its S-curve keeps breaking a limit (then it is smoothed). On a nearly
+// straight piece the S-curve may break an acceleration or the jerk limit by the slight bend's terms; the
+// limits are tightened by that ratio and it is tried again. `report`: the last check.
+StageOutcome piece_s_curve(const Pipeline& p, size_t k, JerkProfile& out, LimitReport& report) {
+  const TimingRequest& request = p.request;
+  std::optional<ScalarLimits> l = uniform_piece_limits(p.fine.grids[k], request.vehicle);
+  if (!l) return std::nullopt;
+  const size_t n = p.splines.size();
+  const PathState start = k == 0 ? PathState{request.start_speed, request.start_accel} : PathState{};
+  const PathState end = k + 1 == n ? PathState{request.end_speed, request.end_accel} : PathState{};
+  for (int round = 0; round <= kSCurveShrinks; ++round) {
+    std::string why;
+    std::optional<std::vector<JerkSegment>> segments = s_curve_segments(p.splines[k]->length(), start, end, *l, why);
+    if (!segments)
+      return Failure{TimingStatus::Infeasible, "infeasible: " + why + (n > 1 ? " (path piece " + std::to_string(k + 1) + ")" : "")};
+    const JerkProfile curve{p.splines[k], start, std::move(*segments)};
+    std::vector<Eigen::Vector3d> acceleration;
+    kin::TimedTrajectory samples;
+    try {
+      samples = resample_jerk_profiles({curve}, request.vehicle.geometry, request.dt, 1.0, &acceleration);
+    } catch (const std::length_error& e) {
+      return Failure{TimingStatus::InvalidRequest, e.what()};
+    }
+    report = check_limits(samples, acceleration, p.constraints, request.vehicle, true);
+    if (report.max_ratio <= 1.0 + kCheckTolerance) {
+      out = curve;
+      return std::nullopt;
+    }
+    if (!shrink_limits(report, *l)) break;
+  }
+  return std::nullopt;
+}
+
+// Stage 4a (jerk): a piece with a constant actuator map (a straight line at a fixed heading, a spin in
+// place) gets the jerk-limited optimum, the S-curve in closed form (s_curve.hpp), checked on its own.
+// When every piece has one, that is the trajectory (`checked` as for jerk_slow_downs); when only some
+// have one, the others are smoothed (jerk_slow_downs) and the S-curves are sampled in between. When
+// every piece is straight but an S-curve breaks a limit (the back-EMF while accelerating near top speed),
+// the smoothing takes over and `fallback` says so.
+StageOutcome s_curve_stage(Pipeline& p, std::vector<Eigen::Vector3d>& acceleration, bool& checked) {
+  TimingResult& result = p.result;
+  const kin::Vehicle& vehicle = p.request.vehicle;
+  const size_t n = p.splines.size();
+  std::vector<JerkProfile> curves(n);
+  size_t exact = 0, straight = 0;
+  LimitReport broken;
+  for (size_t k = 0; k < n; ++k) {
+    LimitReport report;
+    if (StageOutcome f = piece_s_curve(p, k, curves[k], report)) return f;
+    if (report.max_ratio > 0.0) ++straight;
+    if (curves[k].path) ++exact;
+    else if (report.max_ratio > 0.0) broken = report;
+  }
+  if (exact == 0 && straight == 0) return std::nullopt;
+  if (straight == n && exact < n) {
+    std::ostringstream reason;
+    reason << "the S-curve broke " << broken.worst_limit << " (" << broken.max_ratio << " times its limit)";
+    result.fallback = TimingFallback::JerkSmoothing;
+    result.fallback_reason = reason.str();
+    return std::nullopt;
+  }
+  if (exact == 0) return std::nullopt;
+  p.s_curves = std::move(curves);
+  if (exact < n) return std::nullopt;
+  try {
+    result.trajectory = resample_jerk_profiles(p.s_curves, vehicle.geometry, p.request.dt, 1.0, &acceleration);
+  } catch (const std::length_error& e) {
+    return Failure{TimingStatus::InvalidRequest, e.what()};
+  }
+  result.limits = check_limits(result.trajectory, acceleration, p.constraints, vehicle, true);
+  checked = result.limits.max_ratio <= 1.0 + kCheckTolerance;
+  result.solver = "s-curve";
+  return std::nullopt;
+}
+
+// Stage 4b: whether the jerk limits can be met by smoothing at all, and the first smoothing window W.
 // W = accel / jerk turns a start or stop into the time-optimal S-curve, but a switch from full
 // acceleration to full braking (or back) needs twice that: the window doubles (in jerk_slow_downs)
 // unless the solver's own profile passes with the short one.
 StageOutcome jerk_window_stage(Pipeline& p, bool jerk, double& window) {
   const TimingRequest& request = p.request;
   const TimingResult& result = p.result;
-  if (jerk && (request.start_speed > 0.0 || request.end_speed > 0.0))
+  if (jerk && p.moving_boundary())
     return Failure{TimingStatus::InvalidRequest,
-                   "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only: start_speed and end_speed must "
-                   "be 0 (or do not enforce the jerk limits)"};
+                   "rod_jerk/sprocket_jerk are enforced for rest-to-rest motions only on this path: start and end "
+                   "speed and acceleration must be 0 unless every piece is a straight line at a fixed heading or a "
+                   "spin in place (or do not enforce the jerk limits)" +
+                       (result.fallback == TimingFallback::JerkSmoothing ? "; " + result.fallback_reason : std::string())};
   window = jerk ? jerk_window(request.vehicle) : 0.0;
-  if (jerk && smoothed_duration(p.profiles, window) > request.max_slow_down * result.optimum_duration) {
+  if (jerk && smoothed_duration(p.profiles, window, p.exact_pieces()) > request.max_slow_down * result.optimum_duration) {
     std::ostringstream m;
     m << "limit check failed: the jerk limits need a smoothing window of " << window
       << " s per rest-to-rest piece, more than " << request.max_slow_down << " times the optimum's duration of "
@@ -612,7 +724,7 @@ bool apply_jerk_caps(Pipeline& p, const JerkCaps& caps) {
   return changed;
 }
 
-// Stage 4b, jerk: the profile smoothed over `window` (profile.hpp); if that breaks a limit, the window
+// Stage 4c, jerk: the profile smoothed over `window` (profile.hpp); if that breaks a limit, the window
 // doubles and local slow-downs follow where the smoothed trajectory still breaks one: new speed caps on
 // the fine grid points that the failing samples average over, and reachability solves the piece again
 // there. `checked`: whether the stage ended right after a check: then result.trajectory and
@@ -629,7 +741,8 @@ StageOutcome jerk_slow_downs(Pipeline& p, double& window, std::vector<Eigen::Vec
     std::vector<SampleOrigin> origins;
     std::vector<double> slow;
     try {
-      result.trajectory = resample(p.profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins);
+      result.trajectory =
+          resample(p.profiles, vehicle.geometry, request.dt, 1.0, &acceleration, window, &origins, p.exact_pieces());
     } catch (const std::length_error& e) {
       return Failure{TimingStatus::InvalidRequest, e.what()};
     }
@@ -667,7 +780,9 @@ StageOutcome enforce_limits(Pipeline& p, bool checked, bool jerk, double window,
   for (int attempt = 0;; ++attempt) {
     if (attempt > 0 || !checked) {
       try {
-        result.trajectory = resample(p.profiles, vehicle.geometry, request.dt, scale, &acceleration, window);
+        result.trajectory = p.all_exact() ? resample_jerk_profiles(p.s_curves, vehicle.geometry, request.dt, scale, &acceleration)
+                                          : resample(p.profiles, vehicle.geometry, request.dt, scale, &acceleration,
+                                                     window, nullptr, p.exact_pieces());
       } catch (const std::length_error& e) {
         return Failure{TimingStatus::InvalidRequest, e.what()};
       } catch (const std::exception& e) {
@@ -707,7 +822,16 @@ void finish(Pipeline& p, bool jerk) {
   if (jerk) {
     std::ostringstream m;
     if (!result.message.empty()) m << result.message << "; ";
-    m << "jerk-limited: smoothed over " << window << " s";
+    size_t exact = 0;
+    for (size_t k = 0; k < p.splines.size(); ++k) exact += p.exact(k) ? 1 : 0;
+    if (p.all_exact())
+      m << "jerk-limited: the time-optimal S-curve (closed form)";
+    else if (exact > 0)
+      m << "jerk-limited: the time-optimal S-curve on " << exact << " straight piece(s) of " << p.splines.size()
+        << ", smoothed over " << window << " s elsewhere";
+    else
+      m << "jerk-limited: smoothed over " << window << " s";
+    if (result.fallback == TimingFallback::JerkSmoothing) m << " (" << result.fallback_reason << ")";
     if (result.jerk_slowdowns > 0) m << ", " << result.jerk_slowdowns << " rounds of local slow-down";
     m << ", " << (result.trajectory.duration() / result.optimum_duration - 1.0) * 100.0
       << "% longer than the jerk-free optimum";
@@ -740,11 +864,15 @@ TimingResult time_path(const TimingRequest& request) {
   if (StageOutcome f = check_sample_count(p)) return fail(*f);
   const bool jerk = request.enforce_jerk && has_jerk_limits(request.vehicle);
   double window = 0.0;
-  if (StageOutcome f = jerk_window_stage(p, jerk, window)) return fail(*f);
   std::vector<Eigen::Vector3d> acceleration;
   bool checked = false;
-  if (jerk && p.resolvable)
-    if (StageOutcome f = jerk_slow_downs(p, window, acceleration, checked)) return fail(*f);
+  if (jerk && p.resolvable && request.exact_s_curve)
+    if (StageOutcome f = s_curve_stage(p, acceleration, checked)) return fail(*f);
+  if (!p.all_exact()) {
+    if (StageOutcome f = jerk_window_stage(p, jerk, window)) return fail(*f);
+    if (jerk && p.resolvable)
+      if (StageOutcome f = jerk_slow_downs(p, window, acceleration, checked)) return fail(*f);
+  }
   if (StageOutcome f = enforce_limits(p, checked, jerk, window, acceleration)) return fail(*f);
   finish(p, jerk);
   p.result.total_time_s = seconds_since(t_start);
