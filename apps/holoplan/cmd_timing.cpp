@@ -96,6 +96,9 @@ nlohmann::json run_timing_and_write(const kin::Path& path, const kin::Vehicle& v
   nlohmann::json summary{{"duration", r.duration},
                         {"timing_time_s", r.total_time_s},
                         {"solver", r.solver},
+                        // Which fallback gave the profile when `solver` is not the one asked for, and why.
+                        {"fallback", timing::to_string(r.fallback)},
+                        {"fallback_reason", r.fallback_reason},
                         {"grid_points", r.grid_points},
                         {"max_limit_ratio", r.max_limit_ratio},
                         {"limiting", r.limiting},

@@ -61,6 +61,9 @@ TEST_F(TimingCli, WritesACsvTrajectoryAndPrintsTheJsonSummary) {
   EXPECT_GT(j["jerk_window_s"].get<double>(), 0.0);
   EXPECT_GT(j["duration"].get<double>(), j["optimum_duration"].get<double>());
   EXPECT_FALSE(j.contains("jerk_not_enforced"));
+  // The solver asked for gave the profile: no fallback, and no reason.
+  EXPECT_EQ(j.value("fallback", "missing"), "none");
+  EXPECT_EQ(j.value("fallback_reason", "missing"), "");
 
   std::ifstream in(out);
   std::string header;
