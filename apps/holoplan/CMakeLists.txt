@@ -41,10 +41,15 @@ add_executable(holoplan
   cmd_fleet.cpp
   output_folder.cpp
   map_cli.cpp
-  mcap_export.cpp)
+  mcap_export.cpp
+  base64.cpp)
 target_link_libraries(holoplan PRIVATE holoplan::kinematics holoplan::maps holoplan::timing holoplan::planner holoplan::executor holoplan::mcap holoplan::fleet
   CLI11::CLI11 nlohmann_json::nlohmann_json
   holoplan_render holoplan_bench PNG::PNG)
 target_include_directories(holoplan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(holoplan PRIVATE HOLOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# libsodium's base64 for the outputs that embed binary data in text.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+target_link_libraries(holoplan PRIVATE PkgConfig::SODIUM)
 install(TARGETS holoplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

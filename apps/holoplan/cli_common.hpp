@@ -64,4 +64,16 @@ void add_render_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_fleet_commands(CLI::App& app);
 
+/// Runs a loader and turns its exception into a bad-input error (the loaders' messages name the file).
+template <class F>
+auto load_or_fail(F&& load) -> decltype(load()) {
+  try {
+    return load();
+  } catch (const CliError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CliError(kExitBadInput, e.what());
+  }
+}
+
 }  // namespace holoplan::cli

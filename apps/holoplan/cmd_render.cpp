@@ -40,18 +40,6 @@ struct RenderArgs {
   bool as_json = false;
 };
 
-// Runs a loader and turns its exception into a bad-input error (the loaders' messages name the file).
-template <class F>
-auto load_or_fail(F&& load) -> decltype(load()) {
-  try {
-    return load();
-  } catch (const CliError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw CliError(kExitBadInput, e.what());
-  }
-}
-
 // "WxH" -> (W, H).
 std::pair<int, int> parse_size(const std::string& text) {
   const size_t x = text.find_first_of("xX");

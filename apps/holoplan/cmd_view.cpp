@@ -2,6 +2,7 @@
 // along the trajectory with a time slider, hover read-outs and the profiles against the limits).
 // The page's markup and script are apps/holoplan/view/page.html and view.js, embedded at build time;
 // this file loads the inputs, packs them into the page's JSON and writes the page atomically.
+#include "base64.hpp"
 #include "cli_common.hpp"
 #include "map_cli.hpp"
 #include "output_folder.hpp"
@@ -47,18 +48,6 @@ struct ViewArgs {
   BandSwitch band;
   bool as_json = false;
 };
-
-// Runs a loader and turns its exception into a bad-input error (the loaders' messages name the file).
-template <class F>
-auto load_input(F&& load) -> decltype(load()) {
-  try {
-    return load();
-  } catch (const CliError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw CliError(kExitBadInput, e.what());
-  }
-}
 
 // The output must be a .html (or .htm) file that is new or a regular file: the page is never written
 // over a folder, a device, a pipe or a file of another kind by a slip of the option.
@@ -113,20 +102,6 @@ std::string encode_grid_png(const maps::OccupancyGrid& grid) {
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return bytes;
-}
-
-std::string base64(const std::string& bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t word = 0;
-    for (std::size_t k = 0; k < 3; ++k)
-      word = (word << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
-    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(word >> (18 - 6 * k)) & 63] : '=';
-  }
-  return out;
 }
 
 // Map-frame box [x_min, y_min, x_max, y_max] around the cells that are not unknown (the whole grid when
@@ -230,24 +205,24 @@ void run_view(const ViewArgs& a) {
   const auto start = std::chrono::steady_clock::now();
 
   std::optional<kin::Vehicle> vehicle;
-  if (!a.vehicle.empty()) vehicle = load_input([&] { return kin::load_vehicle_file(a.vehicle); });
-  const kin::TimedTrajectory planned = load_input([&] { return kin::read_trajectory_file(a.trajectory); });
+  if (!a.vehicle.empty()) vehicle = load_or_fail([&] { return kin::load_vehicle_file(a.vehicle); });
+  const kin::TimedTrajectory planned = load_or_fail([&] { return kin::read_trajectory_file(a.trajectory); });
   if (planned.samples.empty()) throw CliError(kExitBadInput, "--trajectory " + a.trajectory + ": has no samples");
   std::optional<kin::TimedTrajectory> executed;
   if (!a.executed.empty()) {
-    executed = load_input([&] { return kin::read_trajectory_file(a.executed); });
+    executed = load_or_fail([&] { return kin::read_trajectory_file(a.executed); });
     if (executed->samples.empty()) throw CliError(kExitBadInput, "--executed " + a.executed + ": has no samples");
   }
   std::optional<kin::Path> path;
-  if (!a.path.empty()) path = load_input([&] { return kin::read_path_csv(a.path); });
+  if (!a.path.empty()) path = load_or_fail([&] { return kin::read_path_csv(a.path); });
   std::vector<maps::Station> stations;
-  if (!a.stations.empty()) stations = load_input([&] { return maps::load_stations(a.stations); });
+  if (!a.stations.empty()) stations = load_or_fail([&] { return maps::load_stations(a.stations); });
 
   maps::MapLoadOptions map_options;
   map_options.resolution = a.resolution;
   apply_unknown_options(a.unknown, map_options);
   apply_band_options(a.band, map_options);
-  const maps::LoadedMap map = load_input([&] { return maps::load_map(a.map, map_options); });
+  const maps::LoadedMap map = load_or_fail([&] { return maps::load_map(a.map, map_options); });
   const maps::OccupancyGrid shown = planning_view(map);
   if (shown.width <= 0 || shown.height <= 0) throw CliError(kExitBadInput, "--map " + a.map + ": the map has no cells");
   const std::string png = encode_grid_png(shown);

@@ -1,5 +1,7 @@
 #include "mcap_export.hpp"
 
+#include "base64.hpp"
+
 #include "holoplan/kinematics/trajectory_io.hpp"
 #include "holoplan/mcap/writer.hpp"
 
@@ -154,20 +156,6 @@ json motors(const kin::MotorRates& m) {
   json j;
   for (int i = 0; i < kin::kMotorCount; ++i) j[kin::to_string(static_cast<kin::Motor>(i))] = m.rate[i];
   return j;
-}
-
-std::string base64(const std::string& bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t v = 0;
-    for (std::size_t k = 0; k < 3; ++k)
-      v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
-    for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 0x3F] : '=');
-  }
-  return out;
 }
 
 json grid_message(const maps::OccupancyGrid& g, std::uint64_t ns) {

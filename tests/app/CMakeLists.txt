@@ -48,8 +48,11 @@ add_dependencies(test_unknown_cli holoplan)
 holoplan_add_test(test_mcap_cli SOURCES test_mcap_cli.cpp
   LIBS holoplan::mcap holoplan::executor holoplan::maps nlohmann_json::nlohmann_json)
 add_dependencies(test_mcap_cli holoplan)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 holoplan_add_test(test_mcap_export SOURCES test_mcap_export.cpp ${PROJECT_SOURCE_DIR}/apps/holoplan/mcap_export.cpp
-  LIBS holoplan::mcap holoplan::executor holoplan::maps nlohmann_json::nlohmann_json)
+  ${PROJECT_SOURCE_DIR}/apps/holoplan/base64.cpp
+  LIBS holoplan::mcap holoplan::executor holoplan::maps nlohmann_json::nlohmann_json PkgConfig::SODIUM)
 target_include_directories(test_mcap_export PRIVATE ${PROJECT_SOURCE_DIR}/apps/holoplan)
 # holoplan view (issue 20): the page's contents and refusals, and the page in headless Chromium.
 holoplan_add_test(test_view_cli SOURCES test_view_cli.cpp LIBS holoplan_render PkgConfig::CAIRO nlohmann_json::nlohmann_json)
