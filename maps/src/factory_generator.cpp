@@ -8,12 +8,13 @@
 #include <random>
 #include <stdexcept>
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/maps/map_error.hpp"
 
 namespace holoplan::maps {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 // std distributions differ between standard libraries; these are written out so a seed gives the same
 // floor everywhere (std::mt19937_64 itself is fully specified).

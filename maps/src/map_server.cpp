@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "file_io.hpp"
+#include "holoplan/core/angles.hpp"
 #include "holoplan/core/key_check.hpp"
 #include "holoplan/maps/map_error.hpp"
 #include "yaml_keys.hpp"
@@ -13,7 +14,7 @@
 namespace holoplan::maps {
 namespace {
 
-constexpr double kMaxOriginYaw = 2.0 * 3.14159265358979323846;
+constexpr double kMaxOriginYaw = core::kTwoPi;
 
 // The grid's side lengths in metres are derived from the image size and the resolution: both are
 // checked so that no product overflows into a map larger than any floor.

@@ -3,20 +3,18 @@
 
 #include <cmath>
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 
 namespace holoplan::maps {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxDepth = 16;  // bisection levels below one step
 
 double angle_delta(const Pose2& a, const Pose2& b, AngleInterpolation angles) {
   const double d = b.theta - a.theta;
   if (angles == AngleInterpolation::Unwrapped) return d;
-  double w = std::remainder(d, 2.0 * kPi);  // in [-pi, pi]
-  if (w <= -kPi) w += 2.0 * kPi;
-  return w;
+  return core::wrap_angle_open_below(d);
 }
 
 }  // namespace

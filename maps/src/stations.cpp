@@ -10,6 +10,7 @@
 #include <set>
 
 #include "file_io.hpp"
+#include "holoplan/core/angles.hpp"
 #include "holoplan/core/input_ranges.hpp"
 #include "holoplan/core/key_check.hpp"
 #include "holoplan/maps/map_error.hpp"
@@ -19,7 +20,7 @@ namespace holoplan::maps {
 namespace {
 
 // A heading tolerance beyond one turn says nothing more.
-constexpr double kFullTurn = 6.283185307179586;
+constexpr double kFullTurn = core::kTwoPi;
 
 double finite_number(const YAML::Node& node, const std::string& file, const std::string& where) {
   double v = 0.0;
