@@ -1,6 +1,7 @@
 // Golden tests against closed-form time-optimal motions: bang-coast-bang along body x (rods), along
 // body y (sprockets), a spin in place (slip or sprocket limited), a current-limited start, and the
 // jerk-limited S-curve (issue 24) along body x, body y, the diagonals and in a spin. The jerk-free cases run with enforce_jerk off.
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/feasible_twist.hpp"
 #include "holoplan/kinematics/jacobian.hpp"
 #include "holoplan/timing/timing.hpp"
@@ -197,7 +198,7 @@ TEST_P(ClosedForm, JerkLimitedSCurveMatchesTheIssuesTableAlongBodyX) {
 }
 
 TEST_P(ClosedForm, JerkLimitedSCurveAlongBodyXBodyYAndDiagonals) {
-  const double pi = 3.14159265358979323846;
+  const double pi = core::kPi;
   // With these speeds v j < a^2 on every actuator: the speed is reached before the acceleration.
   kin::Vehicle slow = factory_agv();
   slow.limits.rod_speed = 2.0;

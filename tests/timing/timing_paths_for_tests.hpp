@@ -1,6 +1,7 @@
 // Paths and vehicles shared by the timing tests: straight lines, arcs, S-curves, spins and a
 // planner-like dense smoothed polyline.
 #pragma once
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/trajectory.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 
@@ -47,7 +48,7 @@ inline kin::Path arc(double radius, double phi, int poses, bool tangent = true) 
 /// S-curve y = h/2 (1 - cos(pi x / l)) with heading following the tangent.
 inline kin::Path s_curve(double length, double height, int poses) {
   kin::Path p;
-  const double pi = 3.14159265358979323846;
+  const double pi = core::kPi;
   for (int i = 0; i < poses; ++i) {
     const double x = length * i / (poses - 1);
     const double y = 0.5 * height * (1.0 - std::cos(pi * x / length));

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "holoplan/core/angles.hpp"
+
 namespace holoplan::timing {
 namespace kin = holoplan::kinematics;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 double chord_length(const kin::Pose& a, const kin::Pose& b, double w) {
   const double dx = b.x - a.x, dy = b.y - a.y, dt = w * (b.theta - a.theta);

@@ -1,5 +1,6 @@
 #include "holoplan/timing/timing.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "grid.hpp"
 #include "path_spline.hpp"
 #include "profile.hpp"
@@ -66,7 +67,7 @@ std::string TimingRequest::validate() const {
   if (start_speed == 0.0 && start_accel < 0.0) return "start_accel must be >= 0 when starting at rest (start_speed 0)";
   if (end_speed == 0.0 && end_accel > 0.0) return "end_accel must be <= 0 when stopping at rest (end_speed 0)";
   if (grid_points != 0 && grid_points < 3) return "grid_points must be 0 (automatic) or >= 3";
-  if (!(corner_angle > 0.0 && corner_angle <= 3.14159265358979323846)) return "corner_angle must be in (0, pi]";
+  if (!(corner_angle > 0.0 && corner_angle <= core::kPi)) return "corner_angle must be in (0, pi]";
   if (!(ipopt_max_time > 0.0)) return "ipopt_max_time must be positive";
   if (ipopt_max_iterations < 1) return "ipopt_max_iterations must be >= 1";
   if (!(max_slow_down >= 1.0)) return "max_slow_down must be >= 1";
