@@ -6,11 +6,13 @@
 #include <limits>
 #include <queue>
 
+#include "holoplan/core/angles.hpp"
+
 namespace holoplan::planner::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kLayerStep = 2.0 * kPi / kLayers;
+using core::kPi;
+constexpr double kLayerStep = core::kTwoPi / kLayers;
 constexpr int kDirCol[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 constexpr int kDirRow[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 constexpr int kLinkRadius = 2;  // coarse cells around start/goal tried as first/last nodes
@@ -40,10 +42,7 @@ double dominant_wall_direction(const maps::OccupancyGrid& grid, const maps::Dist
   return std::fabs(phi) < 1.0 * kPi / 180.0 ? 0.0 : phi;
 }
 
-double circular_distance(double a, double b) {
-  double d = std::fmod(std::fabs(a - b), 2.0 * kPi);
-  return d > kPi ? 2.0 * kPi - d : d;
-}
+double circular_distance(double a, double b) { return std::fabs(core::wrap_angle(a - b)); }
 
 // Circumscribed radius plus a hair: beyond it every heading is free.
 double any_heading_radius(const maps::FootprintChecker& checker) {
@@ -641,8 +640,9 @@ class LayeredSearch {
   }
   // Layer of an exact heading, or -1 when it is between layers (then: lo/hi neighbours).
   int exact_layer(double theta, int& lo, int& hi) const {
-    double u = std::fmod(theta - graph_.heading_offset(), 2.0 * kPi);
-    if (u < 0) u += 2.0 * kPi;
+    // Into [0, 2 pi) (not core::wrap_angle's [-pi, pi]): layer indices count up from the offset.
+    double u = std::fmod(theta - graph_.heading_offset(), core::kTwoPi);
+    if (u < 0) u += core::kTwoPi;
     const double f = u / kLayerStep;
     const int nearest = static_cast<int>(std::lround(f)) % kLayers;
     if (std::fabs(f - std::round(f)) < 1e-9) return nearest;

@@ -27,13 +27,6 @@ constexpr std::size_t kPinchTries = 4;  // candidate headings per stretch
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::int8_t kViaPinch = std::numeric_limits<std::int8_t>::min();  // back[]: the stretch's passage
 
-// The angle equal to a modulo 2 pi in (-pi, pi].
-double wrap(double a) {
-  double w = core::wrap_angle(a);
-  if (w <= -kPi) w += 2.0 * kPi;
-  return w;
-}
-
 // Positions along the x-y track at most `spacing` apart, with `copies` copies at the ends and at the
 // corners, so that turns in place remain possible there.
 std::vector<maps::Point2> track_samples(const Path& path, double spacing, int copies) {
@@ -82,7 +75,7 @@ class HeadingPass {
   HeadingPass(const Path& path, const maps::FootprintChecker& checker, double start_theta, double goal_theta,
               const HeadingPassParams& params)
       : checker_(checker), start_theta_(start_theta), goal_theta_(goal_theta), params_(params),
-        K_(std::max(8, params.headings + (params.headings & 1))), step_(2.0 * kPi / K_),
+        K_(std::max(8, params.headings + (params.headings & 1))), step_(core::kTwoPi / K_),
         max_d_(std::max(1, static_cast<int>(std::floor(params.max_step / step_ + 1e-9)))), turns_(2 * max_d_ + 1),
         samples_(track_samples(path, params.sample_spacing, static_cast<int>(std::ceil(kPi / (max_d_ * step_))))),
         n_(samples_.size()), along_(checker.footprint().circumscribed_radius()) {
@@ -195,7 +188,7 @@ class HeadingPass {
     int best = -1;
     double best_cost = kInf;
     for (int k = 0; k < K_; ++k) {
-      const double off = std::fabs(wrap(start_theta_ + k * step_ - goal_theta_));
+      const double off = std::fabs(core::wrap_angle_open_below(start_theta_ + k * step_ - goal_theta_));
       if (off > 0.5 * step_ + 1e-9) continue;
       if (last[k] + off < best_cost) best_cost = last[k] + off, best = k;
     }
@@ -244,7 +237,7 @@ class HeadingPass {
         continue;
       out.push_back(p);
     }
-    out.back().theta += wrap(goal_theta_ - out.back().theta);
+    out.back().theta += core::wrap_angle_open_below(goal_theta_ - out.back().theta);
     return out;
   }
 

@@ -34,6 +34,7 @@
 #include <mutex>
 
 #include "context_impl.hpp"
+#include "holoplan/core/angles.hpp"
 #include "holoplan/planner/path_postprocess.hpp"
 #include "ompl_probe.hpp"
 #include "ompl_space.hpp"
@@ -45,11 +46,10 @@ namespace holoplan::planner {
 namespace detail {
 
 InformedSuperset informed_superset(const maps::Pose2& s, const maps::Pose2& g, double rotation_weight, double cost) {
-  constexpr double pi = 3.14159265358979323846;
   InformedSuperset e;
   if (!std::isfinite(cost)) return e;
   const double focal = std::hypot(g.x - s.x, g.y - s.y);
-  const double dtheta = std::fabs(std::remainder(g.theta - s.theta, 2.0 * pi));
+  const double dtheta = std::fabs(core::wrap_angle(g.theta - s.theta));
   const double diameter = std::max(cost - rotation_weight * dtheta, focal * (1.0 + 1e-9) + 1e-9);
   e.bounded = true;
   e.semi_major = 0.5 * diameter;
@@ -58,9 +58,9 @@ InformedSuperset informed_superset(const maps::Pose2& s, const maps::Pose2& g, d
   e.cy = 0.5 * (s.y + g.y);
   e.ux = focal > 0.0 ? (g.x - s.x) / focal : 1.0;
   e.uy = focal > 0.0 ? (g.y - s.y) / focal : 0.0;
-  e.mid_theta = s.theta + 0.5 * std::remainder(g.theta - s.theta, 2.0 * pi);
+  e.mid_theta = s.theta + 0.5 * core::wrap_angle(g.theta - s.theta);
   // B + |dtheta| with the rotation bound B = (cost - focal) / w = (diameter - focal) / w + |dtheta|.
-  if (rotation_weight > 0.0) e.arc = std::min(2 * pi, 2.0 * dtheta + (diameter - focal) / rotation_weight);
+  if (rotation_weight > 0.0) e.arc = std::min(core::kTwoPi, 2.0 * dtheta + (diameter - focal) / rotation_weight);
   return e;
 }
 
@@ -69,19 +69,20 @@ bool InformedSuperset::contains(const maps::Pose2& p) const {
   const double dx = p.x - cx, dy = p.y - cy;
   const double a = dx * ux + dy * uy, b = -dx * uy + dy * ux;
   const double in = (a * a) / (semi_major * semi_major) + (semi_minor > 0.0 ? (b * b) / (semi_minor * semi_minor) : (b == 0.0 ? 0.0 : 2.0));
-  return in <= 1.0 + 1e-9 && std::fabs(std::remainder(p.theta - mid_theta, 2.0 * 3.14159265358979323846)) <= 0.5 * arc + 1e-9;
+  return in <= 1.0 + 1e-9 && std::fabs(core::wrap_angle(p.theta - mid_theta)) <= 0.5 * arc + 1e-9;
 }
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 // Into OMPL's SO2 interval [-pi, pi): SO2StateSpace::satisfiesBounds rejects +pi and its distance
 // asserts on it. A station facing -x has heading pi; handing that over unwrapped aborted the
 // process (RRT*, InformedRRT*, FMT*, KPIECE1) or made the goal invalid (PRM*, LazyPRM*, AIT*).
 double wrap_so2(double a) {
-  double w = std::remainder(a, 2.0 * kPi);
-  if (w >= kPi) w -= 2.0 * kPi;
+  // [-pi, pi), not core's (-pi, pi]: OMPL's SO2 interval is open above.
+  double w = core::wrap_angle(a);
+  if (w >= kPi) w -= core::kTwoPi;
   return std::max(w, -kPi);
 }
 
@@ -239,9 +240,9 @@ class SlipObjective : public ob::OptimizationObjective {
     if (counter_) counter_->count_work();
     const maps::Pose2 a = to_pose(s1), b = to_pose(s2);
     const double len = std::hypot(b.x - a.x, b.y - a.y);
-    double c = len + params_.rotation_weight() * std::fabs(detail::shortest_turn(b.theta - a.theta));
+    double c = len + params_.rotation_weight() * std::fabs(core::wrap_angle_open_below(b.theta - a.theta));
     if (params_.clearance_weight > 0.0 && len > 0.0) {
-      const maps::Pose2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y), a.theta + 0.5 * detail::shortest_turn(b.theta - a.theta)};
+      const maps::Pose2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y), a.theta + 0.5 * core::wrap_angle_open_below(b.theta - a.theta)};
       const double d = std::max(0.0, checker_.clearance(m).distance);
       c += params_.clearance_weight * len * std::max(0.0, 1.0 - d / params_.clearance_distance);
     }
@@ -250,7 +251,7 @@ class SlipObjective : public ob::OptimizationObjective {
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
     if (counter_) counter_->count_work();
     const maps::Pose2 a = to_pose(s1), b = to_pose(s2);
-    return ob::Cost(std::hypot(b.x - a.x, b.y - a.y) + params_.rotation_weight() * std::fabs(detail::shortest_turn(b.theta - a.theta)));
+    return ob::Cost(std::hypot(b.x - a.x, b.y - a.y) + params_.rotation_weight() * std::fabs(core::wrap_angle_open_below(b.theta - a.theta)));
   }
 
  private:

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "context_impl.hpp"
+#include "holoplan/core/angles.hpp"
 
 namespace holoplan::planner::detail {
 
@@ -25,7 +26,7 @@ struct SolveProbe {
 struct InformedSuperset {
   bool bounded = false;
   double cx = 0, cy = 0, ux = 1, uy = 0, semi_major = 0, semi_minor = 0;
-  double mid_theta = 0, arc = 2 * 3.14159265358979323846;  ///< headings within arc / 2 of mid_theta
+  double mid_theta = 0, arc = core::kTwoPi;  ///< headings within arc / 2 of mid_theta
   bool contains(const maps::Pose2& p) const;
 };
 InformedSuperset informed_superset(const maps::Pose2& s, const maps::Pose2& g, double rotation_weight, double cost);

@@ -16,14 +16,6 @@
 
 namespace holoplan::planner::detail {
 
-/// The angle a in (-pi, pi]: the signed shortest turn for a heading difference a (radians).
-inline double shortest_turn(double a) {
-  constexpr double kPi = 3.14159265358979323846;
-  double w = std::remainder(a, 2.0 * kPi);
-  if (w <= -kPi) w += 2.0 * kPi;
-  return w;
-}
-
 maps::Pose2 to_pose(const ompl::base::State* state);
 /// Sets x, y and the heading wrapped into OMPL's SO2 interval [-pi, pi).
 void from_pose(const maps::Pose2& pose, ompl::base::State* state);

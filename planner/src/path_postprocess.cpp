@@ -9,22 +9,17 @@
 #include <vector>
 
 #include "any_angle.hpp"
+#include "holoplan/core/angles.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 
 namespace holoplan::planner {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 using kinematics::Path;
 using kinematics::Pose;
 
 maps::Pose2 to_pose2(const Pose& p) { return {p.x, p.y, p.theta}; }
-
-double wrap(double a) {
-  double w = std::remainder(a, 2.0 * kPi);
-  if (w <= -kPi) w += 2.0 * kPi;
-  return w;
-}
 
 // The point of the chord p-q closest to c (heading c's): where tighten() and round_corners() move
 // a corner towards. Nothing when p and q coincide.
@@ -59,7 +54,7 @@ Path densify(const Path& path, double spacing, double rotation_step) {
 }
 
 void unwrap_headings(Path& path) {
-  for (std::size_t i = 1; i < path.size(); ++i) path[i].theta = path[i - 1].theta + wrap(path[i].theta - path[i - 1].theta);
+  for (std::size_t i = 1; i < path.size(); ++i) path[i].theta = path[i - 1].theta + core::wrap_angle_open_below(path[i].theta - path[i - 1].theta);
 }
 
 Path shortcut(const Path& waypoints, const maps::FootprintChecker& checker, const CostParams&,

@@ -10,11 +10,12 @@
 #include <unordered_map>
 
 #include "any_angle.hpp"
+#include "holoplan/core/angles.hpp"
 
 namespace holoplan::planner::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 // Each level still to go counts as this many fine headings of turning, so the search goes deep
 // first and backs up from a block near it. Without it, on willow full's pinch, the search spent
 // 40 000 expansions filling the shift-heading box before the gap; with it, it passes in 345. The
@@ -61,7 +62,7 @@ std::optional<Gap> gap_at(const maps::DistanceField& field, const maps::Point2& 
 
 std::vector<int> pinch_headings(const maps::FootprintChecker& checker, const maps::Point2& point, const PinchGrid& grid) {
   const int K = grid.headings;
-  const double step = 2.0 * kPi / K;
+  const double step = core::kTwoPi / K;
   // Shifting undoes up to max_shift of penetration; a tilt of one step moves the corners by up to
   // the circumscribed radius times the step.
   const double undoable = grid.max_shift + checker.footprint().circumscribed_radius() * step;
@@ -82,7 +83,7 @@ std::optional<PinchPassage> find_pinch_passage(const maps::FootprintChecker& che
                                                const PinchGrid& grid, const StopCondition* stop) {
   if (track.size() < 2 || centres.empty()) return std::nullopt;
   const int K = grid.headings, R = grid.refinement, KR = K * R;
-  const double fine_step = 2.0 * kPi / KR;
+  const double fine_step = core::kTwoPi / KR;
   const int U = std::max(0, static_cast<int>(std::lround(grid.max_shift / grid.shift_step)));
   const int W = 2 * U + 1;
   // Levels: equally spaced along the track's polyline, with the unit normal of the piece they lie on.

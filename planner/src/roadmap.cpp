@@ -23,6 +23,7 @@
 
 #include "any_angle.hpp"
 #include "context_impl.hpp"
+#include "holoplan/core/angles.hpp"
 #include "holoplan/planner/path_postprocess.hpp"
 #include "ompl_space.hpp"
 
@@ -33,7 +34,7 @@ namespace holoplan::planner {
 namespace {
 
 double edge_cost(const maps::Pose2& a, const maps::Pose2& b, double rotation_weight) {
-  return std::hypot(b.x - a.x, b.y - a.y) + rotation_weight * std::fabs(detail::shortest_turn(b.theta - a.theta));
+  return std::hypot(b.x - a.x, b.y - a.y) + rotation_weight * std::fabs(core::wrap_angle_open_below(b.theta - a.theta));
 }
 
 std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
@@ -290,7 +291,7 @@ class RoadmapQuery {
     for (const auto& [v, c] : links(request.goal)) goal_link_[v] = c;
     direct_ = detail::fast_motion_free(checker, request.start,
                                        {request.goal.x, request.goal.y,
-                                        request.start.theta + detail::shortest_turn(request.goal.theta - request.start.theta)});
+                                        request.start.theta + core::wrap_angle_open_below(request.goal.theta - request.start.theta)});
   }
 
   // A* over the checked graph; false when the stop condition fired.
@@ -398,7 +399,7 @@ class RoadmapQuery {
     std::vector<std::pair<int, double>> out;
     for (std::size_t i = 0; i < k; ++i) {
       const maps::Pose2& v = rm_.vertices_[near[i].second];
-      const maps::Pose2 to{v.x, v.y, p.theta + detail::shortest_turn(v.theta - p.theta)};
+      const maps::Pose2 to{v.x, v.y, p.theta + core::wrap_angle_open_below(v.theta - p.theta)};
       if (detail::fast_motion_free(checker_, p, to)) out.push_back({near[i].second, edge_cost(p, v, rw_)});
     }
     return out;
@@ -409,7 +410,7 @@ class RoadmapQuery {
     return std::hypot(p.x - request_.goal.x, p.y - request_.goal.y);
   }
   double turn_cost(int u, int v) const {
-    return rw_ * std::fabs(detail::shortest_turn(rm_.vertices_[v].theta - rm_.vertices_[u].theta));
+    return rw_ * std::fabs(core::wrap_angle_open_below(rm_.vertices_[v].theta - rm_.vertices_[u].theta));
   }
   static std::uint64_t edge_key(int a, int b) {
     return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
@@ -424,7 +425,7 @@ class RoadmapQuery {
     Roadmap::Validity& state = rm_.edge_state_[edge_key(u, v)];
     if (state == Roadmap::Validity::Unknown) {
       const maps::Pose2 a = rm_.vertices_[u], b = rm_.vertices_[v];
-      const bool free = detail::fast_motion_free(checker_, a, {b.x, b.y, a.theta + detail::shortest_turn(b.theta - a.theta)});
+      const bool free = detail::fast_motion_free(checker_, a, {b.x, b.y, a.theta + core::wrap_angle_open_below(b.theta - a.theta)});
       state = free ? Roadmap::Validity::Valid : Roadmap::Validity::Invalid;
     }
     return state == Roadmap::Validity::Valid;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/maps/fcl_checker.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/occupancy_grid.hpp"
@@ -102,7 +103,7 @@ inline bool baseline_path_free_to_its_resolution(const kinematics::Path& waypoin
   maps::FclGridChecker fcl(grid, footprint);
   for (const kinematics::Pose& q : waypoints)
     if (!fcl.is_free({q.x, q.y, q.theta})) return false;
-  const double pi = 3.14159265358979323846;
+  const double pi = core::kPi;
   const double step = 0.01 * (std::hypot(grid.width, grid.height) * grid.resolution + 0.5 * pi);
   const double rho = std::hypot(footprint.half_length(), footprint.half_width());
   const double delta = step * (0.5 + rho);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../../planner/src/ompl_probe.hpp"
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/maps/factory_generator.hpp"
 #include "holoplan/maps/map_loader.hpp"
@@ -19,7 +20,7 @@
 namespace holoplan::planner {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 kinematics::Vehicle factory_vehicle() {
   return kinematics::load_vehicle_file(std::string(HOLOPLAN_SOURCE_DIR) + "/vehicles/factory-agv.yaml");
@@ -47,10 +48,10 @@ void expect_every_planner_returns(PlannerContext& ctx, PlanRequest request, doub
     }
     EXPECT_NEAR(r.path.front().x, request.start.x, 1e-9);
     EXPECT_NEAR(r.path.front().y, request.start.y, 1e-9);
-    EXPECT_NEAR(std::remainder(r.path.front().theta - request.start.theta, 2 * kPi), 0.0, 1e-9);
+    EXPECT_NEAR(core::wrap_angle(r.path.front().theta - request.start.theta), 0.0, 1e-9);
     EXPECT_NEAR(r.path.back().x, request.goal.x, 1e-9);
     EXPECT_NEAR(r.path.back().y, request.goal.y, 1e-9);
-    EXPECT_NEAR(std::remainder(r.path.back().theta - request.goal.theta, 2 * kPi), 0.0, 1e-9);
+    EXPECT_NEAR(core::wrap_angle(r.path.back().theta - request.goal.theta), 0.0, 1e-9);
   }
 }
 
@@ -128,7 +129,7 @@ TEST(OmplPlanners, InformedSupersetCoversTheInformedSet) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> xy(-5.0, 15.0), th(-4.0, 4.0), slack(0.0, 3.0);
   auto h = [](const maps::Pose2& a, const maps::Pose2& b, double w) {
-    return std::hypot(b.x - a.x, b.y - a.y) + w * std::fabs(std::remainder(b.theta - a.theta, 2 * kPi));
+    return std::hypot(b.x - a.x, b.y - a.y) + w * std::fabs(core::wrap_angle(b.theta - a.theta));
   };
   int inside_set = 0, inside_superset = 0;
   for (int trial = 0; trial < 40; ++trial) {
