@@ -1,5 +1,6 @@
 #include "holoplan/executor/controller.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/feasible_twist.hpp"
 
 #include <algorithm>
@@ -9,16 +10,8 @@
 namespace holoplan::executor {
 namespace kin = holoplan::kinematics;
 
-namespace {
-constexpr double kPi = 3.141592653589793;
-constexpr double kTwoPi = 2 * kPi;
-}  // namespace
-
-double wrap_angle(double a) {
-  a = std::fmod(a + kPi, kTwoPi);
-  if (a <= 0) a += kTwoPi;
-  return a - kPi;
-}
+using core::kTwoPi;
+using core::wrap_angle_open_below;
 
 std::string ControllerParams::validate() const {
   if (!std::isfinite(gain) || gain < 0 || gain > 100) return "gain must be in [0, 100] 1/s";
@@ -87,7 +80,7 @@ void TrackingController::on_pose_measurement(const PosePayload& p) {
   const double r_th = std::max(p.sigma_theta * p.sigma_theta, 1e-12);
   const double k_xy = var_xy_ / (var_xy_ + r_xy);
   const double k_th = var_theta_ / (var_theta_ + r_th);
-  const double dx = p.x - then.x, dy = p.y - then.y, dth = wrap_angle(p.theta - then.theta);
+  const double dx = p.x - then.x, dy = p.y - then.y, dth = wrap_angle_open_below(p.theta - then.theta);
   estimate_.x += k_xy * dx;
   estimate_.y += k_xy * dy;
   estimate_.theta += k_th * dth;
@@ -145,7 +138,7 @@ ControlOutput TrackingController::compute(const kin::TrajectorySample& ref, cons
                                           double age_s) {
   ControlOutput out;
   const kin::Pose est = predicted(age_s);
-  out.error = {ref.pose.x - est.x, ref.pose.y - est.y, wrap_angle(ref.pose.theta - est.theta)};
+  out.error = {ref.pose.x - est.x, ref.pose.y - est.y, wrap_angle_open_below(ref.pose.theta - est.theta)};
   const double k = params_.gain;
   const kin::WorldTwist command{ahead.velocity.x_dot + k * out.error.x, ahead.velocity.y_dot + k * out.error.y,
                                 ahead.velocity.theta_dot + k * out.error.theta};

@@ -1,5 +1,6 @@
 #include "holoplan/executor/execution.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 
 #include <algorithm>
@@ -367,7 +368,7 @@ bool Session::preflight() {
   const double tol_xy = params_.start_position_tolerance_m, tol_theta = params_.start_heading_tolerance_rad;
   auto offsets = [&](double& d, double& a) {
     d = std::hypot(reported_pose_.x - start.x, reported_pose_.y - start.y);
-    a = std::abs(wrap_angle(reported_pose_.theta - start.theta));
+    a = std::abs(core::wrap_angle(reported_pose_.theta - start.theta));
   };
   auto at_start = [&] {
     double d, a;
@@ -582,7 +583,7 @@ ExecutionResult Session::run() {
       const kin::Pose& goal = trajectory_.samples.back().pose;
       const kin::BodyTwist v = controller_.measured_twist();
       const bool close = std::hypot(goal.x - est.x, goal.y - est.y) < params_.settle_position_m &&
-                         std::abs(wrap_angle(goal.theta - est.theta)) < params_.settle_heading_rad;
+                         std::abs(core::wrap_angle(goal.theta - est.theta)) < params_.settle_heading_rad;
       const bool still = std::abs(v.vx) + std::abs(v.vy) < 1e-3 && std::abs(v.omega) < 1e-2;
       if ((close && still) || t >= end_t + params_.settle_time_s) break;
     }
@@ -601,7 +602,7 @@ ExecutionResult Session::run() {
   const kin::Pose end = have_truth_ ? truth_ : controller_.estimate();
   result_.errors_from_ground_truth = have_truth_;
   result_.final_position_error_m = std::hypot(goal.x - end.x, goal.y - end.y);
-  result_.final_heading_error_rad = std::abs(wrap_angle(goal.theta - end.theta));
+  result_.final_heading_error_rad = std::abs(core::wrap_angle(goal.theta - end.theta));
   result_.rms_tracking_error_m = error_samples ? std::sqrt(sum_sq / static_cast<double>(error_samples)) : 0.0;
   result_.drops = link_.counters();
 
@@ -626,7 +627,7 @@ ExecutionResult Session::run() {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%s after %.3f s (%llu cycles): final error %.4f m, %.3f deg; rms %.4f m, max %.4f m",
                 to_string(reason), result_.duration_s, static_cast<unsigned long long>(result_.cycles),
-                result_.final_position_error_m, result_.final_heading_error_rad * 180 / 3.141592653589793,
+                result_.final_position_error_m, result_.final_heading_error_rad * 180 / core::kPi,
                 result_.rms_tracking_error_m, result_.max_tracking_error_m);
   result_.message = buf;
   if (law_) {

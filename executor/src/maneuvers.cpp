@@ -1,5 +1,6 @@
 #include "holoplan/executor/maneuvers.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/feasible_twist.hpp"
 
 #include <algorithm>
@@ -11,7 +12,7 @@ namespace holoplan::executor {
 namespace kin = holoplan::kinematics;
 
 namespace {
-constexpr double kPi = 3.141592653589793;
+using core::kPi;
 
 // Quintic rest-to-rest profile s(u), u in [0, 1]: zero velocity and acceleration at both ends.
 double s_of(double u) { return u * u * u * (10 + u * (-15 + 6 * u)); }

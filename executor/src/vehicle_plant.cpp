@@ -1,5 +1,6 @@
 #include "holoplan/executor/vehicle_plant.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/executor/protocol.hpp"
 #include "holoplan/kinematics/jacobian.hpp"
 
@@ -11,7 +12,7 @@ namespace holoplan::executor {
 namespace kin = holoplan::kinematics;
 
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
+using core::kTwoPi;
 bool is_rod(int m) { return m == static_cast<int>(kin::Motor::RodFront) || m == static_cast<int>(kin::Motor::RodRear); }
 }  // namespace
 

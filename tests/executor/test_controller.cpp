@@ -146,6 +146,4 @@ TEST(TrackingController, RejectsBadParams) {
   p.rate_hz = 5000;
   EXPECT_FALSE(p.validate().empty());
   EXPECT_THROW(ex::TrackingController(load("factory-agv"), p), std::invalid_argument);
-  EXPECT_NEAR(ex::wrap_angle(3 * M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(ex::wrap_angle(-0.5), -0.5, 1e-12);
 }

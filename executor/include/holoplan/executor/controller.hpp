@@ -88,7 +88,4 @@ class TrackingController {
   int history_head_ = 0, history_size_ = 0;
 };
 
-/// Wraps an angle to (-pi, pi].
-double wrap_angle(double a);
-
 }  // namespace holoplan::executor

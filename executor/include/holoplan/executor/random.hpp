@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <random>
 
+#include "holoplan/core/angles.hpp"
+
 namespace holoplan::executor {
 
 class Random {
@@ -25,10 +27,9 @@ class Random {
     while (u1 <= 0.0) u1 = uniform();
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    constexpr double kTwoPi = 6.283185307179586;
-    spare_ = r * std::sin(kTwoPi * u2);
+    spare_ = r * std::sin(core::kTwoPi * u2);
     has_spare_ = true;
-    return r * std::cos(kTwoPi * u2);
+    return r * std::cos(core::kTwoPi * u2);
   }
   double normal(double sigma) { return sigma * normal(); }
   std::uint64_t bits() { return engine_(); }
