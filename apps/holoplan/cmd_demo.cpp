@@ -7,6 +7,7 @@
 #include "mcap_export.hpp"
 #include "output_folder.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/simulator.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
@@ -228,7 +229,7 @@ void run_demo(const DemoOptions& o) {
         {"stop_reason", executor::to_string(run.stop_reason)},
         {"mode", o.real_time ? "real-time" : "lock-step"},
         {"final_position_error_m", run.final_position_error_m},
-        {"final_heading_error_deg", run.final_heading_error_rad * 180.0 / M_PI},
+        {"final_heading_error_deg", run.final_heading_error_rad * 180.0 / core::kPi},
         {"rms_tracking_error_m", run.rms_tracking_error_m},
         {"max_tracking_error_m", run.max_tracking_error_m},
         {"errors_from_ground_truth", run.errors_from_ground_truth}}},

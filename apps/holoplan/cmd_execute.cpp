@@ -5,6 +5,7 @@
 #include "map_cli.hpp"
 #include "mcap_export.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/executor/execution.hpp"
 #include "holoplan/executor/maneuvers.hpp"
 #include "holoplan/executor/obstacles.hpp"
@@ -255,7 +256,7 @@ nlohmann::json result_json(const ex::ExecutionResult& r, const timing::LimitRepo
   return {{"status", ex::to_string(r.status)},
           {"stop_reason", ex::to_string(r.stop_reason)},
           {"final_position_error_m", r.final_position_error_m},
-          {"final_heading_error_deg", r.final_heading_error_rad * 180.0 / M_PI},
+          {"final_heading_error_deg", r.final_heading_error_rad * 180.0 / core::kPi},
           {"rms_tracking_error_m", r.rms_tracking_error_m},
           {"max_tracking_error_m", r.max_tracking_error_m},
           {"errors_from_ground_truth", r.errors_from_ground_truth},
@@ -278,7 +279,7 @@ nlohmann::json result_json(const ex::ExecutionResult& r, const timing::LimitRepo
           {"trajectory_limiting", limits.worst_limit},
           {"start_pose_checked", r.start_pose_checked},
           {"start_offset_m", r.start_offset_m},
-          {"start_offset_deg", r.start_offset_rad * 180.0 / M_PI},
+          {"start_offset_deg", r.start_offset_rad * 180.0 / core::kPi},
           {"realtime_priority", r.realtime_priority},
           {"period_jitter_p99_9_ms", r.period_jitter_p999_s * 1e3},
           {"period_jitter_max_ms", r.period_jitter_max_s * 1e3},

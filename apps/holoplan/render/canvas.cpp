@@ -1,5 +1,6 @@
 #include "render/canvas.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/trajectory_io.hpp"
 
 #include <cairo-svg.h>
@@ -243,7 +244,7 @@ void draw_axes(cairo_t* cr, const PixelRect& a, double x0, double x1, double y0,
   if (!y_title.empty()) {
     cairo_save(cr);
     cairo_translate(cr, a.left - kTick - 8 - widest_y_label, a.top + 0.5 * a.height);
-    cairo_rotate(cr, -M_PI / 2);
+    cairo_rotate(cr, -core::kPi / 2);
     draw_text(cr, y_title, 0, 0, kFontPx, HAlign::Center, VAlign::Bottom);
     cairo_restore(cr);
   }
@@ -310,7 +311,7 @@ PixelRect draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, doub
         cairo_stroke(cr);
         break;
       case LegendStyle::Marker:
-        cairo_arc(cr, 0.5 * (u0 + u1), v, 5.0, 0, 2 * M_PI);
+        cairo_arc(cr, 0.5 * (u0 + u1), v, 5.0, 0, core::kTwoPi);
         cairo_fill_preserve(cr);
         cairo_set_source_rgb(cr, 0, 0, 0);
         cairo_set_line_width(cr, 1.0);

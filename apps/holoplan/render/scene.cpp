@@ -1,5 +1,6 @@
 #include "render/scene.hpp"
 
+#include "holoplan/core/angles.hpp"
 #include "render/canvas.hpp"
 
 #include <algorithm>
@@ -282,7 +283,7 @@ void draw_station(cairo_t* cr, const ViewTransform& view, const StationMark& st)
   cairo_line_to(cr, tu - kHead * du + 0.5 * kHead * dv, tv - kHead * dv - 0.5 * kHead * du);
   cairo_close_path(cr);
   cairo_fill(cr);
-  cairo_arc(cr, u, v, kRadius, 0, 2 * M_PI);
+  cairo_arc(cr, u, v, kRadius, 0, core::kTwoPi);
   set_color(cr, colors::kStation);
   cairo_fill_preserve(cr);
   cairo_set_source_rgb(cr, 0, 0, 0);
