@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/maps/distance_field.hpp"
 #include "holoplan/maps/factory_generator.hpp"
 #include "holoplan/maps/fcl_checker.hpp"
@@ -117,7 +118,7 @@ struct Scene {
 std::vector<Pose2> make_poses(const OccupancyGrid& g, double inset) {
   std::mt19937 rng(5);
   const double w = g.width * g.resolution, h = g.height * g.resolution;
-  std::uniform_real_distribution<double> ux(inset, w - inset), uy(inset, h - inset), ut(-M_PI, M_PI), unit(-1, 1);
+  std::uniform_real_distribution<double> ux(inset, w - inset), uy(inset, h - inset), ut(-holoplan::core::kPi, holoplan::core::kPi), unit(-1, 1);
   std::vector<int> free_cells;
   for (int r = 0; r < g.height; ++r)
     for (int c = 0; c < g.width; ++c)

@@ -10,6 +10,7 @@
 //   build/benchmarks/bench_timing_jerk [vehicle.yaml]
 //
 // Prints a Markdown table per direction and a summary line; exit 1 if any sample breaks a limit.
+#include "holoplan/core/angles.hpp"
 #include "holoplan/kinematics/jacobian.hpp"
 #include "holoplan/kinematics/vehicle.hpp"
 #include "holoplan/timing/timing.hpp"
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_timing_jerk: %s: needs rod_jerk and sprocket_jerk\n", file.c_str());
     return 2;
   }
-  const double pi = 3.14159265358979323846;
+  const double pi = holoplan::core::kPi;
   const std::pair<const char*, double> directions[] = {
       {"body x", 0.0}, {"body y", pi / 2.0}, {"diagonal +45 deg", pi / 4.0}, {"diagonal -45 deg", -pi / 4.0}};
   double worst_over = -1.0, worst_smoothed = -1.0, worst_ratio = 0.0, worst_ms = 0.0;

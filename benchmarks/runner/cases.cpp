@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/maps/factory_generator.hpp"
 #include "holoplan/maps/footprint_checker.hpp"
 #include "holoplan/maps/map_loader.hpp"
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 double parse_double(const std::string& text, const std::string& what) {
   std::size_t used = 0;
@@ -42,7 +43,7 @@ std::size_t below(std::mt19937_64& rng, std::size_t n) { return static_cast<std:
 /// A free pose at (x, y): `first` heading, then the 8 compass headings after it.
 bool free_heading(const maps::FootprintChecker& checker, double x, double y, double first, double& theta) {
   for (int k = 0; k < 9; ++k) {
-    const double t = k == 0 ? first : std::remainder(first + (k - 1) * kPi / 4.0, 2.0 * kPi);
+    const double t = k == 0 ? first : core::wrap_angle(first + (k - 1) * kPi / 4.0);
     if (checker.is_free({x, y, t})) {
       theta = t;
       return true;

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "holoplan/core/angles.hpp"
 #include "runner/summary.hpp"
 
 namespace holoplan::bench {
@@ -92,7 +93,7 @@ void text(cairo_t* cr, const std::string& s, double u, double v, double size, Al
   const double shift = align == Align::Left ? 0.0 : align == Align::Center ? -0.5 * ext.x_advance : -ext.x_advance;
   cairo_save(cr);
   cairo_move_to(cr, u, v);
-  if (vertical) cairo_rotate(cr, -M_PI / 2);
+  if (vertical) cairo_rotate(cr, -core::kPi / 2);
   cairo_rel_move_to(cr, shift, 0.35 * size);
   cairo_show_text(cr, s.c_str());
   cairo_restore(cr);
@@ -231,7 +232,7 @@ PanelLayout draw_panel(cairo_t* cr, const Panel& panel, const PixelRect& area) {
     for (double value : s.values) {
       if (!std::isfinite(value)) continue;
       set(cr, color, 0.55);
-      cairo_arc(cr, u + jitter(k++) * 0.4 * box, v(value), 2.2, 0, 2 * M_PI);
+      cairo_arc(cr, u + jitter(k++) * 0.4 * box, v(value), 2.2, 0, core::kTwoPi);
       cairo_fill(cr);
     }
     set(cr, color);
