@@ -5,13 +5,14 @@
 #include <random>
 #include <vector>
 
+#include "holoplan/core/angles.hpp"
 #include "holoplan/fleet/shape.hpp"
 
 namespace holoplan::fleet {
 namespace {
 
 using kinematics::Pose;
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 TEST(ShapeDistance, ParallelRectanglesSideBySide) {
   const Shape a = Shape::rectangle(2.0, 1.0);
