@@ -17,6 +17,8 @@
 #include "holoplan/kinematics/vehicle.hpp"
 
 #include <algorithm>
+#include <pthread.h>
+#include <sched.h>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -226,32 +228,21 @@ std::uint64_t flood(std::uint64_t count, std::uint64_t seed, std::uint64_t& genu
   return accepted_forged;
 }
 
-// A SCHED_FIFO thread that sleeps 1 ms again and again and records every wake-up that comes more
-// than kStallS late: stalls of the whole machine (a vCPU descheduled by its host), which no thread
-// of this process can prevent, told apart from the link's own faults.
+// One SCHED_FIFO thread per CPU, pinned there, that sleeps 1 ms again and again and records every
+// wake-up that comes more than kStallS late: stalls of a CPU (a vCPU descheduled by its host), which no
+// thread of this process can prevent, told apart from the link's own faults.
 class StallMonitor {
  public:
   static constexpr double kStallS = 0.050;
   explicit StallMonitor(int rt_priority) {
-    thread_ = std::thread([this, rt_priority] {
-      if (rt_priority > 0) ex::set_realtime_priority(rt_priority);
-      std::uint64_t last = ex::monotonic_ns();
-      while (!stop_) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        const std::uint64_t now = ex::monotonic_ns();
-        if (now - last > static_cast<std::uint64_t>((kStallS + 0.001) * 1e9)) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          stalls_.emplace_back(last, now);
-        }
-        last = now;
-      }
-    });
+    const unsigned cpus = std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned cpu = 0; cpu < cpus; ++cpu) threads_.emplace_back([this, rt_priority, cpu] { watch(rt_priority, cpu); });
   }
   ~StallMonitor() {
     stop_ = true;
-    thread_.join();
+    for (std::thread& t : threads_) t.join();
   }
-  // Stalls as (last wake-up before, first wake-up after), monotonic ns.
+  // Stalls as (last wake-up before, first wake-up after), monotonic ns, of every CPU.
   std::vector<std::pair<std::uint64_t, std::uint64_t>> stalls() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return stalls_;
@@ -265,10 +256,28 @@ class StallMonitor {
   }
 
  private:
+  void watch(int rt_priority, unsigned cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+    if (rt_priority > 0) ex::set_realtime_priority(rt_priority);
+    std::uint64_t last = ex::monotonic_ns();
+    while (!stop_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      const std::uint64_t now = ex::monotonic_ns();
+      if (now - last > static_cast<std::uint64_t>((kStallS + 0.001) * 1e9)) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stalls_.emplace_back(last, now);
+      }
+      last = now;
+    }
+  }
+
   mutable std::mutex mutex_;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> stalls_;
   std::atomic<bool> stop_{false};
-  std::thread thread_;
+  std::vector<std::thread> threads_;
 };
 
 struct SoakOptions {
@@ -308,7 +317,7 @@ bool parse_options(int argc, char** argv, SoakOptions& o) {
 struct LiveFigures {
   std::vector<double> p999, rms, max_error, final_error;
   std::uint64_t runs = 0, completed = 0, rt_runs = 0, exec_unauthenticated = 0, exec_old_session = 0;
-  std::uint64_t aborted_in_stall = 0;  // runs that stopped on stale telemetry right after a machine stall
+  std::uint64_t aborted_in_stall = 0;  // runs that stopped on stale telemetry right after a CPU stall
   long rss_first = -1, rss_last = -1;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> driven;  // wall time from the first Command to each run's end
 };
@@ -326,7 +335,7 @@ void print_run(const LiveFigures& f, const ex::ExecutionResult& r, std::uint64_t
               r.stop_reason == ex::StopReason::TelemetryStale
                   ? (" (no telemetry for " + std::to_string(static_cast<int>(r.stale_detect_latency_s * 1e3)) + " ms)").c_str()
                   : "",
-              in_stall ? " [right after a machine stall]" : "");
+              in_stall ? " [right after a CPU stall]" : "");
   std::fflush(stdout);
 }
 
@@ -414,7 +423,7 @@ int main(int argc, char** argv) {
   const LiveFigures f = run_live(traj, v, ep, tap, end_ns, monitor, events_mutex, trips_ns);
   sim.stop();
   const ex::SimulatorStats st = sim.stats();
-  // A trip while a run drives is a missed watchdog (unless a machine stall just before it kept the
+  // A trip while a run drives is a missed watchdog (unless a CPU stall just before it kept the
   // Commands from being sent); one after a run is the vehicle stopping when the run's final Stop was
   // lost (the injected loss), which is what the watchdog is for.
   std::uint64_t watchdog_trips = 0, trips_in_stall = 0, trips_after = 0;
@@ -461,13 +470,13 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(f.runs));
   std::printf("control-cycle period jitter p99.9: median over runs %.2f ms, worst run %.2f ms\n", median(f.p999) * 1e3,
               worst(f.p999) * 1e3);
-  std::printf("machine stalls (a 1 ms SCHED_FIFO sleep waking > %.0f ms late): %zu, %llu over 90 ms, longest %.1f ms\n",
+  std::printf("CPU stalls (a 1 ms SCHED_FIFO sleep, one per CPU, waking > %.0f ms late): %zu, %llu over 90 ms, longest %.1f ms\n",
               StallMonitor::kStallS * 1e3, stalls.size(), static_cast<unsigned long long>(stalls_over_90ms), longest_stall_s * 1e3);
-  std::printf("runs aborted on stale telemetry: %llu right after a machine stall, %llu otherwise\n",
+  std::printf("runs aborted on stale telemetry: %llu right after a CPU stall, %llu otherwise\n",
               static_cast<unsigned long long>(f.aborted_in_stall),
               static_cast<unsigned long long>(f.runs - f.completed - f.aborted_in_stall));
   std::printf("RSS: %ld KiB after run 1, %ld KiB at the end (growth %ld KiB)\n", f.rss_first, f.rss_last, f.rss_last - f.rss_first);
-  std::printf("missed watchdogs (trips while driven): %llu, and %llu right after a machine stall; trips after a run (its final Stop lost): %llu\n",
+  std::printf("missed watchdogs (trips while driven): %llu, and %llu right after a CPU stall; trips after a run (its final Stop lost): %llu\n",
               static_cast<unsigned long long>(watchdog_trips), static_cast<unsigned long long>(trips_in_stall),
               static_cast<unsigned long long>(trips_after));
   std::printf("flood: %llu forged and replayed packets at both ends and a restarted vehicle: %llu accepted; genuine missed %llu\n",
@@ -480,9 +489,9 @@ int main(int argc, char** argv) {
   const Check checks[] = {
       {"no forged or replayed packet accepted (live)", forged_accepted_live == 0},
       {"no forged or replayed packet accepted (flood), every genuine one accepted", flood_accepted == 0 && genuine_missed == 0},
-      {"every run completed, but for those a machine stall stopped", f.runs > 0 && f.completed + f.aborted_in_stall == f.runs},
+      {"every run completed, but for those a CPU stall stopped", f.runs > 0 && f.completed + f.aborted_in_stall == f.runs},
       {"tracking error below 50 mm in every run", worst(f.max_error) < 0.05},
-      {"no missed watchdog but right after a machine stall", watchdog_trips == 0},
+      {"no missed watchdog but right after a CPU stall", watchdog_trips == 0},
       {"RSS growth below 4 MiB", f.rss_last - f.rss_first < 4096},
   };
   bool ok = true;
