@@ -71,7 +71,7 @@ struct SimulatorStats {
   std::uint64_t rejected_steps = 0;     ///< lock-step Steps of 0 or more than 1 s (dropped, unanswered)
   std::uint64_t hellos = 0;             ///< authenticated Hellos answered with a Welcome
   double sim_time_s = 0;
-  // Ground truth of the moving floor, checked at every physics step (1 ms): the footprint's exact
+  // Ground truth of the moving floor, checked at every physics step: the footprint's exact
   // rectangle against each person's disc and each box present.
   std::uint64_t collisions = 0;         ///< times the footprint came into contact with an obstacle
   /// ... of which the vehicle was moving (over 5 mm/s or 0.01 rad/s): the others are people walking
